@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(engrais VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(ENGRAIS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ENGRAIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+set(ENGRAIS_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+
+include(cmake/EngraisWarnings.cmake)
+include(cmake/EngraisDependencies.cmake)
+
+# Folders of the shared reference material (fields, SICK captures) for tests that read it; the
+# project ships its own copies of what it needs under launch_cfg/ and tests/data/.
+set(ENGRAIS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(ENGRAIS_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Layer order: messages, composition core, plain algorithm libraries, adapters, front ends.
+add_subdirectory(idl)
+add_subdirectory(composition)
+add_subdirectory(sim)
+add_subdirectory(algorithms)
+add_subdirectory(components)
+add_subdirectory(drivers)
+add_subdirectory(experiments)
+if(ENGRAIS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(ENGRAIS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+engrais_add_subdirectories()
