@@ -1,0 +1,7 @@
+add_library(engrais_navigation
+  src/fuzzy_controller.cpp)
+add_library(engrais::navigation ALIAS engrais_navigation)
+target_include_directories(engrais_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(engrais_navigation
+  PUBLIC engrais::geometry
+  PRIVATE PkgConfig::FUZZYLITE engrais_warnings)

@@ -1,0 +1,52 @@
+// Plain value types shared by the navigation pieces (fusion, selector, controller, FSM).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engrais/geometry/types.hpp"
+
+namespace engrais::navigation {
+
+// Which planar lidar a message comes from.
+enum class LidarId { Front = 0, Back = 1 };
+
+// Rim speeds of the two drive wheels, m/s, positive = forward.
+struct WheelCommand {
+  double left = 0.0;
+  double right = 0.0;
+};
+
+// Measured wheel rim speeds (odometry), m/s; optional input of the stop states.
+struct WheelSpeeds {
+  double left = 0.0;
+  double right = 0.0;
+};
+
+enum class TrackStatus { Initialising, Tracking, Lost };
+
+const char* to_string(TrackStatus s);
+
+// One slot of the selection. `found`: matched to a fused line this cycle. `line.predicted`:
+// computed this cycle from the row spacing and the found lines. Neither: held over from an
+// earlier cycle because nothing matched now (its extents are stale).
+struct SelectedLine {
+  geometry::Line line;
+  bool found = false;
+};
+
+// The selector's output: N slots indexed left to right (decreasing intercept); slots N/2-1
+// and N/2 are the rows on either side of the robot.
+struct Selection {
+  std::vector<SelectedLine> lines;
+  double row_spacing = 0.0;  // perpendicular distance between adjacent rows, m (0 until known)
+  TrackStatus status = TrackStatus::Initialising;
+  std::size_t found_count = 0;
+  std::size_t init_samples = 0;   // initialisation samples gathered so far
+  std::size_t missed_cycles = 0;  // consecutive cycles without any match
+
+  bool has_found() const { return found_count > 0; }
+};
+
+}  // namespace engrais::navigation

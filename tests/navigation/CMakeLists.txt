@@ -1,0 +1,8 @@
+add_executable(engrais_navigation_tests
+  fuzzy_controller_test.cpp)
+target_link_libraries(engrais_navigation_tests PRIVATE engrais::navigation GTest::gtest_main
+  engrais_warnings)
+target_compile_definitions(engrais_navigation_tests PRIVATE
+  ENGRAIS_LAUNCH_CFG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_cfg"
+  ENGRAIS_NAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(engrais_navigation_tests DISCOVERY_TIMEOUT 60)
