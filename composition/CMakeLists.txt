@@ -1,1 +1,19 @@
-# placeholder until the composition core lands
+add_library(engrais_composition STATIC
+  src/bus.cpp
+  src/context.cpp
+  src/dds_bridge.cpp
+  src/executor.cpp
+  src/graph_loader.cpp
+  src/host.cpp
+  src/logger.cpp
+  src/parameters.cpp
+  src/registry.cpp)
+add_library(engrais::composition ALIAS engrais_composition)
+target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps Threads::Threads
+                      PRIVATE engrais_warnings)
+
+# The host binary links every component and driver; the composition code itself knows none.
+find_package(CLI11 REQUIRED)
+add_executable(engrais-host app/engrais_host.cpp)
+target_link_libraries(engrais-host PRIVATE engrais::composition engrais_components CLI11::CLI11 engrais_warnings)

@@ -8,7 +8,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   libeigen3-dev libpcl-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libfuzzylite-dev libboost-graph-dev
+  libfuzzylite-dev libboost-graph-dev libcli11-dev
 )
 
 missing=()

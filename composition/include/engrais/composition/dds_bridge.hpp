@@ -1,0 +1,45 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "engrais/composition/bus.hpp"
+#include "engrais/composition/graph.hpp"
+#include "engrais/composition/logger.hpp"
+
+namespace engrais::composition {
+
+struct DdsSettings {
+  int domain_id = 0;
+  std::string participant_name;
+  // "ip:port" of a Fast DDS discovery server (fast-discovery-server -i 0); empty: the standard
+  // ROS_DISCOVERY_SERVER variable if set (Fast DDS reads it itself), else simple discovery.
+  std::string discovery_server;
+};
+
+// Carries the topics whose publishers and subscribers live in different processes over Fast DDS,
+// with ROS 2 naming on the wire ("rt/front/scan", "sensor_msgs::msg::dds_::LaserScan_"). Local
+// publications are written to DDS as they are published; samples from other participants are
+// delivered to the local subscribers through the executor. Samples written by this participant
+// itself are dropped, so a topic can have publishers on both sides.
+class DdsBridge {
+ public:
+  DdsBridge(DdsSettings settings, std::shared_ptr<LogSink> log_sink, const Clock& clock);
+  ~DdsBridge();
+  DdsBridge(const DdsBridge&) = delete;
+  DdsBridge& operator=(const DdsBridge&) = delete;
+
+  void export_topic(Topic& topic, const TopicQos& qos);  // local publishers -> DDS
+  void import_topic(Topic& topic, const TopicQos& qos);  // DDS -> local subscribers
+
+  std::size_t writer_count() const;
+  std::size_t reader_count() const;
+  // Number of remote endpoints matched so far (writers' subscriptions + readers' publications).
+  std::size_t matched_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace engrais::composition

@@ -1,0 +1,60 @@
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engrais/composition/clock.hpp"
+
+namespace engrais::composition {
+
+enum class ClockKind { kVirtual, kSteady };
+
+struct TopicQos {
+  bool reliable = true;
+  bool transient_local = false;
+  int depth = 10;
+};
+
+struct TopicSpec {
+  std::string name;
+  std::string type;  // empty: fixed by the components that use it
+  TopicQos qos;
+  std::string origin;  // "file:line"
+};
+
+struct ComponentSpec {
+  std::string name;
+  std::string type;
+  std::string host;  // empty: every host (only allowed in single-process graphs)
+  YAML::Node parameters;
+  std::map<std::string, std::string> remaps;
+  std::string origin;
+};
+
+struct GraphSpec {
+  std::string file;  // for messages
+  std::string name;
+  std::uint64_t seed = 0;
+  ClockKind clock = ClockKind::kVirtual;
+  std::optional<Duration> duration;
+  int domain_id = 0;
+  std::string discovery_server;  // "ip:port"; empty: ROS_DISCOVERY_SERVER or simple discovery
+  std::vector<std::string> hosts;
+  std::map<std::string, TopicSpec> topics;
+  std::vector<ComponentSpec> components;
+
+  ComponentSpec* find_component(std::string_view name);
+  TopicQos qos_of(const std::string& topic) const;
+};
+
+// Parses a graph file; every structural mistake is a GraphError "file:line:col: what".
+GraphSpec load_graph(const std::filesystem::path& path);
+GraphSpec parse_graph(const std::string& yaml_text, const std::string& file_label);
+
+}  // namespace engrais::composition

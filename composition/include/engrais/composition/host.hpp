@@ -1,0 +1,71 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engrais/composition/bus.hpp"
+#include "engrais/composition/component.hpp"
+#include "engrais/composition/graph.hpp"
+#include "engrais/composition/logger.hpp"
+
+namespace engrais::composition {
+
+class DdsBridge;
+
+struct HostOptions {
+  std::string host;                  // empty: the whole graph in this process
+  std::optional<ClockKind> clock;    // default: the graph's; a split graph runs on the steady clock
+  std::optional<Duration> duration;  // default: the graph's; none: until stopped
+  std::string discovery_server;      // overrides the graph's
+  std::shared_ptr<LogSink> log_sink;  // default: stderr
+};
+
+// Builds the share of a graph that runs in this process, wires its topics (in-process, or over
+// Fast DDS when the other side is on another host) and runs it.
+class Host {
+ public:
+  Host(GraphSpec graph, HostOptions options);
+  ~Host();
+  Host(const Host&) = delete;
+  Host& operator=(const Host&) = delete;
+
+  // start() every component, run until the duration, a shutdown request or request_stop(), then
+  // stop() them in reverse order. Returns the exit code asked for (0 when the duration ran out).
+  int run();
+  void request_stop(int exit_code);  // signal-handler safe
+
+  Bus& bus() { return *bus_; }
+  Executor& executor() { return *executor_; }
+  const GraphSpec& graph() const { return graph_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  std::vector<std::string> local_components() const;
+  const DdsBridge* dds() const { return dds_.get(); }
+
+ private:
+  struct Usage {
+    std::set<std::string> publisher_hosts;
+    std::set<std::string> subscriber_hosts;
+  };
+  std::map<std::string, Usage> survey_all_hosts();
+  void build_local();
+  void wire_dds(const std::map<std::string, Usage>& usage);
+  void warn(const std::string& text);
+
+  GraphSpec graph_;
+  HostOptions options_;
+  ClockKind clock_kind_;
+  std::shared_ptr<LogSink> sink_;
+  std::unique_ptr<Executor> executor_;
+  std::unique_ptr<Bus> bus_;
+  std::unique_ptr<Logger> logger_;
+  std::vector<std::unique_ptr<Context>> contexts_;
+  std::vector<std::pair<std::string, std::unique_ptr<Component>>> components_;
+  std::unique_ptr<DdsBridge> dds_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace engrais::composition

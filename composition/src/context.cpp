@@ -1,0 +1,42 @@
+#include "engrais/composition/context.hpp"
+
+namespace engrais::composition {
+
+std::uint64_t mix_seed(std::uint64_t seed, std::string_view label) {
+  // FNV-1a over the label, then splitmix64 finalisation: cheap and well spread.
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : label) h = (h ^ c) * 1099511628211ULL;
+  std::uint64_t z = seed ^ h;
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+Context::Context(Config config, Bus& bus)
+    : config_(std::move(config)),
+      bus_(&bus),
+      logger_(config_.name, &bus.executor().clock(), config_.log_sink),
+      seed_(mix_seed(config_.graph_seed, config_.name)) {}
+
+std::string Context::resolve(std::string_view port) const {
+  if (auto it = config_.remaps.find(std::string(port)); it != config_.remaps.end()) {
+    return it->second;
+  }
+  if (!port.empty() && port.front() == '/') return std::string(port);
+  return "/" + std::string(port);
+}
+
+TimerQueue::Id Context::timer(Duration period, std::function<void()> callback) {
+  if (period <= Duration{0}) {
+    throw std::invalid_argument(config_.origin + ": component '" + config_.name +
+                                "': timer period must be positive");
+  }
+  return bus_->executor().add_timer(period, std::move(callback));
+}
+
+std::mt19937_64 Context::make_rng(std::string_view stream) const {
+  return std::mt19937_64(mix_seed(seed_, stream));
+}
+
+}  // namespace engrais::composition

@@ -1,0 +1,215 @@
+#include "engrais/composition/dds_bridge.hpp"
+
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <map>
+#include <vector>
+
+#include "engrais/composition/error.hpp"
+
+namespace engrais::composition {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+template <class Qos>
+void apply_qos(Qos& q, const TopicQos& qos) {
+  q.reliability().kind =
+      qos.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind =
+      qos.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+}
+
+class ReaderListener final : public dds::DataReaderListener {
+ public:
+  ReaderListener(Topic& topic, dds::TypeSupport type, rtps::GuidPrefix_t own_prefix)
+      : topic_(&topic), type_(std::move(type)), own_prefix_(own_prefix) {}
+
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    void* data = type_->createData();
+    while (reader->take_next_sample(data, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == own_prefix_)
+        continue;
+      auto type = type_;
+      std::shared_ptr<const void> message(
+          data, [type](const void* p) { type->deleteData(const_cast<void*>(p)); });
+      topic_->deliver_local(message);
+      data = type_->createData();
+    }
+    type_->deleteData(data);
+  }
+
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
+    matched.store(static_cast<std::size_t>(s.current_count));
+  }
+
+  std::atomic<std::size_t> matched{0};
+
+ private:
+  Topic* topic_;
+  dds::TypeSupport type_;
+  rtps::GuidPrefix_t own_prefix_;
+};
+
+class WriterListener final : public dds::DataWriterListener {
+ public:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
+    matched.store(static_cast<std::size_t>(s.current_count));
+  }
+  std::atomic<std::size_t> matched{0};
+};
+
+rtps::Locator_t parse_server(const std::string& text) {
+  const auto colon = text.rfind(':');
+  const std::string ip = colon == std::string::npos ? text : text.substr(0, colon);
+  int port = 11811;
+  if (colon != std::string::npos) {
+    try {
+      port = std::stoi(text.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw GraphError("discovery server '" + text + "': port is not a number");
+    }
+  }
+  rtps::Locator_t locator;
+  if (!rtps::IPLocator::setIPv4(locator, ip)) {
+    throw GraphError("discovery server '" + text + "': '" + ip + "' is not an IPv4 address");
+  }
+  locator.port = static_cast<std::uint32_t>(port);
+  return locator;
+}
+
+}  // namespace
+
+struct DdsBridge::Impl {
+  Logger logger;
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::TypeSupport> types;
+  std::map<std::string, dds::Topic*> topics;
+  std::vector<dds::DataWriter*> writers;
+  std::vector<std::unique_ptr<WriterListener>> writer_listeners;
+  std::vector<std::unique_ptr<ReaderListener>> reader_listeners;
+  std::vector<dds::DataReader*> readers;
+
+  Impl(const DdsSettings& s, std::shared_ptr<LogSink> sink, const Clock& clock)
+      : logger("dds", &clock, std::move(sink)) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    // The default QoS honours FASTRTPS_DEFAULT_PROFILES_FILE and ROS_DISCOVERY_SERVER.
+    factory->load_profiles();
+    dds::DomainParticipantQos pqos;
+    factory->get_default_participant_qos(pqos);
+    pqos.name(s.participant_name);
+    if (!s.discovery_server.empty()) {
+      auto& discovery = pqos.wire_protocol().builtin.discovery_config;
+      discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+      eprosima::fastdds::rtps::RemoteServerAttributes server;
+      server.ReadguidPrefix(eprosima::fastdds::rtps::DEFAULT_ROS2_SERVER_GUIDPREFIX);
+      server.metatrafficUnicastLocatorList.push_back(parse_server(s.discovery_server));
+      discovery.m_DiscoveryServers.push_back(server);
+      discovery.discoveryServer_client_syncperiod = eprosima::fastrtps::Duration_t(0, 250000000);
+      logger.info("discovery through server " + s.discovery_server);
+    }
+    participant = factory->create_participant(s.domain_id, pqos);
+    if (!participant)
+      throw std::runtime_error("Fast DDS: cannot create a participant on domain " +
+                               std::to_string(s.domain_id));
+    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  }
+
+  ~Impl() {
+    if (!participant) return;
+    participant->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+
+  std::pair<dds::Topic*, dds::TypeSupport> topic_for(const Topic& topic) {
+    if (!topic.type()) throw GraphError("topic '" + topic.name() + "' has no type");
+    const std::string graph_type(topic.type()->name);
+    auto type_it = types.find(graph_type);
+    if (type_it == types.end()) {
+      dds::TypeSupport ts(topic.type()->make_dds_type());
+      ts.register_type(participant);
+      type_it = types.emplace(graph_type, ts).first;
+    }
+    auto topic_it = topics.find(topic.name());
+    if (topic_it == topics.end()) {
+      // ROS 2 convention: topic "/a/b" is "rt/a/b" on the wire.
+      dds::Topic* t = participant->create_topic(
+          "rt" + topic.name(), type_it->second.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      if (!t) throw std::runtime_error("Fast DDS: cannot create topic rt" + topic.name());
+      topic_it = topics.emplace(topic.name(), t).first;
+    }
+    return {topic_it->second, type_it->second};
+  }
+};
+
+DdsBridge::DdsBridge(DdsSettings settings, std::shared_ptr<LogSink> log_sink, const Clock& clock)
+    : impl_(std::make_unique<Impl>(settings, std::move(log_sink), clock)) {}
+
+DdsBridge::~DdsBridge() = default;
+
+void DdsBridge::export_topic(Topic& topic, const TopicQos& qos) {
+  auto [dds_topic, type] = impl_->topic_for(topic);
+  dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
+  apply_qos(wq, qos);
+  auto listener = std::make_unique<WriterListener>();
+  dds::DataWriter* writer = impl_->publisher->create_datawriter(dds_topic, wq, listener.get());
+  if (!writer) throw std::runtime_error("Fast DDS: cannot create a writer for " + topic.name());
+  impl_->writers.push_back(writer);
+  impl_->writer_listeners.push_back(std::move(listener));
+  topic.add_remote_sink([writer](const std::shared_ptr<const void>& message) {
+    // DataWriter::write serialises synchronously; it only reads the sample.
+    writer->write(const_cast<void*>(message.get()));
+  });
+  impl_->logger.info("exporting " + topic.name() + " (" + topic.type_name() + ")");
+}
+
+void DdsBridge::import_topic(Topic& topic, const TopicQos& qos) {
+  auto [dds_topic, type] = impl_->topic_for(topic);
+  dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
+  apply_qos(rq, qos);
+  auto listener =
+      std::make_unique<ReaderListener>(topic, type, impl_->participant->guid().guidPrefix);
+  dds::DataReader* reader = impl_->subscriber->create_datareader(dds_topic, rq, listener.get());
+  if (!reader) throw std::runtime_error("Fast DDS: cannot create a reader for " + topic.name());
+  impl_->readers.push_back(reader);
+  impl_->reader_listeners.push_back(std::move(listener));
+  impl_->logger.info("importing " + topic.name() + " (" + topic.type_name() + ")");
+}
+
+std::size_t DdsBridge::writer_count() const {
+  return impl_->writers.size();
+}
+std::size_t DdsBridge::reader_count() const {
+  return impl_->readers.size();
+}
+
+std::size_t DdsBridge::matched_count() const {
+  std::size_t n = 0;
+  for (const auto& l : impl_->writer_listeners) n += l->matched.load();
+  for (const auto& l : impl_->reader_listeners) n += l->matched.load();
+  return n;
+}
+
+}  // namespace engrais::composition

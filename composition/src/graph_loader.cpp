@@ -1,0 +1,204 @@
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "engrais/composition/error.hpp"
+#include "engrais/composition/graph.hpp"
+
+namespace engrais::composition {
+
+namespace {
+
+std::string at(const std::string& file, const YAML::Node& node) {
+  std::ostringstream out;
+  out << file;
+  if (node && !node.Mark().is_null())
+    out << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
+  return out.str();
+}
+
+[[noreturn]] void fail(const std::string& file, const YAML::Node& node, const std::string& what) {
+  throw GraphError(at(file, node) + ": " + what);
+}
+
+void only_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
+               const std::string& section) {
+  if (!map.IsMap()) fail(file, map, section + " must be a map");
+  for (const auto& kv : map) {
+    const auto key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string known;
+      for (const auto& k : allowed) known += (known.empty() ? "" : ", ") + k;
+      fail(file, kv.first, "unknown key '" + key + "' in " + section + " (allowed: " + known + ")");
+    }
+  }
+}
+
+template <class T>
+T scalar(const std::string& file, const YAML::Node& node, const std::string& what) {
+  if (!node.IsScalar()) fail(file, node, what + " must be a scalar");
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(file, node, what + ": cannot read '" + node.Scalar() + "'");
+  }
+}
+
+TopicSpec parse_topic(const std::string& file, const std::string& name, const YAML::Node& node) {
+  TopicSpec t;
+  t.name = name;
+  t.origin = at(file, node);
+  if (name.empty() || name.front() != '/')
+    fail(file, node, "topic '" + name + "' must start with '/'");
+  if (node.IsNull()) return t;
+  only_keys(file, node, {"type", "reliability", "durability", "depth"}, "topic '" + name + "'");
+  if (node["type"]) t.type = scalar<std::string>(file, node["type"], "type");
+  if (node["reliability"]) {
+    const auto r = scalar<std::string>(file, node["reliability"], "reliability");
+    if (r != "reliable" && r != "best_effort") {
+      fail(file, node["reliability"],
+           "reliability must be 'reliable' or 'best_effort', got '" + r + "'");
+    }
+    t.qos.reliable = r == "reliable";
+  }
+  if (node["durability"]) {
+    const auto d = scalar<std::string>(file, node["durability"], "durability");
+    if (d != "volatile" && d != "transient_local") {
+      fail(file, node["durability"],
+           "durability must be 'volatile' or 'transient_local', got '" + d + "'");
+    }
+    t.qos.transient_local = d == "transient_local";
+  }
+  if (node["depth"]) {
+    t.qos.depth = scalar<int>(file, node["depth"], "depth");
+    if (t.qos.depth < 1) fail(file, node["depth"], "depth must be at least 1");
+  }
+  return t;
+}
+
+ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
+                              const std::set<std::string>& hosts) {
+  only_keys(file, node, {"name", "type", "host", "parameters", "remap"}, "a component");
+  ComponentSpec c;
+  c.origin = at(file, node);
+  if (!node["name"]) fail(file, node, "component without 'name'");
+  if (!node["type"]) fail(file, node, "component without 'type'");
+  c.name = scalar<std::string>(file, node["name"], "name");
+  c.type = scalar<std::string>(file, node["type"], "type");
+  c.origin = at(file, node["name"]);
+  if (node["host"]) {
+    c.host = scalar<std::string>(file, node["host"], "host");
+    if (!hosts.empty() && !hosts.count(c.host)) {
+      std::string known;
+      for (const auto& h : hosts) known += (known.empty() ? "" : ", ") + h;
+      fail(file, node["host"],
+           "component '" + c.name + "' is on unknown host '" + c.host + "' (hosts: " + known + ")");
+    }
+  }
+  c.parameters = node["parameters"] ? node["parameters"] : YAML::Node(YAML::NodeType::Map);
+  if (!c.parameters.IsMap() && !c.parameters.IsNull()) {
+    fail(file, node["parameters"], "parameters of '" + c.name + "' must be a map");
+  }
+  if (node["remap"]) {
+    if (!node["remap"].IsMap())
+      fail(file, node["remap"], "remap of '" + c.name + "' must be a map port: /topic");
+    for (const auto& kv : node["remap"]) {
+      const auto port = kv.first.as<std::string>();
+      const auto topic = scalar<std::string>(file, kv.second, "remap target");
+      if (topic.empty() || topic.front() != '/') {
+        fail(file, kv.second,
+             "remap target '" + topic + "' must be an absolute topic (start with '/')");
+      }
+      c.remaps[port] = topic;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+ComponentSpec* GraphSpec::find_component(std::string_view name) {
+  for (auto& c : components) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+TopicQos GraphSpec::qos_of(const std::string& topic) const {
+  auto it = topics.find(topic);
+  return it == topics.end() ? TopicQos{} : it->second.qos;
+}
+
+GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw GraphError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root || !root.IsMap()) throw GraphError(file + ": a graph file must be a YAML map");
+  only_keys(file, root, {"graph", "hosts", "topics", "components"}, "the graph file");
+
+  GraphSpec g;
+  g.file = file;
+  if (const auto graph = root["graph"]) {
+    only_keys(file, graph, {"name", "seed", "clock", "duration", "domain_id", "discovery_server"},
+              "'graph'");
+    if (graph["name"]) g.name = scalar<std::string>(file, graph["name"], "name");
+    if (graph["seed"]) g.seed = scalar<std::uint64_t>(file, graph["seed"], "seed");
+    if (graph["clock"]) {
+      const auto c = scalar<std::string>(file, graph["clock"], "clock");
+      if (c != "virtual" && c != "steady")
+        fail(file, graph["clock"], "clock must be 'virtual' or 'steady', got '" + c + "'");
+      g.clock = c == "virtual" ? ClockKind::kVirtual : ClockKind::kSteady;
+    }
+    if (graph["duration"]) {
+      const double d = scalar<double>(file, graph["duration"], "duration");
+      if (!(d > 0)) fail(file, graph["duration"], "duration must be a positive number of seconds");
+      g.duration = from_seconds(d);
+    }
+    if (graph["domain_id"]) g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
+    if (graph["discovery_server"]) {
+      g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
+    }
+  }
+  std::set<std::string> host_set;
+  if (const auto hosts = root["hosts"]) {
+    if (!hosts.IsSequence()) fail(file, hosts, "hosts must be a list of host names");
+    for (const auto& h : hosts) {
+      const auto name = scalar<std::string>(file, h, "host name");
+      if (!host_set.insert(name).second) fail(file, h, "host '" + name + "' listed twice");
+      g.hosts.push_back(name);
+    }
+  }
+  if (const auto topics = root["topics"]) {
+    if (!topics.IsMap())
+      fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
+    for (const auto& kv : topics) {
+      const auto name = kv.first.as<std::string>();
+      g.topics[name] = parse_topic(file, name, kv.second);
+    }
+  }
+  const auto components = root["components"];
+  if (!components) throw GraphError(file + ": the graph has no 'components' list");
+  if (!components.IsSequence()) fail(file, components, "components must be a list");
+  std::set<std::string> names;
+  for (const auto& node : components) {
+    ComponentSpec c = parse_component(file, node, host_set);
+    if (!names.insert(c.name).second)
+      fail(file, node["name"], "component name '" + c.name + "' used twice");
+    g.components.push_back(std::move(c));
+  }
+  return g;
+}
+
+GraphSpec load_graph(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw GraphError(path.string() + ": cannot open graph file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_graph(text.str(), path.string());
+}
+
+}  // namespace engrais::composition

@@ -1,0 +1,208 @@
+#include "engrais/composition/host.hpp"
+
+#include "engrais/composition/dds_bridge.hpp"
+#include "engrais/composition/error.hpp"
+
+namespace engrais::composition {
+
+namespace {
+
+bool on_host(const ComponentSpec& c, const std::string& host) {
+  return host.empty() || c.host == host;
+}
+
+std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpec& spec, Bus& bus,
+                                      std::shared_ptr<LogSink> sink) {
+  Context::Config config;
+  config.name = spec.name;
+  config.type = spec.type;
+  config.origin = spec.origin;
+  config.parameters = Parameters(spec.parameters, graph.file, "component '" + spec.name + "'");
+  config.remaps = spec.remaps;
+  config.graph_seed = graph.seed;
+  config.log_sink = std::move(sink);
+  return std::make_unique<Context>(std::move(config), bus);
+}
+
+void expect_declared_types(const GraphSpec& graph, Bus& bus) {
+  for (const auto& [name, topic] : graph.topics) {
+    if (!topic.type.empty()) bus.expect_type(name, topic.type, topic.origin + " (topics section)");
+  }
+}
+
+}  // namespace
+
+Host::Host(GraphSpec graph, HostOptions options)
+    : graph_(std::move(graph)), options_(std::move(options)) {
+  sink_ = options_.log_sink ? options_.log_sink : std::make_shared<StderrSink>();
+  if (!options_.host.empty()) {
+    const bool known =
+        std::find(graph_.hosts.begin(), graph_.hosts.end(), options_.host) != graph_.hosts.end();
+    if (!known) {
+      std::string hosts;
+      for (const auto& h : graph_.hosts) hosts += (hosts.empty() ? "" : ", ") + h;
+      throw GraphError(graph_.file + ": --host '" + options_.host +
+                       "' is not a host of this graph (hosts: " +
+                       (hosts.empty() ? std::string("none declared") : hosts) + ")");
+    }
+  }
+  // Virtual time cannot be shared between processes, so a split graph runs on the steady clock.
+  clock_kind_ = options_.clock.value_or(options_.host.empty() ? graph_.clock : ClockKind::kSteady);
+  if (clock_kind_ == ClockKind::kVirtual && !options_.host.empty()) {
+    throw GraphError(
+        graph_.file +
+        ": the virtual clock cannot cross processes; run a split graph on the steady clock");
+  }
+  if (clock_kind_ == ClockKind::kVirtual) {
+    executor_ = std::make_unique<VirtualExecutor>();
+  } else {
+    executor_ = std::make_unique<RealTimeExecutor>();
+  }
+  bus_ = std::make_unique<Bus>(*executor_);
+  logger_ = std::make_unique<Logger>("host" + (options_.host.empty() ? "" : ":" + options_.host),
+                                     &executor_->clock(), sink_);
+
+  std::map<std::string, Usage> usage;
+  if (!options_.host.empty()) usage = survey_all_hosts();
+  build_local();
+  if (!options_.host.empty()) wire_dds(usage);
+
+  for (Topic* t : bus_->topics()) {
+    bool has_pub = false, has_sub = false;
+    for (const auto& u : t->uses()) (u.role == Endpoint::kPublisher ? has_pub : has_sub) = true;
+    if (options_.host.empty() && has_sub && !has_pub) {
+      warn("topic '" + t->name() + "' has subscribers but no publisher");
+    }
+  }
+}
+
+Host::~Host() {
+  // Components may reference the bus in their destructors; the DDS bridge posts into the executor.
+  dds_.reset();
+  components_.clear();
+  contexts_.clear();
+}
+
+void Host::warn(const std::string& text) {
+  warnings_.push_back(text);
+  logger_->warn(text);
+}
+
+std::map<std::string, Host::Usage> Host::survey_all_hosts() {
+  // Build every component of every host once, on a throw-away bus, to learn which topics each one
+  // publishes and subscribes (a constructor declares its topics and touches no hardware). This also
+  // validates the whole graph on every board.
+  VirtualExecutor scratch_executor;
+  Bus scratch(scratch_executor);
+  expect_declared_types(graph_, scratch);
+  std::map<std::string, std::string> host_of;
+  auto quiet = std::make_shared<MemorySink>();
+  for (const auto& spec : graph_.components) {
+    if (spec.host.empty()) {
+      throw GraphError(spec.origin + ": component '" + spec.name +
+                       "' has no host, but the graph is run split with --host");
+    }
+    host_of[spec.name] = spec.host;
+    auto context = make_context(graph_, spec, scratch, quiet);
+    auto component = Registry::global().create(spec.type, *context, spec.origin);
+    context->parameters().check_all_used();
+  }
+  std::map<std::string, Usage> usage;
+  for (Topic* t : scratch.topics()) {
+    auto& u = usage[t->name()];
+    for (const auto& use : t->uses()) {
+      (use.role == Endpoint::kPublisher ? u.publisher_hosts : u.subscriber_hosts)
+          .insert(host_of[use.component]);
+    }
+    if (!u.subscriber_hosts.empty() && u.publisher_hosts.empty()) {
+      warn("topic '" + t->name() + "' has subscribers but no publisher on any host");
+    }
+  }
+  return usage;
+}
+
+void Host::build_local() {
+  expect_declared_types(graph_, *bus_);
+  for (const auto& spec : graph_.components) {
+    if (!on_host(spec, options_.host)) continue;
+    auto context = make_context(graph_, spec, *bus_, sink_);
+    auto component = Registry::global().create(spec.type, *context, spec.origin);
+    context->parameters().check_all_used();
+    components_.emplace_back(spec.name, std::move(component));
+    contexts_.push_back(std::move(context));
+  }
+  if (components_.empty()) {
+    warn("no component runs on " +
+         (options_.host.empty() ? std::string("this graph") : "host '" + options_.host + "'"));
+  }
+}
+
+void Host::wire_dds(const std::map<std::string, Usage>& usage) {
+  const std::string& me = options_.host;
+  std::vector<std::pair<Topic*, bool>> crossing;  // (topic, export?)
+  for (const auto& [name, u] : usage) {
+    Topic* topic = bus_->find(name);
+    if (!topic) continue;
+    auto others = [&](const std::set<std::string>& hosts) {
+      return std::any_of(hosts.begin(), hosts.end(), [&](const std::string& h) { return h != me; });
+    };
+    if (u.publisher_hosts.count(me) && others(u.subscriber_hosts))
+      crossing.emplace_back(topic, true);
+    if (u.subscriber_hosts.count(me) && others(u.publisher_hosts))
+      crossing.emplace_back(topic, false);
+  }
+  if (crossing.empty()) return;
+  DdsSettings settings;
+  settings.domain_id = graph_.domain_id;
+  settings.participant_name =
+      "engrais/" + (graph_.name.empty() ? std::string("graph") : graph_.name) + "/" + me;
+  settings.discovery_server =
+      options_.discovery_server.empty() ? graph_.discovery_server : options_.discovery_server;
+  dds_ = std::make_unique<DdsBridge>(settings, sink_, executor_->clock());
+  for (auto& [topic, is_export] : crossing) {
+    const TopicQos qos = graph_.qos_of(topic->name());
+    if (is_export) {
+      dds_->export_topic(*topic, qos);
+    } else {
+      dds_->import_topic(*topic, qos);
+    }
+  }
+}
+
+std::vector<std::string> Host::local_components() const {
+  std::vector<std::string> names;
+  for (const auto& [name, c] : components_) names.push_back(name);
+  return names;
+}
+
+void Host::request_stop(int exit_code) {
+  executor_->request_stop(exit_code);
+}
+
+int Host::run() {
+  std::size_t started = 0;
+  int code = 0;
+  try {
+    for (auto& [name, component] : components_) {
+      component->start();
+      ++started;
+    }
+    const Time end = options_.duration.has_value() || graph_.duration.has_value()
+                         ? executor_->clock().now() +
+                               options_.duration.value_or(graph_.duration.value_or(Duration{0}))
+                         : Time::max();
+    if (auto* v = dynamic_cast<VirtualExecutor*>(executor_.get())) {
+      v->run_until(end);
+    } else {
+      static_cast<RealTimeExecutor*>(executor_.get())->run_until(end);
+    }
+    code = executor_->exit_code();
+  } catch (...) {
+    for (std::size_t i = started; i-- > 0;) components_[i].second->stop();
+    throw;
+  }
+  for (std::size_t i = started; i-- > 0;) components_[i].second->stop();
+  return code;
+}
+
+}  // namespace engrais::composition

@@ -1,0 +1,159 @@
+#include "engrais/composition/parameters.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <sstream>
+
+#include "engrais/composition/error.hpp"
+
+namespace engrais::composition {
+
+struct Parameters::State {
+  YAML::Node node;
+  std::string file;
+  std::string where;
+  mutable std::set<std::string> used;
+  mutable std::vector<Parameters> children;
+};
+
+namespace {
+
+std::string location(const std::string& file, const YAML::Mark& mark) {
+  std::ostringstream out;
+  out << file;
+  if (!mark.is_null()) out << ':' << mark.line + 1 << ':' << mark.column + 1;
+  return out.str();
+}
+
+template <class T>
+std::string_view type_name() {
+  if constexpr (std::is_same_v<T, bool>) return "a boolean";
+  if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::int64_t>) return "an integer";
+  if constexpr (std::is_same_v<T, std::uint64_t>) return "a non-negative integer";
+  if constexpr (std::is_same_v<T, double>) return "a number";
+  if constexpr (std::is_same_v<T, std::string>) return "a string";
+  if constexpr (std::is_same_v<T, std::vector<double>>) return "a list of numbers";
+  if constexpr (std::is_same_v<T, std::vector<std::string>>) return "a list of strings";
+  return "a value";
+}
+
+}  // namespace
+
+Parameters::Parameters() : state_(std::make_shared<State>()) {
+  state_->node = YAML::Node(YAML::NodeType::Map);
+}
+
+Parameters::Parameters(const YAML::Node& node, std::string file, std::string where)
+    : state_(std::make_shared<State>()) {
+  state_->file = std::move(file);
+  state_->where = std::move(where);
+  if (!node || node.IsNull()) {
+    state_->node = YAML::Node(YAML::NodeType::Map);
+  } else if (!node.IsMap()) {
+    throw GraphError(location(state_->file, node.Mark()) + ": " + state_->where +
+                     ": parameters must be a map of key: value");
+  } else {
+    state_->node = node;
+  }
+}
+
+Parameters::~Parameters() = default;
+Parameters::Parameters(const Parameters&) = default;
+Parameters& Parameters::operator=(const Parameters&) = default;
+
+const std::string& Parameters::where() const {
+  return state_->where;
+}
+
+bool Parameters::has(std::string_view key) const {
+  state_->used.insert(std::string(key));
+  return static_cast<bool>(state_->node[std::string(key)]);
+}
+
+std::vector<std::string> Parameters::keys() const {
+  std::vector<std::string> out;
+  for (const auto& kv : state_->node) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+void Parameters::fail(std::string_view key, std::string_view what) const {
+  const YAML::Node value = state_->node[std::string(key)];
+  const YAML::Mark mark = value ? value.Mark() : state_->node.Mark();
+  throw GraphError(location(state_->file, mark) + ": " + state_->where + ": parameter '" +
+                   std::string(key) + "': " + std::string(what));
+}
+
+template <class T>
+T Parameters::get(std::string_view key, const T& fallback) const {
+  state_->used.insert(std::string(key));
+  const YAML::Node value = state_->node[std::string(key)];
+  if (!value || value.IsNull()) return fallback;
+  try {
+    if constexpr (std::is_same_v<T, std::uint64_t>) {
+      if (value.IsScalar() && !value.Scalar().empty() && value.Scalar()[0] == '-') {
+        fail(key, "must be non-negative");
+      }
+    }
+    if constexpr (std::is_same_v<T, std::vector<double>> ||
+                  std::is_same_v<T, std::vector<std::string>>) {
+      if (!value.IsSequence()) fail(key, std::string("expected ") + std::string(type_name<T>()));
+    } else {
+      if (!value.IsScalar()) fail(key, std::string("expected ") + std::string(type_name<T>()));
+    }
+    return value.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(key, std::string("expected ") + std::string(type_name<T>()) + ", got '" +
+                  (value.IsScalar() ? value.Scalar() : std::string("a non-scalar")) + "'");
+  }
+}
+
+template <class T>
+T Parameters::require(std::string_view key) const {
+  state_->used.insert(std::string(key));
+  if (!state_->node[std::string(key)]) {
+    throw GraphError(location(state_->file, state_->node.Mark()) + ": " + state_->where +
+                     ": missing required parameter '" + std::string(key) + "'");
+  }
+  return get<T>(key, T{});
+}
+
+Parameters Parameters::child(std::string_view key) const {
+  state_->used.insert(std::string(key));
+  const YAML::Node value = state_->node[std::string(key)];
+  if (value && !value.IsNull() && !value.IsMap()) fail(key, "expected a map of key: value");
+  Parameters sub(value ? value : YAML::Node(YAML::NodeType::Map), state_->file,
+                 state_->where + " > " + std::string(key));
+  state_->children.push_back(sub);
+  return sub;
+}
+
+void Parameters::check_all_used() const {
+  for (const auto& kv : state_->node) {
+    const auto key = kv.first.as<std::string>();
+    if (!state_->used.count(key)) {
+      std::string known;
+      for (const auto& k : state_->used) known += (known.empty() ? "" : ", ") + k;
+      throw GraphError(location(state_->file, kv.first.Mark()) + ": " + state_->where +
+                       ": unknown parameter '" + key + "'" +
+                       (known.empty() ? std::string(" (this component takes no parameters)")
+                                      : " (known: " + known + ")"));
+    }
+  }
+  for (const auto& c : state_->children) c.check_all_used();
+}
+
+#define ENGRAIS_PARAMETER_TYPE(T)                                  \
+  template T Parameters::get<T>(std::string_view, const T&) const; \
+  template T Parameters::require<T>(std::string_view) const;
+ENGRAIS_PARAMETER_TYPE(bool)
+ENGRAIS_PARAMETER_TYPE(int)
+ENGRAIS_PARAMETER_TYPE(std::int64_t)
+ENGRAIS_PARAMETER_TYPE(std::uint64_t)
+ENGRAIS_PARAMETER_TYPE(double)
+ENGRAIS_PARAMETER_TYPE(std::string)
+ENGRAIS_PARAMETER_TYPE(std::vector<double>)
+ENGRAIS_PARAMETER_TYPE(std::vector<std::string>)
+#undef ENGRAIS_PARAMETER_TYPE
+
+}  // namespace engrais::composition
