@@ -1,1 +1,18 @@
-engrais_add_subdirectories()
+# engrais::sim: the simulated field (plants, robot, lidars, scoring, run outputs) as a plain library.
+add_library(engrais_sim
+  src/field.cpp
+  src/field_generator.cpp
+  src/plant_index.cpp
+  src/lidar.cpp
+  src/robot.cpp
+  src/scoring.cpp
+  src/scripted_driver.cpp
+  src/simulation.cpp
+  src/run_outputs.cpp
+)
+add_library(engrais::sim ALIAS engrais_sim)
+target_include_directories(engrais_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(engrais_sim
+  PUBLIC engrais::geometry
+  PRIVATE engrais_warnings Boost::headers)
+target_compile_features(engrais_sim PUBLIC cxx_std_20)

@@ -1,0 +1,85 @@
+// A simulated field: the plant list the lidars see and the row/lane layout the scorer needs.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace engrais::sim {
+
+enum class PlantKind { crop, weed };
+
+// One plant; `radius` is the stem's, which is what the lidars hit and what a wheel crushes.
+struct Plant {
+  double x = 0.0;
+  double y = 0.0;
+  PlantKind kind = PlantKind::crop;
+  double radius = 0.02;
+};
+
+// Rows run along +x. Row k has its centre line at y = first_row_y + k * row_spacing; lane k lies
+// between rows k and k + 1, at lane_y(k). For the paper fields first_row_y = -D/2, so lanes sit
+// at y = 0, D, ..., 4D.
+struct FieldLayout {
+  double row_spacing = 1.0;
+  double first_row_y = -0.5;
+  int row_count = 6;
+  double crop_x_min = 0.0;  // x of the first crop (over all rows)
+  double crop_x_max = 0.0;  // x of the last crop (over all rows)
+
+  int lane_count() const { return row_count > 1 ? row_count - 1 : 0; }
+  double row_y(int k) const { return first_row_y + k * row_spacing; }
+  double lane_y(int k) const { return first_row_y + (k + 0.5) * row_spacing; }
+};
+
+struct Field {
+  std::string name;    // "engrais1" or the file stem
+  std::string source;  // file it was read from, or "generated"
+  std::vector<Plant> plants;
+  FieldLayout layout;
+
+  std::size_t crop_count() const;
+  std::size_t weed_count() const;
+};
+
+// Thrown for any malformed field file; what() reads "<file>:<line>: <problem>".
+class FieldError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Parses a CSV with the header `x,y,kind,radius` (columns in any order, extra columns ignored).
+// `source` names the input in error messages. The layout is derived from the crops (see
+// derive_layout) unless `layout` is given.
+Field parse_field_csv(std::istream& in, const std::string& source,
+                      std::optional<FieldLayout> layout = std::nullopt);
+Field load_field_csv(const std::filesystem::path& path,
+                     std::optional<FieldLayout> layout = std::nullopt);
+
+// Derives the layout from the crops alone: crop y values are split into rows at gaps larger than
+// half the widest gap, each row is represented by its median y, and the spacing and the first
+// row line come from a least-squares fit of those medians against the row index. The medians make
+// it insensitive to scatter and to a few stray crops; holes along x do not matter.
+FieldLayout derive_layout(const std::vector<Plant>& plants, const std::string& source = "field");
+
+// Nominal metadata of the four paper fields (D = 1.5, 1.0, 1.3, 1.0; 6 rows from y = -D/2),
+// or nullopt for any other name. The crop x extent is filled from the plants when loading.
+std::optional<FieldLayout> paper_field_layout(std::string_view name);
+
+// `name_or_path` is either `engrais1`..`engrais4` (looked up as <fields_dir>/<name>.csv) or a
+// path to a CSV. Throws FieldError when nothing matches.
+std::filesystem::path resolve_field_path(std::string_view name_or_path,
+                                         const std::filesystem::path& fields_dir);
+
+// Resolves and loads. A paper field (by name, or by a file named engrais1..4.csv) gets its
+// nominal layout; any other file gets the derived one.
+Field load_field(std::string_view name_or_path, const std::filesystem::path& fields_dir);
+
+// Writes the plant list in the same CSV format (round-trips through parse_field_csv).
+void write_field_csv(const Field& field, const std::filesystem::path& path);
+
+}  // namespace engrais::sim

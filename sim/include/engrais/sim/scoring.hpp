@@ -1,0 +1,73 @@
+// Ground truth from the true pose only: crushed crops, lanes driven end to end, in-lane MSE.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "engrais/geometry/types.hpp"
+#include "engrais/sim/field.hpp"
+#include "engrais/sim/plant_index.hpp"
+#include "engrais/sim/robot.hpp"
+
+namespace engrais::sim {
+
+struct CrushedCrop {
+  std::size_t plant_index = 0;  // into Field::plants
+  double x = 0.0;
+  double y = 0.0;
+  double t = 0.0;  // simulated time of the first contact
+};
+
+struct ScoringParams {
+  double lane_end_margin = 0.5;      // a lane counts from <= first crop x + this to >= last - this
+  double mse_end_margin = 1.0;       // MSE samples need first crop x + this <= x <= last - this
+  double crush_sample_step = 0.005;  // m: max motion of any wheel point between crush checks
+};
+
+struct Score {
+  std::vector<CrushedCrop> crushed;
+  std::vector<bool> lanes_driven;  // one per lane
+  double mse = 0.0;                // NaN when no sample fell in a lane inside the MSE window
+  std::size_t mse_samples = 0;
+  bool success = false;  // every lane driven and no crop crushed
+
+  std::size_t lanes_driven_count() const;
+};
+
+// Feed it every true pose, in time order (the physics rate is dense enough: between two updates
+// the motion is subdivided for the crush test so no crop is skipped).
+class Scorer {
+ public:
+  Scorer(const Field& field, const PlantIndex& index, const RobotParams& robot = {},
+         ScoringParams params = {});
+
+  void update(double t, const geometry::Pose2& true_pose);
+  Score score() const;
+
+  const std::vector<CrushedCrop>& crushed() const { return crushed_; }
+
+ private:
+  void check_crush(double t, const geometry::Pose2& pose);
+  void track_lanes(const geometry::Pose2& pose);
+
+  FieldLayout layout_;
+  const PlantIndex* index_;
+  RobotParams robot_;
+  ScoringParams params_;
+  double reach_ = 0.0;  // farthest wheel-strip point from the body centre
+
+  bool started_ = false;
+  double last_t_ = 0.0;
+  geometry::Pose2 last_pose_;
+  std::vector<bool> is_crushed_;
+  std::vector<CrushedCrop> crushed_;
+  std::vector<std::size_t> candidates_;
+
+  int stint_lane_ = -1;
+  double stint_min_x_ = 0.0, stint_max_x_ = 0.0;
+  std::vector<bool> lanes_driven_;
+  double sq_sum_ = 0.0;
+  std::size_t sq_count_ = 0;
+};
+
+}  // namespace engrais::sim

@@ -1,0 +1,105 @@
+#include "engrais/sim/scoring.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace engrais::sim {
+
+std::size_t Score::lanes_driven_count() const {
+  return static_cast<std::size_t>(std::count(lanes_driven.begin(), lanes_driven.end(), true));
+}
+
+Scorer::Scorer(const Field& field, const PlantIndex& index, const RobotParams& robot,
+               ScoringParams params)
+    : layout_(field.layout),
+      index_(&index),
+      robot_(robot),
+      params_(params),
+      is_crushed_(index.plants().size(), false),
+      lanes_driven_(static_cast<std::size_t>(field.layout.lane_count()), false) {
+  reach_ = std::hypot(robot_.wheel_radius, 0.5 * (robot_.track + robot_.wheel_width));
+}
+
+void Scorer::check_crush(double t, const geometry::Pose2& pose) {
+  index_->query(pose.x, pose.y, reach_, candidates_);
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double half_len = robot_.wheel_radius, half_w = 0.5 * robot_.wheel_width;
+  for (const std::size_t i : candidates_) {
+    const Plant& p = index_->plants()[i];
+    if (p.kind != PlantKind::crop || is_crushed_[i]) continue;
+    const double dx = p.x - pose.x, dy = p.y - pose.y;
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+    for (const double side : {-0.5 * robot_.track, 0.5 * robot_.track}) {
+      // Distance from the stem centre to the wheel's contact rectangle.
+      const double qx = std::max(std::abs(lx) - half_len, 0.0);
+      const double qy = std::max(std::abs(ly - side) - half_w, 0.0);
+      if (qx * qx + qy * qy < p.radius * p.radius) {
+        is_crushed_[i] = true;
+        crushed_.push_back({i, p.x, p.y, t});
+        break;
+      }
+    }
+  }
+}
+
+void Scorer::track_lanes(const geometry::Pose2& pose) {
+  const double rel = (pose.y - layout_.first_row_y) / layout_.row_spacing;
+  const int lane = static_cast<int>(std::floor(rel));
+  const bool in_lane = lane >= 0 && lane < layout_.lane_count();
+  if (!in_lane || lane != stint_lane_) {
+    stint_lane_ = in_lane ? lane : -1;
+    stint_min_x_ = stint_max_x_ = pose.x;
+  }
+  if (!in_lane) return;
+  stint_min_x_ = std::min(stint_min_x_, pose.x);
+  stint_max_x_ = std::max(stint_max_x_, pose.x);
+  if (stint_min_x_ <= layout_.crop_x_min + params_.lane_end_margin &&
+      stint_max_x_ >= layout_.crop_x_max - params_.lane_end_margin) {
+    lanes_driven_[static_cast<std::size_t>(lane)] = true;
+  }
+  if (pose.x >= layout_.crop_x_min + params_.mse_end_margin &&
+      pose.x <= layout_.crop_x_max - params_.mse_end_margin) {
+    const double e = pose.y - layout_.lane_y(lane);
+    sq_sum_ += e * e;
+    ++sq_count_;
+  }
+}
+
+void Scorer::update(double t, const geometry::Pose2& pose) {
+  if (!started_) {
+    check_crush(t, pose);
+  } else {
+    // Subdivide so that no point of a wheel strip moves more than crush_sample_step between
+    // checks; the stems (0.02 m) and strips (0.15 x 0.44 m) are far larger than that.
+    const double dyaw = wrap_angle(pose.yaw - last_pose_.yaw);
+    const double motion =
+        std::hypot(pose.x - last_pose_.x, pose.y - last_pose_.y) + std::abs(dyaw) * reach_;
+    const int n = std::max(1, static_cast<int>(std::ceil(motion / params_.crush_sample_step)));
+    for (int j = 1; j <= n; ++j) {
+      const double f = static_cast<double>(j) / n;
+      const geometry::Pose2 q{last_pose_.x + f * (pose.x - last_pose_.x),
+                              last_pose_.y + f * (pose.y - last_pose_.y),
+                              last_pose_.yaw + f * dyaw};
+      check_crush(last_t_ + f * (t - last_t_), q);
+    }
+  }
+  track_lanes(pose);
+  started_ = true;
+  last_t_ = t;
+  last_pose_ = pose;
+}
+
+Score Scorer::score() const {
+  Score s;
+  s.crushed = crushed_;
+  s.lanes_driven = lanes_driven_;
+  s.mse_samples = sq_count_;
+  s.mse = sq_count_ > 0 ? sq_sum_ / static_cast<double>(sq_count_)
+                        : std::numeric_limits<double>::quiet_NaN();
+  s.success =
+      crushed_.empty() && !lanes_driven_.empty() && s.lanes_driven_count() == lanes_driven_.size();
+  return s;
+}
+
+}  // namespace engrais::sim

@@ -1,0 +1,73 @@
+#include "engrais/sim/simulation.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+namespace engrais::sim {
+
+Simulation::Simulation(Field field, SimulationParams params)
+    : field_(std::move(field)),
+      params_(std::move(params)),
+      index_(field_),
+      robot_(params_.robot, params_.start),
+      scorer_(field_, index_, params_.robot, params_.scoring) {
+  if (!(params_.physics_rate_hz >= 200.0)) {
+    throw std::invalid_argument("SimulationParams.physics_rate_hz must be >= 200");
+  }
+  if (!(params_.trajectory_rate_hz > 0.0)) {
+    throw std::invalid_argument("SimulationParams.trajectory_rate_hz must be positive");
+  }
+  dt_ = 1.0 / params_.physics_rate_hz;
+  std::mt19937_64 master(params_.seed);
+  robot_rng_.seed(master());
+  for (const LidarParams& p : params_.lidars) {
+    lidars_.emplace_back(p);
+    lidar_rngs_.emplace_back(master());
+  }
+  scans_.resize(lidars_.size());
+  scans_done_.assign(lidars_.size(), 0);
+  scorer_.update(0.0, robot_.pose());
+  trajectory_.push_back({0.0, robot_.pose().x, robot_.pose().y, robot_.pose().yaw});
+  samples_done_ = 1;
+}
+
+void Simulation::set_command(const WheelSpeeds& command) {
+  robot_.set_command(command, &robot_rng_);
+}
+
+void Simulation::step() {
+  robot_.step(dt_, &robot_rng_);
+  ++tick_;
+  const double t = time();
+  const geometry::Pose2& pose = robot_.pose();
+  scorer_.update(t, pose);
+  // Events are due at k / rate; comparing against the tick time avoids accumulating drift.
+  constexpr double kSlack = 1e-9;
+  if (t + kSlack >= static_cast<double>(samples_done_) / params_.trajectory_rate_hz) {
+    trajectory_.push_back({t, pose.x, pose.y, pose.yaw});
+    ++samples_done_;
+  }
+  fired_.clear();
+  for (std::size_t i = 0; i < lidars_.size(); ++i) {
+    if (t + kSlack >= static_cast<double>(scans_done_[i]) / lidars_[i].params().rate_hz) {
+      lidars_[i].scan(index_, pose, t, &lidar_rngs_[i], scans_[i]);
+      ++scans_done_[i];
+      fired_.push_back(i);
+    }
+  }
+}
+
+void Simulation::run(const ScriptedDriver& driver, double t_end) {
+  WheelSpeeds last{std::numeric_limits<double>::quiet_NaN(), 0.0};
+  while (time() < t_end - 1e-12) {
+    const WheelSpeeds c = driver.command_at(time());
+    // Re-sending an unchanged command would redraw its noise every step.
+    if (c.left != last.left || c.right != last.right) {
+      set_command(c);
+      last = c;
+    }
+    step();
+  }
+}
+
+}  // namespace engrais::sim
