@@ -1,5 +1,10 @@
 add_library(engrais_navigation
-  src/fuzzy_controller.cpp)
+  src/control_inputs.cpp
+  src/fsm.cpp
+  src/fusion.cpp
+  src/fuzzy_controller.cpp
+  src/navigator.cpp
+  src/selector.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)
 target_include_directories(engrais_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_navigation

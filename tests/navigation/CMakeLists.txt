@@ -1,4 +1,5 @@
 add_executable(engrais_navigation_tests
+  closed_loop_test.cpp
   fuzzy_controller_test.cpp)
 target_link_libraries(engrais_navigation_tests PRIVATE engrais::navigation GTest::gtest_main
   engrais_warnings)

@@ -1,0 +1,136 @@
+// Lane-following and lane-change state machine (seed 3.6, reference section 5).
+//
+// Pattern (lane_shift_side = +1): lane 0 FORWARD; at its far end LEFT turn = spin clockwise
+// until the rows read +turn_begin_angle, reverse diagonally toward +y until centred in the next
+// lane, spin back to turn_merge_angle; drive that lane BACKWARD; at the near end RIGHT turn =
+// spin counter-clockwise to -turn_begin_angle, drive forward diagonally, spin back; and so on,
+// one lane toward +y each time, until END after `turn_times` lanes. Every motion ends in
+// LinearStop or AngularStop, left only once the robot has really stopped.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engrais/navigation/control_inputs.hpp"
+#include "engrais/navigation/fuzzy_controller.hpp"
+#include "engrais/navigation/types.hpp"
+
+namespace engrais::navigation {
+
+enum class FsmState {
+  Initial,
+  Forward,
+  Backward,
+  LinearStop,
+  AngularStop,
+  LeftTurnBegin,
+  LeftTurnMid,
+  LeftTurnMerge,
+  RightTurnBegin,
+  RightTurnMid,
+  RightTurnMerge,
+  End,
+  Lost,
+};
+
+const char* to_string(FsmState s);
+
+struct FsmParams {
+  double body_length = 1.1;        // m
+  double wheel_separation = 0.55;  // m, for the yaw rate of measured wheel speeds
+  // End of row when every relevant row ends at least end_of_row_margin + body_length / 2
+  // (= 1.45 m) behind the robot centre, end_of_row_hits cycles in a row.
+  double end_of_row_margin = 0.9;
+  int end_of_row_hits = 3;
+  // Before a lane change the robot also drives on until its centre will still be
+  // turn_clearance beyond the row ends once the diagonal shift (d / tan(turn_begin_angle) along
+  // the rows) is done, so the shift and the merge spin never reach the crop. 0 disables it.
+  double turn_clearance = 0.8;                  // m
+  double turn_begin_angle = 0.698131700797732;  // rad, 40 deg (pi / 4.5)
+  double turn_merge_angle = 0.314159265358979;  // rad, 18 deg (pi / 10)
+  // MID ends when the watched pair's intercepts satisfy |b1 + b2| <= mid_centre_tolerance and
+  // the lane centre is reached (perpendicular offset <= mid_centre_precision), not merely when
+  // it comes within the reference's 0.6 m gate.
+  double mid_centre_tolerance = 0.6;   // m
+  double mid_centre_precision = 0.03;  // m
+  // Commands in the original's units (1 = 1 rad/s of a 0.22 m wheel), scaled by unit_speed.
+  double spin_speed = 0.2;
+  double mid_speed = 0.3;
+  double stop_counter_speed = 0.15;  // only applied with measured wheel speeds
+  double unit_speed = 0.22;          // m/s per original unit
+  int turn_times = 5;                // lanes to drive
+  // Stop states: stopped when the speed estimate stays below these for stop_dwell seconds;
+  // after stop_timeout of zero command the robot is taken as stopped anyway.
+  double stop_linear_speed = 0.03;   // m/s
+  double stop_angular_speed = 0.05;  // rad/s
+  double stop_dwell = 0.5;           // s
+  double stop_timeout = 3.0;         // s
+  // No usable line for this long stops the robot for good (state Lost).
+  double lost_timeout = 1.5;  // s
+  int lane_shift_side = +1;   // +1: next lane toward +y (left); -1: toward -y
+};
+
+struct FsmOutput {
+  WheelCommand command;  // m/s
+  FsmState state = FsmState::Initial;
+  bool transitioned = false;
+  std::string reason;    // why the state changed, or why the robot is held still
+  int lane_shift = 0;    // +-1 when the selector must re-index its slots (MID done)
+  std::size_t lane = 0;  // lanes completed so far (0-based index of the current lane)
+  std::optional<ControlInputs> inputs;
+};
+
+class StateMachine {
+ public:
+  StateMachine(FsmParams params, FuzzyController fuzzy);
+
+  // One control cycle. `time` in seconds from the caller's clock (never the wall clock);
+  // `row_spacing` is the selector's d; `measured` optional wheel odometry for the stop states.
+  FsmOutput step(double time, const Selection& sel, double row_spacing,
+                 const std::optional<WheelSpeeds>& measured = std::nullopt);
+
+  FsmState state() const { return state_; }
+  std::size_t lane() const { return lane_; }
+  const FsmParams& params() const { return params_; }
+  const FuzzyController& fuzzy() const { return fuzzy_; }
+
+  // Distance past the row ends (m) at which the current lane counts as finished.
+  double end_of_row_distance(double row_spacing) const;
+
+ private:
+  struct StopSample {
+    double time = 0.0;
+    std::vector<std::optional<double>> near_x;  // per slot, nearest row end x
+    std::vector<std::optional<double>> offset;  // per slot, perpendicular offset
+    std::optional<double> angle;
+  };
+
+  void go(FsmState next, double time, const std::string& why, FsmOutput& out);
+  void enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
+                  FsmOutput& out);
+  void lane_state(double time, const Selection& sel, double d, FsmOutput& out);
+  void stop_state(double time, const Selection& sel, const std::optional<WheelSpeeds>& measured,
+                  FsmOutput& out);
+  void begin_state(double time, const Selection& sel, FsmOutput& out);
+  void mid_state(double time, const Selection& sel, FsmOutput& out);
+  void merge_state(double time, const Selection& sel, FsmOutput& out);
+  bool end_of_row(const Selection& sel, double d, double& extreme) const;
+  int turn_sign() const { return last_motion_ * params_.lane_shift_side; }
+  WheelCommand spin(int clockwise) const;
+
+  FsmParams params_;
+  FuzzyController fuzzy_;
+  FsmState state_ = FsmState::Initial;
+  FsmState pending_ = FsmState::Initial;
+  int last_motion_ = +1;  // +1 forward, -1 backward
+  std::size_t lane_ = 0;
+  int end_hits_ = 0;
+  std::optional<double> unusable_since_;
+  double entered_at_ = 0.0;
+  std::vector<StopSample> stop_samples_;
+  std::optional<double> below_since_;
+};
+
+}  // namespace engrais::navigation

@@ -1,0 +1,59 @@
+// Row-model initialisation, selection and prediction (seed 3.1-3.2, Algorithm 5).
+#pragma once
+
+#include <cstddef>
+
+#include "engrais/geometry/types.hpp"
+#include "engrais/navigation/types.hpp"
+
+namespace engrais::navigation {
+
+struct SelectorParams {
+  std::size_t num_lines = 4;      // N, even, >= 2; half on each side of the robot
+  std::size_t init_samples = 10;  // windows averaged for the row spacing
+  // Initialisation pair: near-horizontal, parallel, either side of the robot. The reference
+  // used |a| < 0.05 and |b1 + b2| <= 0.2 m (or a ratio test, D12), which a start yawed by more
+  // than 3 degrees or 10 cm off-centre never passes; these defaults allow 8.5 deg and 20 cm.
+  double init_max_slope = 0.15;          // |a|
+  double init_same_slope = 0.1;          // |a1 - a2|
+  double init_opposite_tolerance = 0.4;  // m, |b1 + b2|, absolute
+  double min_row_spacing = 0.3;          // m, plausibility of an initialisation pair
+  double max_row_spacing = 4.0;
+  double delta_start = 0.05;  // Algorithm 5's expanding tolerance
+  double delta_step = 0.05;
+  double delta_max = 0.30;
+  double intercept_factor = 1.2;  // intercept tolerance = factor * delta (m)
+  // Cycles without any match during which the last selection is kept (D21); then "lost".
+  std::size_t hold_cycles = 4;
+};
+
+class Selector {
+ public:
+  explicit Selector(SelectorParams params = {});
+
+  // One control period: fused robot-frame lines in, the N slots out.
+  const Selection& update(const geometry::LineList& candidates);
+
+  // The robot has moved `lanes` lanes toward +y (> 0) or -y (< 0): re-index the slots so
+  // that N/2-1 and N/2 are again the rows either side of it; new outer slots are predicted.
+  void shift_lanes(int lanes);
+
+  // Forget everything, including the row spacing.
+  void reset();
+
+  const Selection& selection() const { return sel_; }
+  bool initialised() const { return sel_.status != TrackStatus::Initialising; }
+  const SelectorParams& params() const { return params_; }
+
+ private:
+  void initialise(const geometry::LineList& candidates);
+  void track(const geometry::LineList& candidates);
+  void predict_missing(double field_slope);
+
+  SelectorParams params_;
+  Selection sel_;
+  double slope_sum_ = 0.0;
+  double spacing_sum_ = 0.0;
+};
+
+}  // namespace engrais::navigation

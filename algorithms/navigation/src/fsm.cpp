@@ -1,0 +1,381 @@
+#include "engrais/navigation/fsm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+namespace engrais::navigation {
+
+const char* to_string(FsmState s) {
+  switch (s) {
+    case FsmState::Initial:
+      return "Initial";
+    case FsmState::Forward:
+      return "Forward";
+    case FsmState::Backward:
+      return "Backward";
+    case FsmState::LinearStop:
+      return "LinearStop";
+    case FsmState::AngularStop:
+      return "AngularStop";
+    case FsmState::LeftTurnBegin:
+      return "LeftTurnBegin";
+    case FsmState::LeftTurnMid:
+      return "LeftTurnMid";
+    case FsmState::LeftTurnMerge:
+      return "LeftTurnMerge";
+    case FsmState::RightTurnBegin:
+      return "RightTurnBegin";
+    case FsmState::RightTurnMid:
+      return "RightTurnMid";
+    case FsmState::RightTurnMerge:
+      return "RightTurnMerge";
+    case FsmState::End:
+      return "End";
+    case FsmState::Lost:
+      return "Lost";
+  }
+  return "Unknown";
+}
+
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+constexpr double kDeg = 57.29577951308232;
+
+// Row end nearest the robot: the segment end with the smaller Euclidean norm.
+double near_end_x(const geometry::Line& l) {
+  const double n0 = std::hypot(l.x_min, l.y_at(l.x_min));
+  const double n1 = std::hypot(l.x_max, l.y_at(l.x_max));
+  return n0 <= n1 ? l.x_min : l.x_max;
+}
+
+}  // namespace
+
+StateMachine::StateMachine(FsmParams params, FuzzyController fuzzy)
+    : params_(std::move(params)), fuzzy_(std::move(fuzzy)) {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(params_.body_length) || !positive(params_.wheel_separation) ||
+      !positive(params_.turn_begin_angle) || !(params_.turn_merge_angle >= 0.0) ||
+      params_.turn_merge_angle >= params_.turn_begin_angle || !positive(params_.unit_speed) ||
+      !positive(params_.stop_dwell) || params_.stop_timeout < params_.stop_dwell ||
+      !positive(params_.lost_timeout) || params_.end_of_row_hits < 1 || params_.turn_times < 1 ||
+      (params_.lane_shift_side != 1 && params_.lane_shift_side != -1))
+    throw std::invalid_argument(
+        "fsm: inconsistent FsmParams (positive sizes and speeds, 0 <= turn_merge_angle < "
+        "turn_begin_angle, stop_timeout >= stop_dwell, end_of_row_hits/turn_times >= 1, "
+        "lane_shift_side = +-1)");
+}
+
+double StateMachine::end_of_row_distance(double d) const {
+  const double base = params_.end_of_row_margin + 0.5 * params_.body_length;
+  const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
+  if (last_lane || params_.turn_clearance <= 0.0 || !(d > 0.0)) return base;
+  return std::max(base, params_.turn_clearance + d / std::tan(params_.turn_begin_angle));
+}
+
+WheelCommand StateMachine::spin(int clockwise) const {
+  const double v = params_.spin_speed * params_.unit_speed;
+  return clockwise > 0 ? WheelCommand{v, -v} : WheelCommand{-v, v};
+}
+
+void StateMachine::go(FsmState next, double time, const std::string& why, FsmOutput& out) {
+  out.transitioned = true;
+  out.reason = std::string(to_string(state_)) + " -> " + to_string(next) + ": " + why;
+  state_ = next;
+  entered_at_ = time;
+  if (next == FsmState::Forward || next == FsmState::Backward) end_hits_ = 0;
+}
+
+void StateMachine::enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
+                              FsmOutput& out) {
+  pending_ = pending;
+  stop_samples_.clear();
+  below_since_.reset();
+  go(stop, time, why + " (then " + to_string(pending) + ")", out);
+}
+
+bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) const {
+  const std::size_t n = sel.lines.size();
+  const std::size_t half = n / 2;
+  std::vector<std::size_t> slots{half - 1, half};
+  // Before a lane change the next lane's far row matters too: the merge spin happens next to it.
+  const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
+  if (!last_lane && n >= 4) slots.push_back(params_.lane_shift_side > 0 ? half - 2 : half + 1);
+  const double dist = end_of_row_distance(d);
+  bool any = false;
+  extreme = last_motion_ > 0 ? -1e300 : 1e300;
+  for (std::size_t i : slots) {
+    const auto& s = sel.lines[i];
+    if (!s.found) continue;  // predicted or held lines carry no extent (D19)
+    any = true;
+    extreme = last_motion_ > 0 ? std::max(extreme, s.line.x_max) : std::min(extreme, s.line.x_min);
+  }
+  if (!any) return false;
+  return last_motion_ > 0 ? extreme <= -dist : extreme >= dist;
+}
+
+FsmOutput StateMachine::step(double time, const Selection& sel, double row_spacing,
+                             const std::optional<WheelSpeeds>& measured) {
+  FsmOutput out;
+  out.inputs = compute_control_inputs(sel);
+  const double d = row_spacing > 0.0 ? row_spacing : sel.row_spacing;
+
+  if (state_ == FsmState::End || state_ == FsmState::Lost) {
+    // Terminal: wheels stay at zero.
+  } else if (!std::isfinite(time)) {
+    out.reason = "non-finite time: holding still";
+  } else if (state_ == FsmState::Initial) {
+    if (sel.status == TrackStatus::Tracking && sel.has_found() && sel.lines.size() >= 2) {
+      const std::size_t half = sel.lines.size() / 2;
+      double front = -1e300;
+      bool any = false;
+      for (std::size_t i : {half - 1, half})
+        if (sel.lines[i].found) front = std::max(front, sel.lines[i].line.x_max), any = true;
+      if (!any)
+        for (const auto& s : sel.lines)
+          if (s.found) front = std::max(front, s.line.x_max);
+      last_motion_ = front >= 0.0 ? +1 : -1;
+      go(last_motion_ > 0 ? FsmState::Forward : FsmState::Backward, time,
+         fmt("rows ahead end at x = %.2f m", front), out);
+    } else {
+      out.reason = std::string("waiting for the selector (") + to_string(sel.status) + ")";
+    }
+  } else {
+    const bool usable = sel.status == TrackStatus::Tracking && sel.has_found();
+    bool ok = false;
+    if (usable) {
+      switch (state_) {
+        case FsmState::Forward:
+        case FsmState::Backward:
+          lane_state(time, sel, d, out);
+          ok = out.reason.empty() || out.transitioned;
+          break;
+        case FsmState::LinearStop:
+        case FsmState::AngularStop:
+          stop_state(time, sel, measured, out);
+          ok = true;
+          break;
+        case FsmState::LeftTurnBegin:
+        case FsmState::RightTurnBegin:
+          begin_state(time, sel, out);
+          ok = true;
+          break;
+        case FsmState::LeftTurnMid:
+        case FsmState::RightTurnMid:
+          mid_state(time, sel, out);
+          ok = out.reason.empty() || out.transitioned;
+          break;
+        case FsmState::LeftTurnMerge:
+        case FsmState::RightTurnMerge:
+          merge_state(time, sel, out);
+          ok = true;
+          break;
+        default:
+          break;
+      }
+    } else if (state_ == FsmState::LinearStop || state_ == FsmState::AngularStop) {
+      // Already commanding zero: the stop can still end on its timeout without lines.
+      stop_state(time, sel, measured, out);
+      ok = true;
+    }
+    if (ok) {
+      unusable_since_.reset();
+    } else {
+      // Never drive blind: zero now, and give up once it has lasted lost_timeout.
+      out.command = {};
+      if (!unusable_since_) unusable_since_ = time;
+      const std::string why = out.reason.empty() ? std::string("no usable line (selector ") +
+                                                       to_string(sel.status) + ", " +
+                                                       std::to_string(sel.found_count) + " found)"
+                                                 : out.reason;
+      if (time - *unusable_since_ >= params_.lost_timeout) {
+        out.reason.clear();
+        go(FsmState::Lost, time, why + fmt(" for %.2f s", time - *unusable_since_), out);
+      } else {
+        out.reason = "holding still: " + why;
+      }
+    }
+  }
+  if (state_ == FsmState::End || state_ == FsmState::Lost) out.command = {};
+  out.state = state_;
+  out.lane = lane_;
+  return out;
+}
+
+void StateMachine::lane_state(double time, const Selection& sel, double d, FsmOutput& out) {
+  last_motion_ = state_ == FsmState::Forward ? +1 : -1;
+  if (!out.inputs) {
+    out.reason = "no control inputs from the centre rows";
+    return;
+  }
+  // Driving backward is the forward problem seen from a frame turned by pi (reference 5).
+  const double angle = last_motion_ > 0 ? out.inputs->angle : -out.inputs->angle;
+  auto cmd = fuzzy_.command(out.inputs->ratio, angle);
+  if (!cmd) {
+    out.reason = "fuzzy controller gave no output";
+    return;
+  }
+  double extreme = 0.0;
+  if (end_of_row(sel, d, extreme))
+    ++end_hits_;
+  else
+    end_hits_ = 0;  // consecutive hits only (D20)
+  if (end_hits_ >= params_.end_of_row_hits) {
+    end_hits_ = 0;
+    const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
+    const FsmState next = last_lane         ? FsmState::End
+                          : turn_sign() > 0 ? FsmState::LeftTurnBegin
+                                            : FsmState::RightTurnBegin;
+    enter_stop(
+        FsmState::LinearStop, next, time,
+        fmt("end of row: rows end at x = %.2f m (limit %.2f m)", extreme, end_of_row_distance(d)),
+        out);
+    out.command = {};
+    return;
+  }
+  if (last_motion_ < 0) *cmd = WheelCommand{-cmd->left, -cmd->right};
+  out.command = *cmd;
+}
+
+void StateMachine::stop_state(double time, const Selection& sel,
+                              const std::optional<WheelSpeeds>& measured, FsmOutput& out) {
+  out.command = {};
+  const double elapsed = time - entered_at_;
+  bool stopped = false;
+  std::string why;
+  if (measured && std::isfinite(measured->left) && std::isfinite(measured->right)) {
+    const double v = std::max(std::abs(measured->left), std::abs(measured->right));
+    const double yaw_rate = (measured->right - measured->left) / params_.wheel_separation;
+    if (v <= params_.stop_linear_speed && std::abs(yaw_rate) <= params_.stop_angular_speed) {
+      if (!below_since_) below_since_ = time;
+    } else {
+      below_since_.reset();
+      if (state_ == FsmState::AngularStop && std::abs(yaw_rate) > params_.stop_angular_speed) {
+        // Brake a residual spin actively, as the original did, but only on a measured rate.
+        const double c = params_.stop_counter_speed * params_.unit_speed;
+        out.command = yaw_rate > 0.0 ? WheelCommand{c, -c} : WheelCommand{-c, c};
+      }
+    }
+    if (below_since_ && time - *below_since_ >= params_.stop_dwell) {
+      stopped = true;
+      why = fmt("stopped (wheels <= %.3f m/s for %.2f s)", params_.stop_linear_speed,
+                time - *below_since_);
+    }
+  } else if (sel.status == TrackStatus::Tracking && sel.has_found()) {
+    StopSample s;
+    s.time = time;
+    s.angle = field_angle(sel);
+    for (const auto& l : sel.lines) {
+      s.near_x.push_back(l.found ? std::optional<double>(near_end_x(l.line)) : std::nullopt);
+      s.offset.push_back(l.found ? std::optional<double>(l.line.perpendicular_offset())
+                                 : std::nullopt);
+    }
+    stop_samples_.push_back(std::move(s));
+    // Compare with the latest sample at least stop_dwell old: a displacement over the whole
+    // dwell, so a still robot reads as still without needing noise (D24).
+    const StopSample* ref = nullptr;
+    for (const auto& p : stop_samples_)
+      if (p.time <= time - params_.stop_dwell + 1e-9) ref = &p;
+    if (ref) {
+      const auto& now = stop_samples_.back();
+      const double dt = now.time - ref->time;
+      // Median over the rows seen in both samples, so one row's jumpy segment end does not
+      // keep the robot waiting.
+      std::vector<double> moves;
+      for (std::size_t i = 0; i < now.near_x.size() && i < ref->near_x.size(); ++i) {
+        if (!now.near_x[i] || !ref->near_x[i]) continue;
+        moves.push_back(std::max(std::abs(*now.near_x[i] - *ref->near_x[i]),
+                                 std::abs(*now.offset[i] - *ref->offset[i])));
+      }
+      const bool have_ang = now.angle && ref->angle;
+      const double ang = have_ang ? std::abs(*now.angle - *ref->angle) / dt : 0.0;
+      double lin = 0.0;
+      if (!moves.empty()) {
+        std::nth_element(moves.begin(),
+                         moves.begin() + static_cast<std::ptrdiff_t>(moves.size() / 2),
+                         moves.end());
+        lin = moves[moves.size() / 2] / dt;
+      }
+      const bool lin_ok =
+          state_ == FsmState::AngularStop || (!moves.empty() && lin <= params_.stop_linear_speed);
+      if (have_ang && ang <= params_.stop_angular_speed && lin_ok) {
+        stopped = true;
+        why = fmt("stopped (rows move %.3f m/s, %.3f rad/s over the dwell)", lin, ang);
+      }
+    }
+  }
+  if (!stopped && elapsed >= params_.stop_timeout) {
+    stopped = true;
+    why = fmt("taken as stopped after %.2f s of zero command", elapsed);
+  }
+  if (!stopped) return;
+  out.command = {};
+  if (pending_ == FsmState::End) why += ": last lane done";
+  go(pending_, time, why, out);
+}
+
+void StateMachine::begin_state(double time, const Selection& sel, FsmOutput& out) {
+  const int g = turn_sign();
+  const double angle = *field_angle(sel);
+  if (g * angle >= params_.turn_begin_angle) {
+    enter_stop(FsmState::AngularStop, g > 0 ? FsmState::LeftTurnMid : FsmState::RightTurnMid, time,
+               fmt("rows at %.1f deg", angle * kDeg), out);
+    return;
+  }
+  out.command = spin(g > 0 ? +1 : -1);
+}
+
+void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) {
+  const std::size_t n = sel.lines.size();
+  if (n < 4) {
+    out.reason = "a lane change needs num_lines >= 4";
+    return;
+  }
+  const int side = params_.lane_shift_side;
+  const std::size_t half = n / 2;
+  const auto& a = sel.lines[side > 0 ? half - 2 : half];
+  const auto& b = sel.lines[side > 0 ? half - 1 : half + 1];
+  if (!(a.found || a.line.predicted) || !(b.found || b.line.predicted)) {
+    out.reason = "next lane's rows not available";
+    return;
+  }
+  // Signed perpendicular offset of the next lane's centre, positive while still ahead.
+  const double centre =
+      side * 0.5 * (a.line.perpendicular_offset() + b.line.perpendicular_offset());
+  const double sum = a.line.intercept + b.line.intercept;
+  if (centre <= params_.mid_centre_precision && std::abs(sum) <= params_.mid_centre_tolerance) {
+    out.lane_shift = side;
+    const int g = turn_sign();
+    enter_stop(
+        FsmState::LinearStop, g > 0 ? FsmState::LeftTurnMerge : FsmState::RightTurnMerge, time,
+        fmt("centred in the next lane (offset %.3f m, |b1 + b2| = %.3f m)", centre, std::abs(sum)),
+        out);
+    return;
+  }
+  // Back toward the rows along the turned heading: reverse after a forward lane and vice versa.
+  const double v = -last_motion_ * params_.mid_speed * params_.unit_speed;
+  out.command = WheelCommand{v, v};
+}
+
+void StateMachine::merge_state(double time, const Selection& sel, FsmOutput& out) {
+  const int g = turn_sign();
+  const double angle = *field_angle(sel);
+  if (g * angle <= params_.turn_merge_angle) {
+    ++lane_;
+    enter_stop(FsmState::AngularStop, last_motion_ > 0 ? FsmState::Backward : FsmState::Forward,
+               time, fmt("rows at %.1f deg, lane %.0f", angle * kDeg, static_cast<double>(lane_)),
+               out);
+    return;
+  }
+  out.command = spin(g > 0 ? -1 : +1);
+}
+
+}  // namespace engrais::navigation

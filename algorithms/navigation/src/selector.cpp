@@ -1,0 +1,221 @@
+#include "engrais/navigation/selector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace engrais::navigation {
+
+namespace {
+
+double perpendicular(double slope) {
+  return std::sqrt(slope * slope + 1.0);
+}
+
+}  // namespace
+
+Selector::Selector(SelectorParams params) : params_(params) {
+  if (params_.num_lines < 2 || params_.num_lines % 2 != 0)
+    throw std::invalid_argument("selector: num_lines must be even and >= 2, got " +
+                                std::to_string(params_.num_lines));
+  if (params_.init_samples == 0) throw std::invalid_argument("selector: init_samples must be > 0");
+  if (!(params_.delta_start > 0.0) || !(params_.delta_step > 0.0) ||
+      params_.delta_max < params_.delta_start)
+    throw std::invalid_argument("selector: delta_start/delta_step/delta_max inconsistent");
+  reset();
+}
+
+void Selector::reset() {
+  sel_ = Selection{};
+  sel_.lines.assign(params_.num_lines, SelectedLine{});
+  slope_sum_ = 0.0;
+  spacing_sum_ = 0.0;
+}
+
+const Selection& Selector::update(const geometry::LineList& candidates) {
+  if (sel_.status == TrackStatus::Initialising)
+    initialise(candidates);
+  else
+    track(candidates);
+  return sel_;
+}
+
+void Selector::initialise(const geometry::LineList& c) {
+  // Closest pair of near-horizontal, parallel lines either side of the robot.
+  const geometry::Line* best_left = nullptr;
+  const geometry::Line* best_right = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = i + 1; j < c.size(); ++j) {
+      const auto& p = c[i];
+      const auto& q = c[j];
+      if (std::abs(p.slope) >= params_.init_max_slope ||
+          std::abs(q.slope) >= params_.init_max_slope ||
+          std::abs(p.slope - q.slope) > params_.init_same_slope)
+        continue;
+      if (p.intercept * q.intercept >= 0.0) continue;  // must straddle the robot
+      if (std::abs(p.intercept + q.intercept) > params_.init_opposite_tolerance) continue;
+      const double spacing = std::abs(p.intercept - q.intercept);
+      if (spacing < params_.min_row_spacing || spacing > params_.max_row_spacing) continue;
+      const double score = std::max(std::abs(p.intercept), std::abs(q.intercept));
+      if (score < best) {
+        best = score;
+        best_left = p.intercept > 0.0 ? &p : &q;
+        best_right = p.intercept > 0.0 ? &q : &p;
+      }
+    }
+  if (!best_left) return;
+  const double a = 0.5 * (best_left->slope + best_right->slope);
+  const double d = std::abs(best_left->intercept - best_right->intercept) / perpendicular(a);
+  slope_sum_ += a;
+  spacing_sum_ += d;
+  ++sel_.init_samples;
+  if (sel_.init_samples < params_.init_samples) return;
+
+  const double slope = slope_sum_ / static_cast<double>(sel_.init_samples);
+  sel_.row_spacing = spacing_sum_ / static_cast<double>(sel_.init_samples);
+  const std::size_t half = params_.num_lines / 2;
+  const double step = sel_.row_spacing * perpendicular(slope);
+  for (std::size_t i = 0; i < params_.num_lines; ++i) {
+    auto& s = sel_.lines[i];
+    s = SelectedLine{};
+    s.line.slope = slope;
+    if (i < half)
+      s.line.intercept = best_left->intercept + static_cast<double>(half - 1 - i) * step;
+    else
+      s.line.intercept = best_right->intercept - static_cast<double>(i - half) * step;
+    s.line.predicted = true;
+  }
+  // The centre pair of the last sample is what was seen; keep its extents.
+  sel_.lines[half - 1] = SelectedLine{*best_left, true};
+  sel_.lines[half] = SelectedLine{*best_right, true};
+  sel_.lines[half - 1].line.predicted = false;
+  sel_.lines[half].line.predicted = false;
+  sel_.found_count = 2;
+  sel_.missed_cycles = 0;
+  sel_.status = TrackStatus::Tracking;
+}
+
+void Selector::track(const geometry::LineList& c) {
+  const std::size_t n = params_.num_lines;
+  // Every (slot, candidate) pair within the largest tolerance, keyed by the first delta step at
+  // which Algorithm 5 would accept it, then by closeness. Greedy one-to-one assignment makes the
+  // closest match win and no line fill two slots (D22).
+  struct Pair {
+    std::size_t level, slot, cand;
+    double cost;
+  };
+  std::vector<Pair> pairs;
+  const auto levels = static_cast<std::size_t>(std::floor(
+                          (params_.delta_max - params_.delta_start) / params_.delta_step + 1e-9)) +
+                      1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& prev = sel_.lines[i].line;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const double da = std::abs(c[k].slope - prev.slope);  // per slot, not the field slope
+      const double db = std::abs(c[k].intercept - prev.intercept);
+      for (std::size_t lv = 0; lv < levels; ++lv) {
+        const double delta = params_.delta_start + static_cast<double>(lv) * params_.delta_step;
+        if (da <= delta + 1e-12 && db <= params_.intercept_factor * delta + 1e-12) {
+          pairs.push_back({lv, i, k, da + db});
+          break;
+        }
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+    return x.level != y.level ? x.level < y.level : x.cost < y.cost;
+  });
+  std::vector<bool> slot_done(n, false), cand_done(c.size(), false);
+  std::size_t found = 0;
+  double slope_sum = 0.0, weight_sum = 0.0;
+  std::vector<SelectedLine> next = sel_.lines;
+  for (auto& s : next) s.found = false;
+  for (const auto& p : pairs) {
+    if (slot_done[p.slot] || cand_done[p.cand]) continue;
+    slot_done[p.slot] = cand_done[p.cand] = true;
+    next[p.slot].line = c[p.cand];
+    next[p.slot].line.predicted = false;
+    next[p.slot].found = true;
+    const double w = static_cast<double>(std::max<std::size_t>(c[p.cand].support, 1));
+    slope_sum += w * c[p.cand].slope;
+    weight_sum += w;
+    ++found;
+  }
+  if (found == 0) {
+    // Keep the last selection so that tracking can resume (D21); flag it as not seen.
+    for (auto& s : sel_.lines) s.found = false;
+    sel_.found_count = 0;
+    ++sel_.missed_cycles;
+    if (sel_.missed_cycles > params_.hold_cycles) sel_.status = TrackStatus::Lost;
+    return;
+  }
+  sel_.lines = std::move(next);
+  sel_.found_count = found;
+  sel_.missed_cycles = 0;
+  sel_.status = TrackStatus::Tracking;
+  predict_missing(slope_sum / weight_sum);
+}
+
+void Selector::predict_missing(double field_slope) {
+  const std::size_t n = sel_.lines.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (sel_.lines[i].found) continue;
+    // Anchor on the nearest slot found this cycle (not on last cycle's intercepts, D22).
+    std::size_t anchor = n;
+    for (std::size_t dist = 1; dist < n && anchor == n; ++dist) {
+      if (i >= dist && sel_.lines[i - dist].found)
+        anchor = i - dist;
+      else if (i + dist < n && sel_.lines[i + dist].found)
+        anchor = i + dist;
+    }
+    if (anchor == n) continue;
+    const auto& a = sel_.lines[anchor].line;
+    // Anchor's perpendicular offset moved by whole row spacings, re-expressed with the field
+    // slope (slots run left to right, i.e. decreasing intercept).
+    const double offset = a.perpendicular_offset() +
+                          (static_cast<double>(anchor) - static_cast<double>(i)) * sel_.row_spacing;
+    geometry::Line l;
+    l.slope = field_slope;
+    l.intercept = offset * perpendicular(field_slope);
+    l.predicted = true;
+    sel_.lines[i] = SelectedLine{l, false};
+  }
+}
+
+void Selector::shift_lanes(int lanes) {
+  if (sel_.status == TrackStatus::Initialising || lanes == 0) return;
+  const auto n = static_cast<long>(sel_.lines.size());
+  if (lanes >= n || -lanes >= n)
+    throw std::invalid_argument("selector: shift_lanes(" + std::to_string(lanes) +
+                                ") exceeds num_lines");
+  std::vector<SelectedLine> next(sel_.lines.size());
+  std::vector<bool> have(sel_.lines.size(), false);
+  // Moving toward +y, the row that was slot i becomes slot i + lanes.
+  for (long i = 0; i < n; ++i) {
+    const long j = i + lanes;
+    if (j < 0 || j >= n) continue;
+    next[static_cast<std::size_t>(j)] = sel_.lines[static_cast<std::size_t>(i)];
+    have[static_cast<std::size_t>(j)] = true;
+  }
+  // Fill the new outer slots from their nearest kept neighbour.
+  for (long i = 0; i < n; ++i) {
+    if (have[static_cast<std::size_t>(i)]) continue;
+    const long from = lanes > 0 ? std::min<long>(lanes, n - 1) : std::max<long>(n - 1 + lanes, 0);
+    const auto& a = next[static_cast<std::size_t>(from)].line;
+    geometry::Line l;
+    l.slope = a.slope;
+    l.intercept = (a.perpendicular_offset() + static_cast<double>(from - i) * sel_.row_spacing) *
+                  perpendicular(a.slope);
+    l.predicted = true;
+    next[static_cast<std::size_t>(i)] = SelectedLine{l, false};
+  }
+  sel_.lines = std::move(next);
+  sel_.found_count = static_cast<std::size_t>(
+      std::count_if(sel_.lines.begin(), sel_.lines.end(), [](const auto& s) { return s.found; }));
+}
+
+}  // namespace engrais::navigation
