@@ -15,4 +15,6 @@ target_include_directories(engrais_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(engrais_sim
   PUBLIC engrais::geometry
   PRIVATE engrais_warnings Boost::headers)
+# Boost.Geometry 1.74 includes a few headers Boost itself marks deprecated; keep the build quiet.
+target_compile_definitions(engrais_sim PRIVATE BOOST_ALLOW_DEPRECATED_HEADERS)
 target_compile_features(engrais_sim PUBLIC cxx_std_20)

@@ -73,7 +73,7 @@ void Lidar::scan(const PlantIndex& plants, const geometry::Pose2& robot, double 
     const double half = std::asin(r / d);
     double rel = std::atan2(ly, lx) - params_.angle_min;                         // in (-3 pi, pi]
     rel -= 2.0 * std::numbers::pi * std::floor(rel / (2.0 * std::numbers::pi));  // [0, 2 pi)
-    for (const double shift : {-2.0 * std::numbers::pi, 0.0}) {
+    for (const double shift : {-2.0 * std::numbers::pi, 0.0, 2.0 * std::numbers::pi}) {
       const double lo_a = rel + shift - half, hi_a = rel + shift + half;
       const int lo = std::max(0, static_cast<int>(std::ceil(lo_a / increment_ - 1e-9)));
       const int hi = std::min(last, static_cast<int>(std::floor(hi_a / increment_ + 1e-9)));

@@ -172,3 +172,19 @@ TEST(Lidar, BadParametersAreNamed) {
     EXPECT_NE(std::string(e.what()).find("range_max"), std::string::npos);
   }
 }
+
+TEST(Lidar, FullCircleScannerWrapsAround) {
+  es::LidarParams p = noiseless(es::front_lidar_params());
+  p.mount = {};
+  p.angle_min = 0.0;
+  p.angle_max = 2 * std::numbers::pi * 359.0 / 360.0;
+  es::Lidar lidar(p);
+  const es::PlantIndex index(field_of({{0.5, 0.0, es::PlantKind::crop, 0.02}}));
+  es::LaserScan scan;
+  lidar.scan(index, {}, 0.0, nullptr, scan);
+  EXPECT_NEAR(scan.ranges[0], 0.48, 1e-6);
+  EXPECT_TRUE(std::isfinite(scan.ranges[1]));
+  EXPECT_TRUE(std::isfinite(scan.ranges[359]));  // just below 2 pi, i.e. just right of ahead
+  EXPECT_TRUE(std::isfinite(scan.ranges[358]));
+  EXPECT_TRUE(std::isinf(scan.ranges[180]));
+}
