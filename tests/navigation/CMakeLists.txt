@@ -1,6 +1,11 @@
 add_executable(engrais_navigation_tests
   closed_loop_test.cpp
-  fuzzy_controller_test.cpp)
+  control_inputs_test.cpp
+  fsm_test.cpp
+  fusion_test.cpp
+  fuzzy_controller_test.cpp
+  navigator_test.cpp
+  selector_test.cpp)
 target_link_libraries(engrais_navigation_tests PRIVATE engrais::navigation GTest::gtest_main
   engrais_warnings)
 target_compile_definitions(engrais_navigation_tests PRIVATE

@@ -1,0 +1,33 @@
+#include "engrais/navigation/control_inputs.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_helpers.hpp"
+
+namespace nav = engrais::navigation;
+
+namespace {
+
+TEST(ControlInputs, RatioUsesSignedDistancesD27) {
+  EXPECT_NEAR(*nav::lane_ratio(0.6, 0.6), 0.0, 1e-12);
+  EXPECT_NEAR(*nav::lane_ratio(0.3, 0.9), 0.3 / 0.9 - 1.0, 1e-12);  // nearer the left row
+  EXPECT_NEAR(*nav::lane_ratio(0.9, 0.3), 1.0 - 0.3 / 0.9, 1e-12);
+  EXPECT_EQ(*nav::lane_ratio(-0.1, 1.3), -1.0);  // both rows on the right: beyond the left row
+  EXPECT_EQ(*nav::lane_ratio(1.3, -0.1), 1.0);
+  EXPECT_EQ(*nav::lane_ratio(0.0, 1.2), -1.0);  // on the left row; the original's 0/0 case
+  EXPECT_FALSE(nav::lane_ratio(0.0, 0.0).has_value());
+  EXPECT_FALSE(nav::lane_ratio(NAN, 0.5).has_value());
+}
+
+TEST(ControlInputs, AngleFromFoundLinesAndRatioFromCentrePair) {
+  auto s = navtest::selection(navtest::rows(1.2, 0.15, 0.1), 1.2);
+  const auto in = nav::compute_control_inputs(s);
+  ASSERT_TRUE(in);
+  EXPECT_NEAR(in->angle, 0.1, 1e-9);
+  EXPECT_NEAR(in->ratio, 0.45 / 0.75 - 1.0, 1e-9);  // 0.15 m left of centre
+  for (auto& l : s.lines) l.found = false;
+  s.found_count = 0;
+  EXPECT_FALSE(nav::compute_control_inputs(s).has_value());
+}
+
+}  // namespace

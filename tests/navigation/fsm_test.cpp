@@ -1,0 +1,256 @@
+#include "engrais/navigation/fsm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.hpp"
+
+namespace nav = engrais::navigation;
+using navtest::rows;
+using navtest::selection;
+using S = nav::FsmState;
+
+namespace {
+
+constexpr double kD = 1.2;  // turn exit distance: 0.8 + 1.2 / tan(40 deg) = 2.23 m
+
+struct Driver {
+  explicit Driver(nav::FsmParams p = {}) : fsm(p, nav::FuzzyController::from_file(navtest::kFll)) {}
+  nav::FsmOutput step(const nav::Selection& s,
+                      const std::optional<nav::WheelSpeeds>& odo = std::nullopt) {
+    t += 0.25;
+    return fsm.step(t, s, kD, odo);
+  }
+  // Steps with the same (still) input until the state changes.
+  nav::FsmOutput until_change(const nav::Selection& s, int max_steps = 40) {
+    const S start = fsm.state();
+    nav::FsmOutput out;
+    for (int i = 0; i < max_steps && fsm.state() == start; ++i) out = step(s);
+    return out;
+  }
+  nav::StateMachine fsm;
+  double t = 0.0;
+};
+
+nav::Selection lane(double x_min, double x_max, double lateral = 0.0, double angle = 0.0) {
+  return selection(rows(kD, lateral, angle, x_min, x_max), kD);
+}
+
+// Drives the pattern from Initial; stops as soon as `stop_at` is reached.
+void drive(Driver& d, S stop_at) {
+  auto at = [&](S s) { return d.fsm.state() == s && s == stop_at; };
+  auto out = d.step(lane(-3, 3));
+  ASSERT_EQ(out.state, S::Forward) << out.reason;
+  if (at(S::Forward)) return;
+  out = d.step(lane(-3, 3, 0.05));
+  EXPECT_GT(out.command.left, 0.1);
+  EXPECT_GT(out.command.right, 0.1);
+  for (int i = 0; i < 3; ++i) out = d.step(lane(-6, -2.5));
+  ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+  EXPECT_NE(out.reason.find("end of row"), std::string::npos);
+  EXPECT_EQ(d.until_change(lane(-6, -2.5)).state, S::LeftTurnBegin);
+  if (at(S::LeftTurnBegin)) return;
+  out = d.step(lane(-6, -2.5, 0.0, 0.3));
+  EXPECT_GT(out.command.left, 0.0);  // clockwise spin
+  EXPECT_LT(out.command.right, 0.0);
+  ASSERT_EQ(d.step(lane(-6, -2.5, 0.0, 0.71)).state, S::AngularStop);
+  ASSERT_EQ(d.until_change(lane(-6, -2.5, 0.0, 0.71)).state, S::LeftTurnMid);
+  out = d.step(lane(-6, -2.5, 0.4, 0.71));
+  EXPECT_LT(out.command.left, 0.0);  // reversing toward +y
+  EXPECT_DOUBLE_EQ(out.command.left, out.command.right);
+  out = d.step(lane(-6, -2.5, 1.19, 0.71));
+  ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+  EXPECT_EQ(out.lane_shift, +1);
+  // From here on the selection is re-indexed on the new lane.
+  ASSERT_EQ(d.until_change(lane(-6, -1, -0.01, 0.71)).state, S::LeftTurnMerge);
+  out = d.step(lane(-6, -1, 0.0, 0.5));
+  EXPECT_LT(out.command.left, 0.0);  // counter-clockwise back
+  EXPECT_GT(out.command.right, 0.0);
+  out = d.step(lane(-6, -1, 0.0, 0.3));
+  ASSERT_EQ(out.state, S::AngularStop);
+  EXPECT_EQ(out.lane, 1u);
+  ASSERT_EQ(d.until_change(lane(-6, -1, 0.0, 0.3)).state, S::Backward);
+  if (at(S::Backward)) return;
+  out = d.step(lane(-6, 1, 0.0, 0.05));
+  EXPECT_LT(out.command.left, -0.05);
+  EXPECT_LT(out.command.right, -0.05);
+  for (int i = 0; i < 3; ++i) out = d.step(lane(2.5, 6));
+  ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+  ASSERT_EQ(d.until_change(lane(2.5, 6)).state, S::RightTurnBegin);
+  if (at(S::RightTurnBegin)) return;
+  out = d.step(lane(2.5, 6, 0.0, -0.3));
+  EXPECT_LT(out.command.left, 0.0);  // counter-clockwise spin
+  EXPECT_GT(out.command.right, 0.0);
+  ASSERT_EQ(d.step(lane(2.5, 6, 0.0, -0.71)).state, S::AngularStop);
+  ASSERT_EQ(d.until_change(lane(2.5, 6, 0.0, -0.71)).state, S::RightTurnMid);
+  out = d.step(lane(2.5, 6, 0.5, -0.71));
+  EXPECT_GT(out.command.left, 0.0);  // forward toward +y
+  out = d.step(lane(2.5, 6, 1.2, -0.71));
+  ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+  EXPECT_EQ(out.lane_shift, +1);
+  ASSERT_EQ(d.until_change(lane(1, 6, 0.0, -0.71)).state, S::RightTurnMerge);
+  out = d.step(lane(1, 6, 0.0, -0.5));
+  EXPECT_GT(out.command.left, 0.0);  // clockwise back
+  out = d.step(lane(1, 6, 0.0, -0.3));
+  ASSERT_EQ(out.state, S::AngularStop);
+  ASSERT_EQ(d.until_change(lane(1, 6, 0.0, -0.3)).state, S::Forward);
+  EXPECT_EQ(d.fsm.lane(), 2u);
+}
+
+TEST(Fsm, FullLanePatternForwardTurnBackwardTurn) {
+  Driver d;
+  drive(d, S::End);  // never reached: runs the whole pattern
+  EXPECT_EQ(d.fsm.state(), S::Forward);
+}
+
+TEST(Fsm, StaysInitialUntilTracking) {
+  Driver d;
+  nav::Selection s;
+  s.status = nav::TrackStatus::Initialising;
+  const auto out = d.step(s);
+  EXPECT_EQ(out.state, S::Initial);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_EQ(d.step(lane(0.5, 4)).state, S::Forward);
+  Driver b;
+  EXPECT_EQ(b.step(lane(-4, -0.5)).state, S::Backward);  // rows only behind
+}
+
+TEST(Fsm, EndOfRowNeedsConsecutiveHitsD20) {
+  Driver d;
+  drive(d, S::Forward);
+  // Beyond 1.45 m but not yet the 2.23 m needed before a lane change: no hit.
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(d.step(lane(-6, -1.6)).state, S::Forward);
+  for (int round = 0; round < 3; ++round) {
+    d.step(lane(-6, -2.5));
+    d.step(lane(-6, -2.5));
+    EXPECT_EQ(d.step(lane(-6, 1.0)).state, S::Forward);  // a miss resets the count
+  }
+  d.step(lane(-6, -2.5));
+  d.step(lane(-6, -2.5));
+  EXPECT_EQ(d.step(lane(-6, -2.5)).state, S::LinearStop);
+}
+
+TEST(Fsm, PredictedLinesDoNotBlockBackwardEndOfRowD19) {
+  Driver d;
+  drive(d, S::Backward);
+  auto s = lane(2.5, 6);
+  for (std::size_t i : {0u, 3u}) {
+    s.lines[i].found = false;
+    s.lines[i].line.predicted = true;
+    s.lines[i].line.x_min = s.lines[i].line.x_max = 0.0;
+  }
+  s.found_count = 2;
+  nav::FsmOutput out;
+  for (int i = 0; i < 3; ++i) out = d.step(s);
+  EXPECT_EQ(out.state, S::LinearStop) << out.reason;
+}
+
+TEST(Fsm, RightTurnLosingLinesNeverJumpsToLeftTurnD23) {
+  Driver d;
+  drive(d, S::RightTurnBegin);
+  nav::Selection empty = lane(2.5, 6);
+  for (auto& l : empty.lines) l.found = false;
+  empty.found_count = 0;
+  auto out = d.step(empty);
+  EXPECT_EQ(out.state, S::RightTurnBegin);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_NE(out.reason.find("holding still"), std::string::npos);
+  out = d.step(lane(2.5, 6, 0.0, -0.2));  // lines back: the right turn resumes
+  EXPECT_EQ(out.state, S::RightTurnBegin);
+  EXPECT_LT(out.command.left, 0.0);
+}
+
+TEST(Fsm, StopExitsWhenStillWithoutNoiseD24) {
+  Driver d;
+  drive(d, S::Forward);
+  nav::FsmOutput out;
+  for (int i = 0; i < 3; ++i) out = d.step(lane(-6, -2.5));
+  ASSERT_EQ(out.state, S::LinearStop);
+  const double entered = d.t;
+  // Identical readings are a stopped robot: leave after the dwell, not before.
+  out = d.until_change(lane(-6, -2.5));
+  EXPECT_EQ(out.state, S::LeftTurnBegin);
+  EXPECT_GE(d.t - entered, d.fsm.params().stop_dwell);
+  EXPECT_LT(d.t - entered, d.fsm.params().stop_timeout);
+  EXPECT_NE(out.reason.find("stopped"), std::string::npos);
+}
+
+TEST(Fsm, StopWaitsWhileRowsStillMove) {
+  Driver d;
+  drive(d, S::Forward);
+  for (int i = 0; i < 3; ++i) d.step(lane(-6, -2.5));
+  ASSERT_EQ(d.fsm.state(), S::LinearStop);
+  const double entered = d.t;
+  double end = -2.5;
+  while (d.fsm.state() == S::LinearStop && d.t - entered < 10) d.step(lane(-6, end -= 0.05));
+  EXPECT_GE(d.t - entered, d.fsm.params().stop_timeout - 1e-9);  // only the timeout ends it
+}
+
+TEST(Fsm, StopUsesMeasuredWheelSpeeds) {
+  Driver d;
+  drive(d, S::Forward);
+  for (int i = 0; i < 3; ++i) d.step(lane(-6, -2.5));
+  for (int i = 0; i < 6; ++i)
+    EXPECT_EQ(d.step(lane(-6, -2.5), nav::WheelSpeeds{0.1, 0.1}).state, S::LinearStop);
+  d.step(lane(-6, -2.5), nav::WheelSpeeds{0.0, 0.0});
+  d.step(lane(-6, -2.5), nav::WheelSpeeds{0.0, 0.001});
+  EXPECT_EQ(d.step(lane(-6, -2.5), nav::WheelSpeeds{0.0, 0.0}).state, S::LeftTurnBegin);
+}
+
+TEST(Fsm, LostLinesStopTheRobot) {
+  Driver d;
+  drive(d, S::Forward);
+  auto held = lane(-3, 3);
+  for (auto& l : held.lines) l.found = false;
+  held.found_count = 0;
+  held.status = nav::TrackStatus::Lost;
+  nav::FsmOutput out;
+  double t0 = d.t;
+  do {
+    out = d.step(held);
+    EXPECT_EQ(out.command.left, 0.0);
+    EXPECT_EQ(out.command.right, 0.0);
+  } while (out.state == S::Forward && d.t - t0 < 10);
+  EXPECT_EQ(out.state, S::Lost);
+  EXPECT_TRUE(out.transitioned);
+  EXPECT_NE(out.reason.find("no usable line"), std::string::npos);
+  EXPECT_NEAR(d.t - t0, d.fsm.params().lost_timeout + 0.25, 0.26);
+  out = d.step(lane(-3, 3));  // terminal: no driving on
+  EXPECT_EQ(out.state, S::Lost);
+  EXPECT_EQ(out.command.left, 0.0);
+}
+
+TEST(Fsm, NanLineNeverReachesTheWheels) {
+  Driver d;
+  drive(d, S::Forward);
+  auto s = lane(-3, 3);
+  s.lines[1].line.intercept = NAN;
+  s.lines[2].line.intercept = NAN;
+  const auto out = d.step(s);
+  EXPECT_TRUE(std::isfinite(out.command.left) && std::isfinite(out.command.right));
+  EXPECT_EQ(out.command.left, 0.0);
+}
+
+TEST(Fsm, EndsAfterTheLastLane) {
+  nav::FsmParams p;
+  p.turn_times = 1;
+  Driver d(p);
+  d.step(lane(-3, 3));
+  nav::FsmOutput out;
+  for (int i = 0; i < 3; ++i) out = d.step(lane(-6, -1.5));  // 1.45 m is enough here
+  ASSERT_EQ(out.state, S::LinearStop);
+  out = d.until_change(lane(-6, -1.5));
+  EXPECT_EQ(out.state, S::End);
+  EXPECT_NE(out.reason.find("last lane"), std::string::npos);
+  EXPECT_EQ(d.step(lane(-3, 3)).command.left, 0.0);
+}
+
+TEST(Fsm, RejectsInconsistentParams) {
+  nav::FsmParams p;
+  p.turn_merge_angle = 1.0;  // above the begin angle
+  EXPECT_THROW(nav::StateMachine(p, nav::FuzzyController::from_file(navtest::kFll)),
+               std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,78 @@
+#include "engrais/navigation/navigator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.hpp"
+
+namespace nav = engrais::navigation;
+using navtest::line;
+
+namespace {
+
+nav::NavigatorParams params() {
+  nav::NavigatorParams p;
+  p.fuzzy.fll_path = navtest::kFll;
+  return p;
+}
+
+// Rows at y = +-0.6 and +-1.8 seen ahead by the front lidar.
+engrais::geometry::LineList front_rows_impl() {
+  engrais::geometry::LineList l;
+  for (double b : {1.8, 0.6, -0.6, -1.8}) l.push_back(line(0.0, b, 0.2, 3.0, 20));
+  return l;
+}
+
+TEST(Navigator, InitialisesThenDrivesForward) {
+  std::vector<std::string> log;
+  nav::Navigator n(params(), [&log](std::string_view m) { log.emplace_back(m); });
+  nav::NavOutput out;
+  double t = 0;
+  for (int i = 0; i < 12; ++i) {
+    n.add_lines(nav::LidarId::Front, t, front_rows_impl());
+    out = n.step(t += 0.25);
+  }
+  EXPECT_EQ(out.nav.track, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(out.nav.row_spacing, 1.2, 1e-9);
+  EXPECT_EQ(out.nav.state, "Forward");
+  ASSERT_EQ(out.nav.lines.size(), 4u);
+  ASSERT_TRUE(out.nav.ratio && out.nav.angle);
+  EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-9);
+  EXPECT_GT(out.command.left, 0.15);
+  EXPECT_FALSE(log.empty());
+}
+
+TEST(Navigator, RejectsNonFiniteInputsWithReason) {
+  std::vector<std::string> log;
+  nav::Navigator n(params(), [&log](std::string_view m) { log.emplace_back(m); });
+  double t = 0;
+  for (int i = 0; i < 12; ++i) {
+    n.add_lines(nav::LidarId::Front, t, front_rows_impl());
+    n.step(t += 0.25);
+  }
+  auto bad = front_rows_impl();
+  bad[1].slope = NAN;
+  bad[2].intercept = -INFINITY;
+  const auto why = n.add_lines(nav::LidarId::Front, t, bad);
+  ASSERT_EQ(why.size(), 2u);
+  EXPECT_NE(why[0].find("non-finite"), std::string::npos);
+  EXPECT_EQ(n.add_lines(nav::LidarId::Back, NAN, front_rows_impl()).size(), 1u);
+  const auto out = n.step(t += 0.25);
+  EXPECT_EQ(out.rejected.size(), 3u);
+  EXPECT_TRUE(std::isfinite(out.command.left) && std::isfinite(out.command.right));
+  for (const auto& l : out.nav.lines) {
+    EXPECT_TRUE(std::isfinite(l.line.slope));
+    EXPECT_TRUE(std::isfinite(l.line.intercept));
+  }
+  EXPECT_GE(log.size(), 3u);
+}
+
+TEST(Navigator, DropsStaleMessages) {
+  nav::Navigator n(params());
+  n.step(10.0);
+  EXPECT_EQ(n.add_lines(nav::LidarId::Front, 9.0, front_rows_impl()).size(), 1u);
+  EXPECT_TRUE(n.add_lines(nav::LidarId::Front, 10.1, front_rows_impl()).empty());
+}
+
+}  // namespace

@@ -1,0 +1,102 @@
+#include "engrais/navigation/selector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.hpp"
+
+namespace nav = engrais::navigation;
+using navtest::line;
+using navtest::rows;
+
+namespace {
+
+nav::Selector initialised(double d = 1.2) {
+  nav::Selector s;
+  for (int i = 0; i < 10; ++i) s.update(rows(d));
+  EXPECT_EQ(s.selection().status, nav::TrackStatus::Tracking);
+  return s;
+}
+
+TEST(Selector, InitialisesOverTenSamples) {
+  nav::Selector s;
+  for (int i = 0; i < 9; ++i) {
+    // Spacings 1.1 and 1.3 alternate; a lone line or a same-side pair is no sample.
+    s.update(rows(i % 2 ? 1.3 : 1.1));
+    s.update({line(0.0, 0.6)});
+    s.update({line(0.0, 0.6), line(0.0, 1.8)});
+    EXPECT_EQ(s.selection().status, nav::TrackStatus::Initialising);
+    EXPECT_EQ(s.selection().init_samples, static_cast<std::size_t>(i + 1));
+  }
+  const auto& sel = s.update(rows(1.3));
+  ASSERT_EQ(sel.status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(sel.row_spacing, (5 * 1.1 + 5 * 1.3) / 10.0, 1e-9);
+  ASSERT_EQ(sel.lines.size(), 4u);
+  EXPECT_GT(sel.lines[1].line.intercept, 0.0);  // closest left
+  EXPECT_LT(sel.lines[2].line.intercept, 0.0);  // closest right
+  EXPECT_NEAR(sel.lines[0].line.intercept - sel.lines[1].line.intercept, sel.row_spacing, 1e-9);
+}
+
+TEST(Selector, SelectsLeftToRightAndFollowsMotion) {
+  auto s = initialised();
+  const auto& sel = s.update(rows(1.2, 0.1, 0.05));
+  EXPECT_EQ(sel.found_count, 4u);
+  for (std::size_t i = 0; i + 1 < sel.lines.size(); ++i)
+    EXPECT_GT(sel.lines[i].line.intercept, sel.lines[i + 1].line.intercept);
+  EXPECT_NEAR(sel.lines[1].line.perpendicular_offset(), 0.6 - 0.1, 1e-9);
+}
+
+TEST(Selector, PredictsMissingLineFromSpacing) {
+  auto s = initialised();
+  auto seen = rows(1.2, 0.05, 0.02);
+  seen.erase(seen.begin());  // leftmost row not seen
+  const auto& sel = s.update(seen);
+  EXPECT_EQ(sel.found_count, 3u);
+  EXPECT_FALSE(sel.lines[0].found);
+  EXPECT_TRUE(sel.lines[0].line.predicted);
+  // Anchored on this cycle's slot 1, one spacing further left.
+  EXPECT_NEAR(sel.lines[0].line.perpendicular_offset(),
+              sel.lines[1].line.perpendicular_offset() + 1.2, 1e-6);
+}
+
+TEST(Selector, ClosestMatchWinsAndLineFillsOneSlotD22) {
+  auto s = initialised();
+  // Two candidates near slot 1 (b = 0.6): the closer must win; neither may fill slot 2.
+  const auto& sel = s.update({line(0.0, 0.75), line(0.0, 0.62)});
+  EXPECT_NEAR(sel.lines[1].line.intercept, 0.62, 1e-12);
+  EXPECT_EQ(sel.found_count, 1u);
+  EXPECT_TRUE(sel.lines[2].line.predicted);
+}
+
+TEST(Selector, EmptyCycleDoesNotLoseTrackD21) {
+  auto s = initialised();
+  auto& sel = s.update({});
+  EXPECT_EQ(sel.status, nav::TrackStatus::Tracking);
+  EXPECT_EQ(sel.found_count, 0u);
+  EXPECT_NEAR(sel.lines[1].line.intercept, 0.6, 1e-9);  // last selection kept
+  EXPECT_EQ(s.update(rows(1.2, 0.02)).found_count, 4u);
+  // Beyond hold_cycles it reports lost, and still recovers when the rows come back.
+  for (std::size_t i = 0; i <= s.params().hold_cycles; ++i) s.update({});
+  EXPECT_EQ(s.selection().status, nav::TrackStatus::Lost);
+  EXPECT_EQ(s.update(rows(1.2, 0.03)).status, nav::TrackStatus::Tracking);
+}
+
+TEST(Selector, ShiftLanesReindexes) {
+  auto s = initialised();
+  s.shift_lanes(+1);  // robot moved one lane toward +y
+  const auto& sel = s.selection();
+  EXPECT_NEAR(sel.lines[2].line.intercept, 0.6, 1e-9);  // old closest left is now right
+  EXPECT_NEAR(sel.lines[3].line.intercept, -0.6, 1e-9);
+  EXPECT_NEAR(sel.lines[0].line.intercept, 3.0, 1e-9);  // new, predicted
+  EXPECT_TRUE(sel.lines[0].line.predicted);
+  EXPECT_THROW(s.shift_lanes(4), std::invalid_argument);
+}
+
+TEST(Selector, RejectsOddLineCount) {
+  nav::SelectorParams p;
+  p.num_lines = 3;
+  EXPECT_THROW(nav::Selector{p}, std::invalid_argument);
+}
+
+}  // namespace
