@@ -1,0 +1,35 @@
+// The neighbourhood N of eq. 2.1: the symmetric k-nearest-neighbour graph (Euclidean), each edge
+// weighted w_pq = lambda * exp(-|p - q|^2 / zeta^2). Restricting the pair penalty to N keeps it
+// O(n k) instead of the original's all-pairs O(n^2) (defect D7).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engrais/geometry/types.hpp"
+
+namespace engrais::findlines {
+
+struct NeighbourEdge {
+  std::uint32_t p = 0;  // p < q
+  std::uint32_t q = 0;
+  double weight = 0.0;
+};
+
+struct Neighbourhood {
+  std::vector<NeighbourEdge> edges;  // each unordered pair once
+  // CSR adjacency: the neighbours of i are adjacent[offsets[i] .. offsets[i + 1]).
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> adjacent;
+  std::vector<double> adjacent_weight;
+
+  std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+};
+
+// q is in N(p) when q is among the k nearest points of p or p among those of q. Found by a sweep
+// over the points sorted along their wider axis, so no tree is built (n <= a few hundred).
+void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size_t k, double zeta,
+                             double lambda, Neighbourhood& out);
+
+}  // namespace engrais::findlines

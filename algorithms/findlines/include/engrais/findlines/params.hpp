@@ -1,0 +1,69 @@
+// Tuning of the six findlines algorithms. Defaults are the original code's constants (reference
+// section 1.2) except where the original contradicts the seed; each such case is noted.
+#pragma once
+
+#include <cstddef>
+
+namespace engrais::findlines {
+
+enum class Labelling {
+  kGreedy,          // each point to its nearest line within outlier_distance (the original)
+  kAlphaExpansion,  // minimises eq. 2.1 with alpha-expansion moves (graph cuts)
+};
+
+struct Params {
+  // --- common to all six ---
+  std::size_t samples_per_model = 3;  // points drawn to seed one candidate line
+  std::size_t max_iterations = 10;
+  std::size_t divide_factor = 6;  // pearl/ruby: floor(outliers / 6) new candidates
+  double outlier_penalty = 3.0;   // energy of one point labelled L_empty
+  double outlier_distance = 0.2;  // m; a point may join a line only closer than this
+  // m; kernel width of w_pq (eq. 2.2). The original's 3 m (D7) is twice the row spacing: every
+  // pair of N then costs about lambda = 4, more than an outlier (3), so splitting the points into
+  // rows raised the energy and configurations that left whole rows as outliers won. 0.3 m, the
+  // stem spacing, penalises splitting one stem or neighbouring stems, not separating rows.
+  double zeta = 0.3;
+  double lambda = 4.0;  // weight of the pair penalty
+  double same_slope_threshold = 0.1;
+  double same_intercept_threshold = 0.2;  // m
+  double worst_energy_size_ratio = 0.7;   // pearl/ruby: erase when energy/(n*p) >= this
+  std::size_t min_model_points = 4;       // models with fewer points die (original: "<= 3")
+
+  // --- the genetic variants ---
+  std::size_t population_size = 40;     // candidates after each (re)population
+  std::size_t keep_best = 6;            // the seed's "6 best" (the original RGOP kept 4: D5)
+  double keep_fraction = 0.25;          // keep max(floor(keep_fraction * count), keep_best)
+  double fitness_energy_weight = 10.0;  // eq. 2.4: (b^2 + 10 E) / (p n^2)
+
+  // --- sensor model ---
+  // A lidar sees the near surface of a stem, biasing every row towards the sensor by about a
+  // stem radius. Each return is pushed away from the sensor along its ray by pi/4 * stem_radius,
+  // the mean depth of a hit point behind the stem's front (uniform beam offsets across it). The
+  // plants of the original fields have r = 0.02 (reference 8); 0 disables the correction, as in
+  // the original code. Needs the points in the sensor frame.
+  double stem_radius = 0.02;
+
+  // --- centre-of-mass clustering (one-point variants, seed 2.4) ---
+  double cluster_epsilon = 0.10;  // m, between consecutive points (the original: 5 cm, D6)
+
+  // --- neighbourhood N of eq. 2.1: symmetric k nearest neighbours (Euclidean) ---
+  std::size_t neighbourhood_k = 4;
+
+  // --- labelling ---
+  // On raw points (pearl, ruby, ruby-genetic) one stem gives up to ~15 returns and a line
+  // through them alone looks good to the data term; the smoothness term of the expansion keeps
+  // them with their row. One centroid per object (rgop, rgoppn) makes the greedy labelling
+  // enough, and much cheaper. rgoppni lets a point join every line within outlier_distance.
+  Labelling raw_labelling = Labelling::kAlphaExpansion;
+  Labelling clustered_labelling = Labelling::kGreedy;
+  std::size_t alpha_max_cycles = 4;  // sweeps over all labels; stops earlier when none changes
+
+  // --- line fits ---
+  bool orthogonal_fit = true;  // total least squares (eq. 2.3 is perpendicular); false = OLS y(x)
+  bool weighted_fit = false;   // weight clustered points by the returns they stand for
+
+  // Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+}  // namespace engrais::findlines

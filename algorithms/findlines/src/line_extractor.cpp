@@ -1,0 +1,66 @@
+#include "engrais/findlines/line_extractor.hpp"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "engine.hpp"
+
+namespace engrais::findlines {
+namespace {
+
+using detail::Selection;
+using detail::Variant;
+
+// The seed's chapter 2, one row per section.
+constexpr std::array<Variant, 6> kVariants{{
+    // 2.1: raw points, fresh models each call, floor(N/6) candidates, ratio erase.
+    {"pearl", false, false, false, false, false, Selection::kEnergyRatio},
+    // 2.2: pearl that remembers its lines and values parallel ones.
+    {"ruby", false, true, false, false, false, Selection::kEnergyRatioParallel},
+    // 2.3: population of 40, fitness (eq. 2.4) keeps the best.
+    {"ruby-genetic", false, true, true, false, false, Selection::kFitness},
+    // 2.4: the same on centre-of-mass clusters.
+    {"rgop", true, true, true, false, false, Selection::kFitness},
+    // 2.5: candidates seeded from one side of the robot only.
+    {"rgoppn", true, true, true, true, false, Selection::kFitness},
+    // 2.6: and points are never consumed (a point may belong to several lines).
+    {"rgoppni", true, true, true, true, true, Selection::kFitness},
+}};
+
+constexpr std::array<std::string_view, 6> kNames{kVariants[0].name, kVariants[1].name,
+                                                 kVariants[2].name, kVariants[3].name,
+                                                 kVariants[4].name, kVariants[5].name};
+
+class EngineExtractor final : public LineExtractor {
+ public:
+  EngineExtractor(const Variant& variant, const Params& params, std::uint64_t seed)
+      : name_(variant.name), engine_(variant, params, seed) {}
+
+  std::string_view name() const override { return name_; }
+  Result extract(std::span<const geometry::Point2> points) override { return engine_.run(points); }
+  void reset() override { engine_.reset(); }
+
+ private:
+  std::string_view name_;
+  detail::Engine engine_;
+};
+
+}  // namespace
+
+std::span<const std::string_view> algorithm_names() {
+  return kNames;
+}
+
+std::unique_ptr<LineExtractor> make_line_extractor(std::string_view name, const Params& params,
+                                                   std::uint64_t seed) {
+  for (const auto& v : kVariants) {
+    if (v.name == name) return std::make_unique<EngineExtractor>(v, params, seed);
+  }
+  std::string known;
+  for (const auto n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("findlines: unknown algorithm '" + std::string(name) +
+                              "' (known: " + known + ")");
+}
+
+}  // namespace engrais::findlines
