@@ -1,0 +1,64 @@
+// engrais::Heartbeat: the "keep going" flag of seed 6.2. Publishes /safety/heartbeat every 20 ms
+// with emergency = false, unless a teleop node latched an emergency: then every heartbeat carries
+// emergency = true until the teleop reports the emergency released.
+#include <cmath>
+
+#include "engrais/components/conversions.hpp"
+#include "engrais/composition/component.hpp"
+
+namespace engrais::drivers {
+
+using composition::Context;
+
+class HeartbeatComponent final : public composition::Component {
+ public:
+  explicit HeartbeatComponent(Context& context) : context_(context) {
+    const auto& p = context.parameters();
+    sender_ = p.get<std::string>("sender", context.name());
+    period_ = p.get<double>("period", 0.02);
+    p.check(period_ > 0.0 && period_ <= 0.25 && std::isfinite(period_), "period",
+            "must be in (0, 0.25] s: the watchdogs stop the robot after 0.5 s of silence");
+    publisher_ = context.publisher<engrais_msgs::msg::Heartbeat>("heartbeat");
+    context.subscribe<engrais_msgs::msg::TeleopCommand>(
+        "teleop", [this](const std::shared_ptr<const engrais_msgs::msg::TeleopCommand>& m) {
+          if (m->emergency() != emergency_) {
+            emergency_ = m->emergency();
+            if (emergency_) {
+              context_.logger().warn() << "emergency latched by teleop";
+            } else {
+              context_.logger().info() << "emergency released by teleop";
+            }
+          }
+        });
+  }
+
+  void start() override {
+    timer_ = context_.timer(composition::from_seconds(period_), [this] { beat(); });
+    beat();
+  }
+  void stop() override { context_.cancel_timer(timer_); }
+
+ private:
+  void beat() {
+    engrais_msgs::msg::Heartbeat m;
+    m.header(components::make_header(context_.now(), ""));
+    m.emergency(emergency_);
+    m.sender(sender_);
+    m.sequence_number(sequence_++);
+    publisher_.publish(std::move(m));
+  }
+
+  Context& context_;
+  std::string sender_;
+  double period_ = 0.02;
+  composition::Publisher<engrais_msgs::msg::Heartbeat> publisher_;
+  bool emergency_ = false;
+  std::uint32_t sequence_ = 0;
+  composition::TimerQueue::Id timer_{};
+};
+
+}  // namespace engrais::drivers
+
+ENGRAIS_REGISTER_COMPONENT(engrais::drivers::HeartbeatComponent, "engrais::Heartbeat",
+                           "publishes the safety heartbeat every 20 ms (sender, period); latches "
+                           "a teleop emergency")

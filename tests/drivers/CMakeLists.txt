@@ -1,0 +1,14 @@
+# Real-robot drivers: codecs and safety logic alone, and the components end to end against fakes
+# (a simulated Ez-Wheel behind a pseudo-terminal, a SICK replay server on 127.0.0.1).
+add_executable(engrais_drivers_tests
+  ezwheel_protocol_test.cpp
+  wheel_link_test.cpp
+  safety_test.cpp)
+target_include_directories(engrais_drivers_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(engrais_drivers_tests PRIVATE
+  engrais::ezwheel engrais::safety
+  engrais_driver_ezwheel engrais_driver_safety
+  engrais::composition yaml-cpp GTest::gtest_main engrais_warnings)
+target_compile_definitions(engrais_drivers_tests PRIVATE
+  ENGRAIS_DRIVERS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(engrais_drivers_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
