@@ -49,7 +49,7 @@ std::function<void()>* TimerQueue::pop_due() {
     heap_.pop();
     State& s = states_[e.id];
     if (s.cancelled) continue;
-    heap_.push({e.due + s.period, order_++, e.id});
+    heap_.push({e.due + s.period, e.order, e.id});
     return &s.callback;
   }
   return nullptr;

@@ -24,8 +24,12 @@ std::string at(const std::string& file, const YAML::Node& node) {
 void only_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
                const std::string& section) {
   if (!map.IsMap()) fail(file, map, section + " must be a map");
+  std::set<std::string> seen;
   for (const auto& kv : map) {
     const auto key = kv.first.as<std::string>();
+    // yaml-cpp keeps both entries of a repeated key and node[key] returns the first one only.
+    if (!seen.insert(key).second)
+      fail(file, kv.first, "key '" + key + "' given twice in " + section);
     if (!allowed.count(key)) {
       std::string known;
       for (const auto& k : allowed) known += (known.empty() ? "" : ", ") + k;
@@ -177,6 +181,9 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
       fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
     for (const auto& kv : topics) {
       const auto name = kv.first.as<std::string>();
+      if (auto it = g.topics.find(name); it != g.topics.end())
+        fail(file, kv.first,
+             "topic '" + name + "' declared twice (first at " + it->second.origin + ")");
       g.topics[name] = parse_topic(file, name, kv.second);
     }
   }

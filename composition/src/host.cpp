@@ -17,7 +17,11 @@ std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpe
   config.name = spec.name;
   config.type = spec.type;
   config.origin = spec.origin;
-  config.parameters = Parameters(spec.parameters, graph.file, "component '" + spec.name + "'");
+  // A component without a parameters block has no position of its own in the file; its
+  // messages then point at the component ("file:line:col" of its name) instead.
+  const bool placed = spec.parameters && !spec.parameters.Mark().is_null();
+  config.parameters = Parameters(spec.parameters, placed ? graph.file : spec.origin,
+                                 "component '" + spec.name + "'");
   config.remaps = spec.remaps;
   config.graph_seed = graph.seed;
   config.log_sink = std::move(sink);

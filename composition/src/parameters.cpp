@@ -129,8 +129,14 @@ Parameters Parameters::child(std::string_view key) const {
 }
 
 void Parameters::check_all_used() const {
+  std::set<std::string> seen;
   for (const auto& kv : state_->node) {
     const auto key = kv.first.as<std::string>();
+    // yaml-cpp keeps both entries of a repeated key; the second would be silently ignored.
+    if (!seen.insert(key).second) {
+      throw GraphError(location(state_->file, kv.first.Mark()) + ": " + state_->where +
+                       ": parameter '" + key + "' given twice");
+    }
     if (!state_->used.count(key)) {
       std::string known;
       for (const auto& k : state_->used) known += (known.empty() ? "" : ", ") + k;

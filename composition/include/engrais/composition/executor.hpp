@@ -3,6 +3,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -50,7 +51,7 @@ class TimerQueue {
  private:
   struct Entry {
     Time due;
-    std::uint64_t order;
+    std::uint64_t order;  // creation order of the timer, kept across reschedules
     Id id;
     bool operator>(const Entry& o) const { return due != o.due ? due > o.due : order > o.order; }
   };
@@ -60,7 +61,9 @@ class TimerQueue {
     bool cancelled = false;
   };
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
-  std::vector<State> states_;
+  // A deque: pop_due() hands out a pointer to a callback that may add timers while it runs, and
+  // push_back on a deque never moves the existing elements.
+  std::deque<State> states_;
   std::uint64_t order_ = 0;
 };
 

@@ -1,0 +1,26 @@
+# Unit tests of the composition core. engrais_components is an OBJECT library, so the demo
+# components' registrations reach the test binary.
+add_executable(engrais_composition_tests
+  test_components.cpp
+  bus_test.cpp
+  executor_test.cpp
+  parameters_test.cpp
+  graph_test.cpp)
+target_link_libraries(engrais_composition_tests PRIVATE engrais::composition engrais_components
+  GTest::gtest_main engrais_warnings)
+target_compile_definitions(engrais_composition_tests PRIVATE
+  ENGRAIS_DEMO_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/demo.yaml")
+gtest_discover_tests(engrais_composition_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# End-to-end: the engrais-host binary on the demo graph, in one process and split over Fast DDS.
+find_program(ENGRAIS_FAST_DISCOVERY_SERVER fast-discovery-server)
+add_executable(engrais_composition_integration_tests integration_test.cpp)
+target_link_libraries(engrais_composition_integration_tests PRIVATE GTest::gtest_main
+  engrais_warnings)
+target_compile_definitions(engrais_composition_integration_tests PRIVATE
+  ENGRAIS_HOST_BIN="$<TARGET_FILE:engrais-host>"
+  ENGRAIS_DEMO_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/demo.yaml"
+  ENGRAIS_DISCOVERY_SERVER_BIN="${ENGRAIS_FAST_DISCOVERY_SERVER}")
+add_dependencies(engrais_composition_integration_tests engrais-host)
+gtest_discover_tests(engrais_composition_integration_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 60 LABELS integration)
