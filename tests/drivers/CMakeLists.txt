@@ -3,11 +3,12 @@
 add_executable(engrais_drivers_tests
   ezwheel_protocol_test.cpp
   wheel_link_test.cpp
-  safety_test.cpp)
+  safety_test.cpp
+  sick_cola_b_test.cpp)
 target_include_directories(engrais_drivers_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(engrais_drivers_tests PRIVATE
-  engrais::ezwheel engrais::safety
-  engrais_driver_ezwheel engrais_driver_safety
+  engrais::ezwheel engrais::safety engrais::sick_tim
+  engrais_driver_ezwheel engrais_driver_safety engrais_driver_sick_tim
   engrais::composition yaml-cpp GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_drivers_tests PRIVATE
   ENGRAIS_DRIVERS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -1,0 +1,166 @@
+// engrais::SickTim: a SICK TiM lidar over TCP in CoLa B. start() connects and subscribes to scan
+// events; a short timer then reads the socket without blocking, reassembles frames and publishes
+// each LMDscandata telegram as a LaserScan. Corrupt frames are logged and skipped; a dropped
+// connection is retried every reconnect_period.
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include "engrais/components/conversions.hpp"
+#include "engrais/composition/component.hpp"
+#include "engrais/sick_tim/cola_b.hpp"
+#include "engrais/sick_tim/tcp_client.hpp"
+
+namespace engrais::drivers {
+
+using composition::Context;
+using composition::Parameters;
+
+class SickTimComponent final : public composition::Component {
+ public:
+  explicit SickTimComponent(Context& context) : context_(context) {
+    const Parameters& p = context.parameters();
+    host_ = p.require<std::string>("host");
+    const int port = p.get<int>("port", 2112);
+    p.check(port > 0 && port < 65536, "port", "must be a TCP port number");
+    port_ = static_cast<std::uint16_t>(port);
+    frame_id_ = p.get<std::string>("frame_id", "laser");
+    poll_period_ = p.get<double>("poll_period", 0.005);
+    p.check(poll_period_ > 0.0 && poll_period_ <= 0.05, "poll_period", "must be in (0, 0.05] s");
+    connect_timeout_ = p.get<double>("connect_timeout", 3.0);
+    p.check(connect_timeout_ > 0.0, "connect_timeout", "must be positive");
+    reconnect_period_ = p.get<double>("reconnect_period", 1.0);
+    p.check(reconnect_period_ > 0.0, "reconnect_period", "must be positive");
+    conversion_.range_min = p.get<double>("range_min", conversion_.range_min);
+    conversion_.range_max = p.get<double>("range_max", conversion_.range_max);
+    p.check(conversion_.range_min >= 0.0 && conversion_.range_max > conversion_.range_min,
+            "range_max", "must exceed range_min >= 0");
+    conversion_.angle_offset_deg = p.get<double>("angle_offset_deg", conversion_.angle_offset_deg);
+    send_start_ = p.get<bool>("send_start_commands", true);
+    publisher_ = context.publisher<sensor_msgs::msg::LaserScan>("scan");
+  }
+
+  void start() override {
+    client_ = std::make_unique<sick_tim::TcpClient>(host_, port_);
+    try {
+      client_->connect(std::chrono::milliseconds(static_cast<int>(connect_timeout_ * 1000)));
+      on_connected();
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(context_.origin() + ": component '" + context_.name() +
+                               "': SICK TiM at " + e.what());
+    }
+    timer_ = context_.timer(composition::from_seconds(poll_period_), [this] { poll(); });
+  }
+
+  void stop() override {
+    if (!client_) return;
+    context_.cancel_timer(timer_);
+    if (client_->state() == sick_tim::TcpClient::State::kConnected) {
+      try {
+        const std::uint8_t off[] = {0x00};
+        client_->send(sick_tim::encode_command("sEN LMDscandata", off));
+      } catch (const std::runtime_error&) {
+      }
+    }
+    client_.reset();
+    context_.logger().info() << "published " << published_ << " scans, dropped " << dropped_
+                             << " frames";
+  }
+
+ private:
+  void on_connected() {
+    parser_ = sick_tim::FrameParser();
+    if (send_start_) {
+      for (const auto& c : sick_tim::start_commands()) client_->send(c);
+    }
+    context_.logger().info() << "connected to " << client_->endpoint();
+  }
+
+  void poll() {
+    const auto now = context_.now();
+    try {
+      using State = sick_tim::TcpClient::State;
+      if (client_->state() == State::kClosed) {
+        if (now < next_reconnect_) return;
+        next_reconnect_ = now + composition::from_seconds(reconnect_period_);
+        client_->begin_connect();
+      }
+      if (client_->state() == State::kConnecting) {
+        if (!client_->finish_connect(std::chrono::milliseconds(0))) return;
+        on_connected();
+      }
+      // Bounded per tick so a flood cannot starve the executor's other callbacks.
+      for (int i = 0; i < 64; ++i) {
+        const std::size_t n = client_->receive(buffer_);
+        if (n == 0) break;
+        parser_.feed(std::span(buffer_.data(), n));
+      }
+    } catch (const std::runtime_error& e) {
+      context_.logger().warn() << e.what() << "; retrying every " << reconnect_period_ << " s";
+      client_->close();
+      next_reconnect_ = now + composition::from_seconds(reconnect_period_);
+    }
+    while (auto payload = parser_.next()) handle(*payload, now);
+    for (const auto& e : parser_.take_errors()) drop(e);
+  }
+
+  void handle(const sick_tim::Bytes& payload, composition::Time now) {
+    const auto cmd = sick_tim::command_of(payload);
+    if (cmd.name != "LMDscandata" || (cmd.type != "sSN" && cmd.type != "sRA")) {
+      context_.logger().debug() << "scanner replied " << cmd.type << " " << cmd.name;
+      return;
+    }
+    sick_tim::Scan scan;
+    try {
+      scan = sick_tim::to_scan(sick_tim::parse_scan(payload), conversion_);
+    } catch (const sick_tim::TelegramError& e) {
+      drop(e.what());
+      return;
+    }
+    auto m = std::make_shared<sensor_msgs::msg::LaserScan>();
+    m->header(components::make_header(now, frame_id_));
+    m->angle_min(scan.angle_min);
+    m->angle_max(scan.angle_max);
+    m->angle_increment(scan.angle_increment);
+    m->time_increment(scan.time_increment);
+    m->scan_time(scan.scan_time);
+    m->range_min(static_cast<float>(conversion_.range_min));
+    m->range_max(static_cast<float>(conversion_.range_max));
+    m->ranges(std::move(scan.ranges));
+    m->intensities(std::move(scan.intensities));
+    publisher_.publish(std::shared_ptr<const sensor_msgs::msg::LaserScan>(std::move(m)));
+    ++published_;
+  }
+
+  void drop(const std::string& why) {
+    ++dropped_;
+    // The first few in full, then a reminder now and then: a bad cable must not flood the log.
+    if (dropped_ <= 5 || dropped_ % 100 == 0) {
+      context_.logger().warn() << "dropped frame #" << dropped_ << ": " << why;
+    }
+  }
+
+  Context& context_;
+  std::string host_;
+  std::uint16_t port_ = 2112;
+  std::string frame_id_;
+  double poll_period_ = 0.005;
+  double connect_timeout_ = 3.0;
+  double reconnect_period_ = 1.0;
+  bool send_start_ = true;
+  sick_tim::ScanConversion conversion_;
+  composition::Publisher<sensor_msgs::msg::LaserScan> publisher_;
+  std::unique_ptr<sick_tim::TcpClient> client_;
+  sick_tim::FrameParser parser_;
+  std::array<std::uint8_t, 16384> buffer_{};
+  composition::Time next_reconnect_{};
+  composition::TimerQueue::Id timer_{};
+  std::uint64_t published_ = 0;
+  std::uint64_t dropped_ = 0;
+};
+
+}  // namespace engrais::drivers
+
+ENGRAIS_REGISTER_COMPONENT(engrais::drivers::SickTimComponent, "engrais::SickTim",
+                           "SICK TiM lidar over TCP, CoLa B (host, port 2112, frame_id) -> "
+                           "LaserScan")
