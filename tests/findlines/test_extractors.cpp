@@ -69,5 +69,190 @@ TEST_P(EachAlgorithm, FindsTheTwoNearestRowsOnCleanScans) {
   }
 }
 
+TEST_P(EachAlgorithm, FindsTheRowsDespiteWeedsBetweenThem) {
+  for (std::uint64_t seed : {3U, 4U}) {
+    SceneSpec spec{1.3, 0.1, 8.0};
+    spec.weeds = 12;
+    spec.seed = seed;
+    const Scene scene = make_scene(spec);
+    auto ex = make_line_extractor(GetParam(), {}, seed);
+    EXPECT_TRUE(finds_nearest_rows(ex->extract(scene.points), scene)) << "seed " << seed;
+  }
+}
+
+TEST_P(EachAlgorithm, FindsTheRowsDespiteGapsInARow) {
+  for (std::uint64_t seed : {5U, 6U}) {
+    SceneSpec spec{1.0, -0.1, -6.0};
+    spec.gap_from = 1.2;  // a metre of row 3 missing just ahead of the sensor
+    spec.gap_to = 2.2;
+    spec.seed = seed;
+    const Scene scene = make_scene(spec);
+    auto ex = make_line_extractor(GetParam(), {}, seed);
+    EXPECT_TRUE(finds_nearest_rows(ex->extract(scene.points), scene)) << "seed " << seed;
+  }
+}
+
+TEST_P(EachAlgorithm, SameSeedSameLines) {
+  // Guards D16: the original seeded rand() from the wall clock.
+  const Scene scene = make_scene({1.3, 0.05, 5.0, 6, 0.0, 0.0, 9});
+  auto a = make_line_extractor(GetParam(), {}, 42);
+  auto b = make_line_extractor(GetParam(), {}, 42);
+  for (int call = 0; call < 2; ++call) {  // the second call also replays the remembered state
+    const Result ra = a->extract(scene.points), rb = b->extract(scene.points);
+    ASSERT_EQ(ra.lines.size(), rb.lines.size());
+    EXPECT_EQ(ra.energy, rb.energy);
+    for (std::size_t i = 0; i < ra.lines.size(); ++i) {
+      EXPECT_EQ(ra.lines[i].slope, rb.lines[i].slope);
+      EXPECT_EQ(ra.lines[i].intercept, rb.lines[i].intercept);
+      EXPECT_EQ(ra.lines[i].support, rb.lines[i].support);
+    }
+  }
+}
+
+TEST_P(EachAlgorithm, EmptyAndInvalidInputGiveNoLines) {
+  auto ex = make_line_extractor(GetParam(), {}, 1);
+  EXPECT_TRUE(ex->extract({}).lines.empty());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const engrais::geometry::PointSet bad{
+      {nan, 0.0, 1.0}, {inf, 1.0, 1.0}, {0.0, nan, 1.0}, {1.0, -inf, 1.0}, {nan, nan, 1.0}};
+  const Result r = ex->extract(bad);
+  EXPECT_TRUE(r.lines.empty());
+  EXPECT_EQ(r.input_points, 0U);
+  // An all-invalid scan through the filter's conversion, then a valid one still works.
+  const std::vector<float> ranges(360, std::numeric_limits<float>::quiet_NaN());
+  EXPECT_TRUE(engrais::lidar_filter::scan_to_points({ranges, -1.57, 0.0087, 0.1, 4.0}).empty());
+  const Scene scene = make_scene({1.5, 0.0, 0.0});
+  EXPECT_TRUE(finds_nearest_rows(ex->extract(scene.points), scene));
+}
+
+TEST_P(EachAlgorithm, BestEnergyNeverRisesWithMoreIterations) {
+  // Guards D1 (pearl/ruby kept the worse configuration's energy as the reference) and D2 (the
+  // one-point variants returned the last iteration): with one seed the first k iterations are
+  // the same whatever max_iterations is, so the returned energy must not rise with it.
+  const Scene scene = make_scene({1.3, 0.1, 8.0, 8, 0.0, 0.0, 12});
+  for (std::uint64_t seed : {1U, 2U}) {
+    double previous = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k <= 10; k += 3) {
+      Params p;
+      p.max_iterations = k;
+      const Result r = make_line_extractor(GetParam(), p, seed)->extract(scene.points);
+      // Guards D3: an emptied model contributed -1e20; energies stay finite and non-negative.
+      EXPECT_TRUE(std::isfinite(r.energy));
+      EXPECT_GE(r.energy, 0.0);
+      EXPECT_LE(r.energy, previous) << "max_iterations " << k << " seed " << seed;
+      previous = r.energy;
+    }
+  }
+}
+
+TEST_P(EachAlgorithm, LinesAreFiniteWithTheirExtentAndSupport) {
+  const Scene scene = make_scene({1.0, 0.0, 15.0, 10, 0.0, 0.0, 21});
+  Params p;
+  p.weighted_fit = true;
+  auto ex = make_line_extractor(GetParam(), p, 3);
+  EXPECT_EQ(ex->name(), GetParam());
+  const Result r = ex->extract(scene.points);
+  ASSERT_FALSE(r.lines.empty());
+  EXPECT_GT(r.input_points, 0U);
+  EXPECT_LE(r.input_points, scene.points.size());
+  for (const auto& l : r.lines) {
+    EXPECT_TRUE(std::isfinite(l.slope) && std::isfinite(l.intercept));
+    EXPECT_LE(l.x_min, l.x_max);
+    EXPECT_GE(l.support, p.min_model_points);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Findlines, EachAlgorithm, ::testing::ValuesIn(algorithm_names()),
                          param_name);
+
+TEST(OnePointVariants, ClusterTheInput) {
+  const Scene scene = make_scene({1.5, 0.0, 0.0});
+  for (const auto* name : {"rgop", "rgoppn", "rgoppni"}) {
+    const Result r = make_line_extractor(name, {}, 1)->extract(scene.points);
+    EXPECT_LT(r.input_points, scene.points.size() / 2) << name;
+  }
+  EXPECT_EQ(make_line_extractor("pearl", {}, 1)->extract(scene.points).input_points,
+            scene.points.size());
+}
+
+TEST(PosNegSplit, NeverCrossesModelsInTheFigure23Case) {
+  // Seed figure 2.3: the sensor turned 20 degrees to the left, so the row on its left (positive
+  // intercept) reaches y < 0 at about 2.2 m. Seeding lines from "y >= 0" and "y < 0" points
+  // would mix its far points with the right row's; the split along the rows must not, and the
+  // left row must keep its far, y < 0, points.
+  for (const auto* name : {"rgoppn", "rgoppni"}) {
+    for (std::uint64_t seed : {1U, 2U, 3U, 4U}) {
+      const Scene scene = make_scene({1.5, 0.0, 20.0, 0, 0.0, 0.0, seed});
+      const TrueLine left = row_in_sensor(scene.row_y[3], scene.sensor);
+      ASSERT_GT(left.intercept, 0.0);
+      ASSERT_LT(left.slope * 3.5 + left.intercept, 0.0);
+      auto ex = make_line_extractor(name, {}, seed);
+      for (int call = 0; call < 3; ++call) {
+        const Result r = ex->extract(scene.points);
+        EXPECT_TRUE(finds_nearest_rows(r, scene)) << name << " seed " << seed;
+        const TrueLine right = row_in_sensor(scene.row_y[2], scene.sensor);
+        const auto side = [&](const engrais::geometry::Line& l, double x) {
+          // Offset from the lane centre line, along the sensor's y.
+          return l.y_at(x) - (left.slope * x + (left.intercept + right.intercept) / 2);
+        };
+        bool reaches_far = false;
+        for (const auto& l : r.lines) {
+          // A crossing model (figure 2.3) goes from one side of the lane to the other where it
+          // has points.
+          EXPECT_GT(side(l, l.x_min) * side(l, l.x_max), 0.0)
+              << name << " seed " << seed << " call " << call << ": a=" << l.slope
+              << " b=" << l.intercept << " n=" << l.support << " x " << l.x_min << ".." << l.x_max;
+          reaches_far = reaches_far || (matches(l, left, 0.02, 1.0) && l.x_max > 2.5);
+        }
+        EXPECT_TRUE(reaches_far) << "the left row lost its y < 0 points: " << name << " seed "
+                                 << seed << " call " << call;
+      }
+    }
+  }
+}
+
+TEST(Factory, KnowsTheSixNamesAndListsThemForAnUnknownOne) {
+  const auto names = algorithm_names();
+  ASSERT_EQ(names.size(), 6U);
+  for (const auto n : names) EXPECT_EQ(make_line_extractor(n)->name(), n);
+  try {
+    make_line_extractor("ransac");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ransac"), std::string::npos);
+    for (const auto n : names) EXPECT_NE(what.find(std::string(n)), std::string::npos) << what;
+  }
+}
+
+TEST(Factory, ValidatesParamsNamingTheField) {
+  Params p;
+  p.outlier_distance = -1.0;
+  try {
+    make_line_extractor("rgop", p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("outlier_distance"), std::string::npos);
+  }
+  p = {};
+  p.population_size = 100;  // rgoppni keeps one bit per line
+  EXPECT_THROW(make_line_extractor("rgoppni", p), std::invalid_argument);
+}
+
+TEST(Ruby, RemembersTheLastCallsLinesUntilReset) {
+  const Scene scene = make_scene({1.5, 0.0, 0.0});
+  auto ex = make_line_extractor("rgop", {}, 1);
+  ex->extract(scene.points);
+  // With a single iteration and no outlier left to seed from, only remembered lines can explain
+  // the rows.
+  Params p;
+  p.max_iterations = 1;
+  p.population_size = 1;
+  auto fresh = make_line_extractor("rgop", p, 1);
+  fresh->extract(scene.points);
+  const Result again = fresh->extract(scene.points);
+  EXPECT_FALSE(again.lines.empty());
+  fresh->reset();
+  EXPECT_LE(fresh->extract(scene.points).lines.size(), 1U);
+}

@@ -14,6 +14,8 @@ namespace {
 // Consecutive points farther apart than this are not taken as neighbours on one row when the
 // first call estimates the row direction (stems are 0.15-0.3 m apart, rows 1-1.5 m).
 constexpr double kSlopeProbeGap = 0.6;
+// Distances below the range noise do not gain more weight in the L1 reweighting.
+constexpr double kL1Floor = 0.01;
 
 }  // namespace
 
@@ -57,9 +59,16 @@ void Engine::prepare(std::span<const geometry::Point2> raw) {
   }
   const std::size_t n = points_.size();
   build_knn_neighbourhood(points_, params_.neighbourhood_k, params_.zeta, params_.lambda,
-                          neighbourhood_);
+                          neighbourhood_, params_.neighbourhood_scan_order);
   label_.assign(n, kOutlierLabel);
   mask_.assign(n, 0);
+  point_side_.assign(n, 0);
+  if (variant_.split_sides) {
+    const double s = side_slope();
+    for (std::size_t p = 0; p < n; ++p) {
+      point_side_[p] = points_[p].y - s * points_[p].x >= 0.0 ? 1 : -1;
+    }
+  }
   models_.clear();
   if (variant_.persistent) {
     for (Model m : carried_) {
@@ -97,19 +106,17 @@ void Engine::build_pools() {
     if (variant_.shared_points || label_[p] == kOutlierLabel) pool_.push_back(p);
   }
   if (!variant_.split_sides) return;
-  // Figure 2.3: a line seeded with points from both sides of the robot crosses the rows. The
-  // sides are split by a line through the sensor along the rows (the previous call's lines, or
-  // the estimate above), not by the sign of y: with the robot at an angle, the far points of
-  // the row on the left have y < 0 and would otherwise seed crossing lines.
-  const double s = side_slope();
+  // Figure 2.3: a line that takes points from both sides of the robot crosses the rows, so a
+  // line seeded on one side may only take points of that side (seed 2.5: "those models can only
+  // pick positive and negative points"). The sides are split by a line through the sensor along
+  // the rows (the previous call's lines, or the estimate in side_slope()), not by the sign of y:
+  // with the robot at an angle, the far points of the row on the left have y < 0.
   pos_pool_.clear();
   neg_pool_.clear();
-  for (const std::uint32_t p : pool_) {
-    (points_[p].y - s * points_[p].x >= 0.0 ? pos_pool_ : neg_pool_).push_back(p);
-  }
+  for (const std::uint32_t p : pool_) (point_side_[p] > 0 ? pos_pool_ : neg_pool_).push_back(p);
 }
 
-void Engine::sample_from(const std::vector<std::uint32_t>& pool, std::size_t count) {
+void Engine::sample_from(const std::vector<std::uint32_t>& pool, std::size_t count, int side) {
   const std::size_t k = params_.samples_per_model;
   if (pool.size() < k) return;
   std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
@@ -128,6 +135,7 @@ void Engine::sample_from(const std::vector<std::uint32_t>& pool, std::size_t cou
     if (const auto line = acc.solve(fit_.orthogonal)) {
       Model m;
       m.set_line(line->slope, line->intercept);
+      m.side = side;
       models_.push_back(m);
     }
   }
@@ -148,10 +156,10 @@ void Engine::populate() {
   }
   if (count == 0) return;
   if (variant_.split_sides) {
-    sample_from(pos_pool_, count / 2);
-    sample_from(neg_pool_, count - count / 2);
+    sample_from(pos_pool_, count / 2, 1);
+    sample_from(neg_pool_, count - count / 2, -1);
   } else {
-    sample_from(pool_, count);
+    sample_from(pool_, count, 0);
   }
 }
 
@@ -198,7 +206,7 @@ void Engine::fuse() {
       if (!flags_[j]) continue;
       const Model& mi = models_[i];
       const Model& mj = models_[j];
-      if (std::abs(mi.a - mj.a) > params_.same_slope_threshold ||
+      if (mi.side != mj.side || std::abs(mi.a - mj.a) > params_.same_slope_threshold ||
           std::abs(mi.b - mj.b) > params_.same_intercept_threshold) {
         continue;
       }
@@ -249,7 +257,9 @@ void Engine::assign() {
     for (std::size_t p = 0; p < n; ++p) {
       std::uint64_t mask = 0;
       for (std::size_t j = 0; j < m; ++j) {
-        if (models_[j].distance(points_[p]) < limit) mask |= std::uint64_t{1} << j;
+        if (may_take(models_[j], p) && models_[j].distance(points_[p]) < limit) {
+          mask |= std::uint64_t{1} << j;
+        }
       }
       mask_[p] = mask;
     }
@@ -258,6 +268,7 @@ void Engine::assign() {
       double best = limit;
       std::int32_t label = kOutlierLabel;
       for (std::size_t j = 0; j < m; ++j) {
+        if (!may_take(models_[j], p)) continue;
         const double d = models_[j].distance(points_[p]);
         if (d < best) {
           best = d;
@@ -304,23 +315,31 @@ void Engine::update_stats() {
 
 void Engine::refit(const std::vector<char>* only) {
   const std::size_t m = models_.size();
-  acc_.assign(m, LineAccumulator{});
-  for (std::size_t p = 0; p < points_.size(); ++p) {
-    const geometry::Point2& pt = points_[p];
-    const double w = fit_.weighted ? pt.weight : 1.0;
-    if (variant_.shared_points) {
-      for (std::uint64_t bits = mask_[p]; bits != 0; bits &= bits - 1) {
-        acc_[static_cast<std::size_t>(std::countr_zero(bits))].add(pt, w);
+  // Pass 0 is least squares; each further pass reweights by 1 / distance (IRLS), which moves the
+  // fit towards eq. 2.3's sum of distances and away from weeds inside the outlier band.
+  for (std::size_t pass = 0; pass <= params_.l1_refit_passes; ++pass) {
+    acc_.assign(m, LineAccumulator{});
+    const auto add = [&](std::size_t j, const geometry::Point2& pt, double w) {
+      if (pass > 0) w /= std::max(models_[j].distance(pt), kL1Floor);
+      acc_[j].add(pt, w);
+    };
+    for (std::size_t p = 0; p < points_.size(); ++p) {
+      const geometry::Point2& pt = points_[p];
+      const double w = fit_.weighted ? pt.weight : 1.0;
+      if (variant_.shared_points) {
+        for (std::uint64_t bits = mask_[p]; bits != 0; bits &= bits - 1) {
+          add(static_cast<std::size_t>(std::countr_zero(bits)), pt, w);
+        }
+      } else if (label_[p] >= 0) {
+        add(static_cast<std::size_t>(label_[p]), pt, w);
       }
-    } else if (label_[p] >= 0) {
-      acc_[static_cast<std::size_t>(label_[p])].add(pt, w);
     }
-  }
-  for (std::size_t j = 0; j < m; ++j) {
-    if (only != nullptr && !(*only)[j]) continue;
-    // A degenerate member set keeps the previous line instead of producing NaN (D11).
-    if (const auto line = acc_[j].solve(fit_.orthogonal)) {
-      models_[j].set_line(line->slope, line->intercept);
+    for (std::size_t j = 0; j < m; ++j) {
+      if (only != nullptr && !(*only)[j]) continue;
+      // A degenerate member set keeps the previous line instead of producing NaN (D11).
+      if (const auto line = acc_[j].solve(fit_.orthogonal)) {
+        models_[j].set_line(line->slope, line->intercept);
+      }
     }
   }
   update_stats();

@@ -40,6 +40,7 @@ struct Model {
   double x_min = 0.0, x_max = 0.0;
   int parallel = 1;
   double fitness = 0.0;
+  int side = 0;  // rgoppn/rgoppni: +1 seeded left of the robot, -1 right, 0 unrestricted
 
   void set_line(double slope, double intercept);
   double distance(const geometry::Point2& p) const { return std::abs(nx * p.x + ny * p.y + c); }
@@ -56,7 +57,10 @@ class Engine {
   void prepare(std::span<const geometry::Point2> raw);
   void build_pools();
   void populate();
-  void sample_from(const std::vector<std::uint32_t>& pool, std::size_t count);
+  void sample_from(const std::vector<std::uint32_t>& pool, std::size_t count, int side);
+  bool may_take(const Model& m, std::size_t p) const {
+    return m.side == 0 || m.side == point_side_[p];
+  }
   void fuse();
   void assign();
   void update_stats();
@@ -92,6 +96,7 @@ class Engine {
 
   // scratch
   std::vector<std::uint32_t> pool_, pos_pool_, neg_pool_;
+  std::vector<int> point_side_;  // +1 / -1 for the split variants, 0 otherwise
   std::vector<std::int32_t> remap_, into_;
   std::vector<char> absorbed_;
   std::vector<char> flags_;

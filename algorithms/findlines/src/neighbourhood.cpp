@@ -9,13 +9,13 @@
 namespace engrais::findlines {
 
 void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size_t k, double zeta,
-                             double lambda, Neighbourhood& out) {
+                             double lambda, Neighbourhood& out, std::size_t scan_order) {
   const std::size_t n = points.size();
   out.edges.clear();
   out.offsets.assign(n + 1, 0);
   out.adjacent.clear();
   out.adjacent_weight.clear();
-  if (n < 2 || k == 0) return;
+  if (n < 2) return;
   k = std::min(k, n - 1);
 
   double min_x = points[0].x, max_x = min_x, min_y = points[0].y, max_y = min_y;
@@ -34,10 +34,15 @@ void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size
             [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
 
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  pairs.reserve(n * k);
+  pairs.reserve(n * (k + scan_order));
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::size_t d = 1; d <= scan_order && i + d < n; ++d) {
+      pairs.emplace_back(i, static_cast<std::uint32_t>(i + d));
+    }
+  }
   std::vector<std::pair<double, std::uint32_t>> best;  // max-heap on squared distance
   best.reserve(k + 1);
-  for (std::size_t r = 0; r < n; ++r) {
+  for (std::size_t r = 0; r < n && k > 0; ++r) {
     const std::uint32_t i = order[r];
     best.clear();
     const auto consider = [&](std::uint32_t j) {

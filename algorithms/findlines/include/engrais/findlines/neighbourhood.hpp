@@ -27,9 +27,12 @@ struct Neighbourhood {
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
 };
 
-// q is in N(p) when q is among the k nearest points of p or p among those of q. Found by a sweep
-// over the points sorted along their wider axis, so no tree is built (n <= a few hundred).
+// q is in N(p) when q is among the k nearest points of p or p among those of q, or when the two
+// are at most `scan_order` apart in the input order. The kNN alone leaves one stem's dozen raw
+// returns as an island linked to nothing else; consecutive returns of a scan join neighbouring
+// stems of the row being swept, and a pair across rows costs nothing (w ~ 0 beyond 3 zeta).
+// The kNN is found by a sweep over the points sorted along their wider axis (no tree).
 void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size_t k, double zeta,
-                             double lambda, Neighbourhood& out);
+                             double lambda, Neighbourhood& out, std::size_t scan_order = 0);
 
 }  // namespace engrais::findlines

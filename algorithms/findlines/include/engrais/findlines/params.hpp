@@ -46,8 +46,9 @@ struct Params {
   // --- centre-of-mass clustering (one-point variants, seed 2.4) ---
   double cluster_epsilon = 0.10;  // m, between consecutive points (the original: 5 cm, D6)
 
-  // --- neighbourhood N of eq. 2.1: symmetric k nearest neighbours (Euclidean) ---
-  std::size_t neighbourhood_k = 4;
+  // --- neighbourhood N of eq. 2.1 (see neighbourhood.hpp) ---
+  std::size_t neighbourhood_k = 4;           // symmetric k nearest neighbours (Euclidean)
+  std::size_t neighbourhood_scan_order = 1;  // plus the next points in scan order
 
   // --- labelling ---
   // On raw points (pearl, ruby, ruby-genetic) one stem gives up to ~15 returns and a line
@@ -61,6 +62,9 @@ struct Params {
   // --- line fits ---
   bool orthogonal_fit = true;  // total least squares (eq. 2.3 is perpendicular); false = OLS y(x)
   bool weighted_fit = false;   // weight clustered points by the returns they stand for
+  // Eq. 2.3 minimises the sum of distances (L1), not of their squares: after the least-squares
+  // refit this many reweighted passes approach it (0: plain least squares, as the original).
+  std::size_t l1_refit_passes = 2;
 
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
