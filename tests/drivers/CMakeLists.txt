@@ -4,7 +4,9 @@ add_executable(engrais_drivers_tests
   ezwheel_protocol_test.cpp
   wheel_link_test.cpp
   safety_test.cpp
-  sick_cola_b_test.cpp)
+  sick_cola_b_test.cpp
+  sick_tim_component_test.cpp
+  motor_bridge_component_test.cpp)
 target_include_directories(engrais_drivers_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(engrais_drivers_tests PRIVATE
   engrais::ezwheel engrais::safety engrais::sick_tim
