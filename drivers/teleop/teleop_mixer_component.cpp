@@ -1,0 +1,73 @@
+// engrais::TeleopMixer: chooses who drives the wheels. Manual mode: the teleop set point (linear,
+// angular) becomes rim speeds for a differential drive of track 0.55 m, and only while the
+// deadman is held. Automatic mode: the navigation's wheel command passes through. A teleop
+// emergency forces zeros in both modes; every mode change sends one zero command first.
+#include <cmath>
+
+#include "engrais/components/conversions.hpp"
+#include "engrais/composition/component.hpp"
+#include "engrais/teleop/teleop_mapper.hpp"
+#include "teleop_outputs.hpp"
+
+namespace engrais::drivers {
+
+using composition::Context;
+using engrais_msgs::msg::DriveMode;
+using engrais_msgs::msg::TeleopCommand;
+using engrais_msgs::msg::WheelCommand;
+
+class TeleopMixerComponent final : public composition::Component {
+ public:
+  explicit TeleopMixerComponent(Context& context) : context_(context) {
+    const auto& p = context.parameters();
+    track_ = p.get<double>("track", 0.55);
+    p.check(track_ > 0.0 && std::isfinite(track_), "track", "must be positive (metres)");
+    max_wheel_speed_ = p.get<double>("max_wheel_speed", 0.7);
+    p.check(max_wheel_speed_ > 0.0 && std::isfinite(max_wheel_speed_), "max_wheel_speed",
+            "must be positive (m/s)");
+    mode_ = read_mode(p, "initial_mode");
+    out_ = context.publisher<WheelCommand>("command");
+    context.subscribe<TeleopCommand>("teleop", [this](const std::shared_ptr<const TeleopCommand>& m) {
+      emergency_ = m->emergency();
+      if (mode_ != teleop::Mode::kManual && !emergency_) return;
+      const bool move = m->deadman() && !emergency_;
+      const auto w = move ? teleop::mix(m->linear(), m->angular(), track_, max_wheel_speed_)
+                          : teleop::WheelSpeeds{};
+      send(w.left, w.right);
+    });
+    context.subscribe<WheelCommand>("auto_command", [this](const std::shared_ptr<const WheelCommand>& m) {
+      if (mode_ != teleop::Mode::kAutomatic || emergency_) return;
+      out_.publish(m);  // passed through untouched, header included
+    });
+    context.subscribe<DriveMode>("mode", [this](const std::shared_ptr<const DriveMode>& m) {
+      const auto mode = m->mode() == 1 ? teleop::Mode::kAutomatic : teleop::Mode::kManual;
+      if (mode == mode_) return;
+      mode_ = mode;
+      send(0.0, 0.0);
+      context_.logger().info() << "wheels now driven by "
+                               << (mode_ == teleop::Mode::kManual ? "teleop" : "navigation");
+    });
+  }
+
+ private:
+  void send(double left, double right) {
+    WheelCommand c;
+    c.header(components::make_header(context_.now(), "base_link"));
+    c.left(left);
+    c.right(right);
+    out_.publish(std::move(c));
+  }
+
+  Context& context_;
+  double track_ = 0.55;
+  double max_wheel_speed_ = 0.7;
+  teleop::Mode mode_ = teleop::Mode::kManual;
+  bool emergency_ = false;
+  composition::Publisher<WheelCommand> out_;
+};
+
+}  // namespace engrais::drivers
+
+ENGRAIS_REGISTER_COMPONENT(engrais::drivers::TeleopMixerComponent, "engrais::TeleopMixer",
+                           "manual: TeleopCommand -> WheelCommand (track 0.55 m); automatic: "
+                           "navigation WheelCommand passed through")
