@@ -1,0 +1,145 @@
+// Time per scan and accuracy of the six findlines algorithms and PCL's sequential RANSAC on the
+// same scans of the four paper fields. Counters: median_us / p99_us per scan (thread CPU time),
+// points (input
+// after clustering), recall / precision of the true rows (intercept within 5 cm, angle within
+// 2 deg), icpt_err_cm (mean |intercept error| of the found rows).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <functional>
+#include <numbers>
+#include <string>
+
+#include "engrais/findlines/clustering.hpp"
+#include "engrais/findlines/line_extractor.hpp"
+#include "pcl_baseline.hpp"
+#include "scenarios.hpp"
+
+namespace {
+
+using engrais::findlines::Result;
+using engrais::findlines::bench::ScanCase;
+
+struct Accuracy {
+  double rows = 0, found = 0, lines = 0, good = 0, error = 0;
+
+  static bool near(const engrais::geometry::Line& l, const engrais::findlines::bench::TrueRow& r) {
+    return std::abs(l.intercept - r.intercept) <= 0.05 &&
+           std::abs(std::atan(l.slope) - std::atan(r.slope)) <= 2.0 * std::numbers::pi / 180;
+  }
+  void add(const Result& res, const ScanCase& c) {
+    for (const auto& row : c.rows) {
+      if (!row.visible) continue;
+      ++rows;
+      double best = 1e9;
+      for (const auto& l : res.lines) {
+        if (near(l, row)) best = std::min(best, std::abs(l.intercept - row.intercept));
+      }
+      if (best < 1e9) {
+        ++found;
+        error += best;
+      }
+    }
+    for (const auto& l : res.lines) {
+      ++lines;
+      good += std::any_of(c.rows.begin(), c.rows.end(), [&](const auto& r) { return near(l, r); });
+    }
+  }
+};
+
+using Runner = std::function<Result(const ScanCase&)>;
+
+// Per-scan time as this thread's CPU time, so that other work on the machine does not inflate it.
+double thread_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+void run(benchmark::State& state, const std::function<Runner()>& make) {
+  const auto& scans = engrais::findlines::bench::all_scans();
+  Runner runner = make();
+  std::vector<double> us;
+  us.reserve(scans.size());
+  Accuracy acc;
+  double points = 0;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const ScanCase& c = scans[i++ % scans.size()];
+    const double t0 = thread_us();
+    Result r = runner(c);
+    const double t1 = thread_us();
+    benchmark::DoNotOptimize(r);
+    us.push_back(t1 - t0);
+    acc.add(r, c);
+    points += static_cast<double>(r.input_points);
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["median_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  state.counters["points"] = points / static_cast<double>(us.size());
+  state.counters["recall"] = acc.found / std::max(acc.rows, 1.0);
+  state.counters["precision"] = acc.good / std::max(acc.lines, 1.0);
+  state.counters["icpt_err_cm"] = 100.0 * acc.error / std::max(acc.found, 1.0);
+  state.counters["lines"] = acc.lines / static_cast<double>(us.size());
+}
+
+// The algorithms push returns by pi/4 r_stem to the stem centre; PCL gets the same points so
+// that its accuracy is comparable.
+engrais::geometry::PointSet corrected(const engrais::geometry::PointSet& in, bool cluster) {
+  const double push = std::numbers::pi / 4 * engrais::findlines::Params{}.stem_radius;
+  engrais::geometry::PointSet out;
+  for (const auto& p : in) {
+    const double k = 1.0 + push / std::hypot(p.x, p.y);
+    out.push_back({p.x * k, p.y * k, p.weight});
+  }
+  return cluster ? engrais::findlines::cluster_center_of_mass(out, 0.10) : out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto& scans = engrais::findlines::bench::all_scans();
+  std::printf("%zu scans rendered by the %s\n", scans.size(),
+              engrais::findlines::bench::renderer_name());
+  const auto iterations = static_cast<benchmark::IterationCount>(scans.size());
+  for (const auto name : engrais::findlines::algorithm_names()) {
+    benchmark::RegisterBenchmark(
+        std::string(name).c_str(),
+        [name](benchmark::State& s) {
+          run(s, [name] {
+            // One extractor per lidar, as on the robot; scans come in driving order.
+            auto front = std::shared_ptr(engrais::findlines::make_line_extractor(name, {}, 1));
+            auto back = std::shared_ptr(engrais::findlines::make_line_extractor(name, {}, 2));
+            return Runner([front, back](const ScanCase& c) {
+              return (c.lidar == 0 ? front : back)->extract(c.points);
+            });
+          });
+        })
+        ->Iterations(iterations)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  for (const bool cluster : {false, true}) {
+    benchmark::RegisterBenchmark(cluster ? "pcl-ransac-clustered" : "pcl-ransac",
+                                 [cluster](benchmark::State& s) {
+                                   run(s, [cluster] {
+                                     return Runner([cluster](const ScanCase& c) {
+                                       engrais::findlines::bench::RansacOptions opt;
+                                       opt.min_inliers = cluster ? 4 : 8;
+                                       const auto pts = corrected(c.points, cluster);
+                                       return engrais::findlines::bench::pcl_sequential_ransac(pts,
+                                                                                               opt);
+                                     });
+                                   });
+                                 })
+        ->Iterations(iterations)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
