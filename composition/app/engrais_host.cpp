@@ -1,9 +1,13 @@
 // engrais-host: runs a component graph, whole or one host's share of it.
 #include <CLI/CLI.hpp>
 
+#include <pthread.h>
+
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
@@ -11,11 +15,53 @@
 
 namespace {
 
-engrais::composition::Host* g_host = nullptr;
+// SIGINT and SIGTERM are blocked in every thread (Fast DDS starts its threads inside the Host
+// constructor and inherits the mask) and taken by this thread with sigwait, so the host is stopped
+// from ordinary code: waking the executor's condition variable is not async-signal-safe, and a
+// signal handler doing it could deadlock. A second signal ends the process at once.
+class StopSignals {
+ public:
+  StopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    sigaddset(&set_, SIGUSR1);  // only from the destructor: ends the waiter
+    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+    waiter_ = std::thread([this] { wait(); });
+  }
+  ~StopSignals() {
+    attach(nullptr);
+    pthread_kill(waiter_.native_handle(), SIGUSR1);
+    waiter_.join();
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
 
-void on_signal(int) {
-  if (g_host) g_host->request_stop(0);
-}
+  // A stop that arrived while the host was being built is passed on as soon as it exists.
+  void attach(engrais::composition::Host* host) {
+    std::lock_guard lock(mutex_);
+    host_ = host;
+    if (host_ && requested_) host_->request_stop(0);
+  }
+
+ private:
+  void wait() {
+    for (;;) {
+      int sig = 0;
+      if (sigwait(&set_, &sig) != 0 || sig == SIGUSR1) return;
+      std::lock_guard lock(mutex_);
+      if (requested_) std::_Exit(128 + sig);
+      requested_ = true;
+      if (host_) host_->request_stop(0);
+    }
+  }
+
+  sigset_t set_;
+  std::mutex mutex_;
+  engrais::composition::Host* host_ = nullptr;
+  bool requested_ = false;
+  std::thread waiter_;
+};
 
 }  // namespace
 
@@ -63,13 +109,15 @@ int main(int argc, char** argv) {
     if (duration > 0) options.duration = from_seconds(duration);
     options.discovery_server = discovery;
     options.log_sink = std::make_shared<StderrSink>(verbose ? LogLevel::kDebug : LogLevel::kInfo);
+    StopSignals stop_signals;
     Host host(load_graph(graph_path), options);
-    g_host = &host;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    const int code = host.run();
-    g_host = nullptr;
-    return code;
+    stop_signals.attach(&host);
+    // Detached before the host is destroyed, on every way out.
+    struct Detach {
+      StopSignals& signals;
+      ~Detach() { signals.attach(nullptr); }
+    } detach{stop_signals};
+    return host.run();
   } catch (const GraphError& e) {
     std::cerr << "engrais-host: " << e.what() << "\n";
     return 2;

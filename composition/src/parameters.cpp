@@ -115,6 +115,16 @@ T Parameters::require(std::string_view key) const {
     throw GraphError(location(state_->file, state_->node.Mark()) + ": " + state_->where +
                      ": missing required parameter '" + std::string(key) + "'");
   }
+  // "gain:" with nothing after it is a null value, which get() would replace by T{} in silence.
+  // yaml-cpp places a null at the start of the next line, so the message points at the key.
+  if (state_->node[std::string(key)].IsNull()) {
+    YAML::Mark mark = state_->node.Mark();
+    for (const auto& kv : state_->node) {
+      if (kv.first.as<std::string>() == key) mark = kv.first.Mark();
+    }
+    throw GraphError(location(state_->file, mark) + ": " + state_->where + ": parameter '" +
+                     std::string(key) + "': required, but given no value");
+  }
   return get<T>(key, T{});
 }
 

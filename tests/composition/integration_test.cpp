@@ -192,6 +192,17 @@ TEST(EngraisHostIntegration, DemoGraphInOneProcess) {
   EXPECT_NE(host.log().find("OK: received 200 of 200"), std::string::npos) << host.log();
 }
 
+TEST(EngraisHostIntegration, HostNotInTheGraphExitsWithCode2) {
+  TempDir dir("badhost");
+  Child host({ENGRAIS_HOST_BIN, "--graph", ENGRAIS_DEMO_GRAPH, "--host", "tractor"},
+             dir.path() / "host.log");
+  const auto status = host.wait_for(seconds(20));
+  EXPECT_TRUE(exited_with(status, 2)) << describe(status) << "\n" << host.log();
+  EXPECT_NE(host.log().find("--host 'tractor' is not a host of this graph (hosts: source, sink)"),
+            std::string::npos)
+      << host.log();
+}
+
 // The demo graph split over two engrais-host processes: the sink first, so that it is discovering
 // when the source starts; the checker exits 0 only when all 200 counts arrived in order. The source
 // keeps running after its last message and must stop cleanly on SIGINT.

@@ -60,11 +60,17 @@ TEST(Parameters, UnknownKeyOfAComponentWithoutParameters) {
 
 TEST(Parameters, MissingRequired) {
   const auto p = block("  other: 1\n");
-  const std::string what = error_of([&] { p.require<double>("gain"); });
+  std::string what = error_of([&] { p.require<double>("gain"); });
   EXPECT_NE(what.find("p.yaml:2:3: component 'filter': missing required parameter 'gain'"),
             std::string::npos)
       << what;
   EXPECT_DOUBLE_EQ(block("  gain: 4\n").require<double>("gain"), 4.0);
+  // A key without a value is no value, not a silent zero.
+  what = error_of([&] { block("  gain:\n").require<double>("gain"); });
+  EXPECT_NE(what.find("p.yaml:2:3: component 'filter': parameter 'gain': required, but given no "
+                      "value"),
+            std::string::npos)
+      << what;
 }
 
 TEST(Parameters, WrongTypeNamesExpectedAndGot) {
