@@ -6,6 +6,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Every program (engrais-host, engrais-sim, engrais-bench, tests, benchmarks) lands in bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(ENGRAIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENGRAIS_BUILD_BENCH "Build the Google Benchmark programs" ON)

@@ -1,6 +1,18 @@
+# Conversions between messages and the algorithms' plain types, shared by components and drivers.
+add_library(engrais_components_support INTERFACE)
+target_include_directories(engrais_components_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(engrais_components_support INTERFACE engrais::composition engrais::geometry)
+
 # Thin adapters between algorithms and topics. An OBJECT library, so that every registration
 # object reaches the executables that link it (a static archive would let the linker drop them).
 add_library(engrais_components OBJECT
   demo_counter.cpp
-  demo_checker.cpp)
-target_link_libraries(engrais_components PUBLIC engrais::composition PRIVATE engrais_warnings)
+  demo_checker.cpp
+  lidar_filter_component.cpp
+  findlines_component.cpp
+  navigator_component.cpp)
+target_link_libraries(engrais_components
+  PUBLIC engrais_components_support engrais::lidar_filter engrais::findlines engrais::navigation
+  PRIVATE engrais_warnings)
+target_compile_definitions(engrais_components PRIVATE
+  ENGRAIS_DEFAULT_FLL="${PROJECT_SOURCE_DIR}/launch_cfg/fuzzy/engrais_controller.fll")

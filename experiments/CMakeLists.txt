@@ -1,1 +1,14 @@
-engrais_add_subdirectories()
+# Front ends that compose the simulation graph and read its results: engrais-sim (one run) and
+# engrais-bench (the paper's results table over many runs).
+# OBJECT libraries throughout, so the component registrations always reach the programs.
+add_library(engrais_experiments OBJECT src/sim_run.cpp)
+target_include_directories(engrais_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(engrais_experiments
+  PUBLIC engrais::composition engrais::sim engrais_components_support engrais_driver_simulated_field
+  PRIVATE engrais_warnings)
+target_compile_definitions(engrais_experiments PRIVATE
+  ENGRAIS_DEFAULT_SIM_GRAPH="${PROJECT_SOURCE_DIR}/launch_cfg/sim.yaml")
+
+find_package(CLI11 REQUIRED)
+add_executable(engrais-sim app/engrais_sim.cpp)
+target_link_libraries(engrais-sim PRIVATE engrais_experiments engrais_components engrais_drivers engrais::findlines CLI11::CLI11 engrais_warnings)

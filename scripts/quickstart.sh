@@ -4,9 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh release
-if [ -x build/release/sim/engrais-sim ]; then
+if [ -x build/release/bin/engrais-sim ]; then
   args=("$@")
   [ ${#args[@]} -gt 0 ] || args=(--field engrais1 --algorithm rgop --seed 1 --out out/quickstart)
-  exec build/release/sim/engrais-sim "${args[@]}"
+  exec build/release/bin/engrais-sim "${args[@]}"
 fi
-exec build/release/composition/engrais-host --graph launch_cfg/demo.yaml
+exec build/release/bin/engrais-host --graph launch_cfg/demo.yaml

@@ -179,6 +179,13 @@ std::vector<std::string> Host::local_components() const {
   return names;
 }
 
+Component* Host::find_component(std::string_view name) const {
+  for (const auto& [n, c] : components_) {
+    if (n == name) return c.get();
+  }
+  return nullptr;
+}
+
 void Host::request_stop(int exit_code) {
   executor_->request_stop(exit_code);
 }

@@ -43,6 +43,9 @@ class Host {
   const GraphSpec& graph() const { return graph_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
   std::vector<std::string> local_components() const;
+  // The component of that name running in this process, or nullptr; front ends such as
+  // engrais-sim read a run's results from it once run() has returned.
+  Component* find_component(std::string_view name) const;
   const DdsBridge* dds() const { return dds_.get(); }
 
  private:

@@ -1,0 +1,55 @@
+// engrais::SimulatedField: stands in for both lidars and both wheels, and referees the run.
+// It steps the simulated robot at a fixed physics rate on the graph clock, publishes each lidar's
+// scan and the true pose, takes wheel commands, and at the end writes trajectory.csv,
+// summary.json and trajectory.svg (ground truth computed from the true pose only). Front ends
+// (engrais-sim, engrais-bench) read the run's results from it after the host has run.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engrais/composition/component.hpp"
+#include "engrais/sim/simulation.hpp"
+
+namespace engrais::drivers {
+
+class SimulatedFieldComponent final : public composition::Component {
+ public:
+  explicit SimulatedFieldComponent(composition::Context& context);
+  void start() override;
+  void stop() override;
+
+  const sim::Simulation& simulation() const { return *simulation_; }
+  // The run's summary (score, times, findlines statistics); complete once stop() has run.
+  const sim::RunSummary& summary() const { return summary_; }
+  // (input points, wall seconds) of every findlines call seen on the timing topics.
+  const std::vector<std::pair<double, double>>& findlines_calls() const { return calls_; }
+
+ private:
+  void step();
+  void publish_scan(std::size_t lidar, composition::Time now);
+  void on_nav_state(const engrais_msgs::msg::NavState& state);
+  void finish_summary(double wall_seconds);
+
+  composition::Context& context_;
+  std::unique_ptr<sim::Simulation> simulation_;
+  std::vector<composition::Publisher<sensor_msgs::msg::LaserScan>> scan_publishers_;
+  composition::Publisher<engrais_msgs::msg::Pose2DStamped> truth_publisher_;
+  std::uint64_t truth_every_ = 4;
+  std::uint64_t ticks_ = 0;
+  std::string output_dir_;
+  std::string label_;
+  std::vector<std::string> end_states_;
+  double linger_ = 1.0;
+  bool ending_ = false;
+  std::string final_state_;
+  std::string final_reason_;
+  std::vector<std::pair<double, double>> calls_;
+  std::chrono::steady_clock::time_point wall_start_;
+  sim::RunSummary summary_;
+};
+
+}  // namespace engrais::drivers

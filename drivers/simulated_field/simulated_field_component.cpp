@@ -1,0 +1,216 @@
+#include "engrais/drivers/simulated_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+
+#include "engrais/components/conversions.hpp"
+
+namespace engrais::drivers {
+
+using composition::Context;
+using composition::Parameters;
+
+namespace {
+
+sim::LidarParams read_lidar(const Parameters& p, sim::LidarParams l) {
+  l.frame_id = p.get<std::string>("frame_id", l.frame_id);
+  l.mount.x = p.get<double>("x", l.mount.x);
+  l.mount.y = p.get<double>("y", l.mount.y);
+  l.mount.yaw = p.get<double>("yaw", l.mount.yaw);
+  l.angle_min = p.get<double>("angle_min", l.angle_min);
+  l.angle_max = p.get<double>("angle_max", l.angle_max);
+  l.beam_count = p.get<int>("beams", l.beam_count);
+  l.range_min = p.get<double>("range_min", l.range_min);
+  l.range_max = p.get<double>("range_max", l.range_max);
+  l.rate_hz = p.get<double>("rate", l.rate_hz);
+  l.noise_sigma = p.get<double>("noise_sigma", l.noise_sigma);
+  return l;
+}
+
+sim::RobotParams read_robot(const Parameters& p) {
+  sim::RobotParams r;
+  r.wheel_radius = p.get<double>("wheel_radius", r.wheel_radius);
+  r.wheel_width = p.get<double>("wheel_width", r.wheel_width);
+  r.track = p.get<double>("track", r.track);
+  r.body_length = p.get<double>("body_length", r.body_length);
+  r.body_width = p.get<double>("body_width", r.body_width);
+  r.max_wheel_accel = p.get<double>("max_wheel_accel", r.max_wheel_accel);
+  r.time_constant = p.get<double>("time_constant", r.time_constant);
+  r.max_wheel_speed = p.get<double>("max_wheel_speed", r.max_wheel_speed);
+  r.slip_sigma = p.get<double>("slip_sigma", r.slip_sigma);
+  r.command_noise_sigma = p.get<double>("command_noise_sigma", r.command_noise_sigma);
+  return r;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+}  // namespace
+
+SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(context) {
+  const Parameters& p = context.parameters();
+  const auto field_name = p.require<std::string>("field");
+  const auto fields_dir = p.get<std::string>("fields_dir", ENGRAIS_DEFAULT_FIELDS_DIR);
+  sim::Field field;
+  try {
+    field = sim::load_field(field_name, fields_dir);
+  } catch (const std::exception& e) {
+    p.fail("field", e.what());
+  }
+  sim::SimulationParams params;
+  params.physics_rate_hz = p.get<double>("physics_rate", params.physics_rate_hz);
+  params.trajectory_rate_hz = p.get<double>("trajectory_rate", params.trajectory_rate_hz);
+  params.seed = p.get<std::uint64_t>("seed", context.seed());
+  params.robot = read_robot(p.child("robot"));
+  const Parameters start = p.child("start");
+  params.start = {start.get<double>("x", 0.0), start.get<double>("y", 0.0),
+                  start.get<double>("yaw", 0.0)};
+  const Parameters lidars = p.child("lidars");
+  params.lidars = {read_lidar(lidars.child("front"), sim::front_lidar_params()),
+                   read_lidar(lidars.child("back"), sim::back_lidar_params())};
+  output_dir_ = p.get<std::string>("output_dir", "");
+  label_ = p.get<std::string>("label", "");
+  end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
+  linger_ = p.get<double>("linger", 1.0);
+  p.check(linger_ >= 0, "linger", "must be >= 0 seconds");
+  const double truth_rate = p.get<double>("truth_rate", 50.0);
+  p.check(truth_rate > 0, "truth_rate", "must be positive (Hz)");
+  try {
+    simulation_ = std::make_unique<sim::Simulation>(std::move(field), params);
+  } catch (const std::invalid_argument& e) {
+    p.fail("physics_rate", e.what());
+  }
+  truth_every_ = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(params.physics_rate_hz / truth_rate + 0.5));
+
+  for (const char* name : {"front_scan", "back_scan"}) {
+    scan_publishers_.push_back(context.publisher<sensor_msgs::msg::LaserScan>(name));
+  }
+  truth_publisher_ = context.publisher<engrais_msgs::msg::Pose2DStamped>("truth");
+  context.subscribe<engrais_msgs::msg::WheelCommand>(
+      "wheel_command", [this](const std::shared_ptr<const engrais_msgs::msg::WheelCommand>& m) {
+        if (!std::isfinite(m->left()) || !std::isfinite(m->right())) {
+          context_.logger().warn("ignored a non-finite wheel command");
+          return;
+        }
+        simulation_->set_command({m->left(), m->right()});
+      });
+  for (const auto& topic : p.get<std::vector<std::string>>("timing_topics", {})) {
+    context.subscribe<engrais_msgs::msg::LineSet>(
+        topic, [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
+          calls_.emplace_back(static_cast<double>(m->input_points()), m->compute_time());
+        });
+  }
+  context.subscribe<engrais_msgs::msg::NavState>(
+      "nav_state",
+      [this](const std::shared_ptr<const engrais_msgs::msg::NavState>& m) { on_nav_state(*m); });
+  context.timer(composition::from_seconds(1.0 / params.physics_rate_hz), [this] { step(); });
+}
+
+void SimulatedFieldComponent::start() {
+  wall_start_ = std::chrono::steady_clock::now();
+}
+
+void SimulatedFieldComponent::finish_summary(double wall_seconds) {
+  summary_ = {};
+  summary_.field = simulation_->field().name;
+  summary_.label = label_;
+  summary_.score = simulation_->score();
+  summary_.sim_time = simulation_->time();
+  summary_.wall_time = wall_seconds;
+  if (!calls_.empty()) {
+    std::vector<double> times, points;
+    for (const auto& [n, t] : calls_) {
+      points.push_back(n);
+      times.push_back(t);
+    }
+    const auto count = static_cast<double>(calls_.size());
+    summary_.extra["findlines_time_mean_s"] =
+        std::accumulate(times.begin(), times.end(), 0.0) / count;
+    summary_.extra["findlines_time_median_s"] = percentile(times, 0.5);
+    summary_.extra["findlines_time_p99_s"] = percentile(times, 0.99);
+    summary_.extra["findlines_calls"] = count;
+    summary_.extra["points_per_scan_mean"] =
+        std::accumulate(points.begin(), points.end(), 0.0) / count;
+  }
+  summary_.notes["final_state"] = final_state_;
+  summary_.notes["final_reason"] = final_reason_;
+}
+
+void SimulatedFieldComponent::stop() {
+  finish_summary(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count());
+  const sim::Score& score = summary_.score;
+  context_.logger().info() << (score.success ? "SUCCESS" : "FAILURE") << ": lanes "
+                           << score.lanes_driven_count() << "/" << score.lanes_driven.size()
+                           << ", crushed " << score.crushed.size() << ", MSE " << score.mse
+                           << " m^2, " << summary_.sim_time << " s simulated in "
+                           << summary_.wall_time << " s";
+  if (output_dir_.empty()) return;
+  const std::filesystem::path dir(output_dir_);
+  std::filesystem::create_directories(dir);
+  sim::write_trajectory_csv(dir / "trajectory.csv", simulation_->trajectory());
+  sim::write_summary_json(dir / "summary.json", summary_);
+  const std::string title = summary_.field + (label_.empty() ? "" : " - " + label_) + " - " +
+                            (score.success ? "success" : "failure");
+  sim::write_trajectory_svg(dir / "trajectory.svg", simulation_->field(), simulation_->trajectory(),
+                            score.crushed, title);
+}
+
+void SimulatedFieldComponent::step() {
+  simulation_->step();
+  ++ticks_;
+  const composition::Time now = context_.now();
+  for (std::size_t i : simulation_->fired()) publish_scan(i, now);
+  if (ticks_ % truth_every_ == 0) {
+    engrais_msgs::msg::Pose2DStamped truth;
+    truth.header(components::make_header(now, "field"));
+    truth.pose().x(simulation_->pose().x);
+    truth.pose().y(simulation_->pose().y);
+    truth.pose().theta(simulation_->pose().yaw);
+    truth_publisher_.publish(std::move(truth));
+  }
+}
+
+void SimulatedFieldComponent::publish_scan(std::size_t i, composition::Time now) {
+  const sim::LaserScan& s = simulation_->scan(i);
+  auto m = std::make_shared<sensor_msgs::msg::LaserScan>();
+  m->header(components::make_header(now, s.frame_id));
+  m->angle_min(s.angle_min);
+  m->angle_max(s.angle_max);
+  m->angle_increment(s.angle_increment);
+  m->time_increment(s.time_increment);
+  m->scan_time(s.scan_time);
+  m->range_min(s.range_min);
+  m->range_max(s.range_max);
+  m->ranges(s.ranges);
+  m->intensities(s.intensities);
+  scan_publishers_[i].publish(std::move(m));
+}
+
+void SimulatedFieldComponent::on_nav_state(const engrais_msgs::msg::NavState& state) {
+  if (state.state() != final_state_) {
+    final_state_ = state.state();
+    final_reason_ = state.reason();
+  }
+  if (ending_) return;
+  if (std::find(end_states_.begin(), end_states_.end(), state.state()) != end_states_.end()) {
+    ending_ = true;
+    context_.logger().info() << "navigation reached " << state.state() << " (" << state.reason()
+                             << "); ending the run in " << linger_ << " s";
+    context_.timer(composition::from_seconds(std::max(linger_, 1e-3)),
+                   [this] { context_.shutdown(0); });
+  }
+}
+
+}  // namespace engrais::drivers
+
+ENGRAIS_REGISTER_COMPONENT(engrais::drivers::SimulatedFieldComponent, "engrais::SimulatedField",
+                           "simulated field: both lidars, both wheels and the ground truth (field, "
+                           "lidars, robot, output_dir)")

@@ -1,0 +1,98 @@
+// engrais-sim: drives the simulated robot through one field and writes its trajectory, plot and
+// summary. Exits 0 when the run finished (whether or not the robot succeeded), 2 on bad input.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "engrais/composition/error.hpp"
+#include "engrais/experiments/sim_run.hpp"
+#include "engrais/findlines/line_extractor.hpp"
+#include "engrais/sim/field.hpp"
+
+int main(int argc, char** argv) {
+  using namespace engrais;
+  CLI::App app{
+      "engrais-sim: drives the simulated robot through a field (virtual clock, as fast as the CPU "
+      "allows)"};
+  experiments::SimRunRequest request;
+  std::string start;
+  std::string graph;
+  double max_time = 0;
+  int lanes = 0;
+  bool verbose = false;
+  app.add_option("--field", request.field,
+                 "engrais1|engrais2|engrais3|engrais4 or a CSV of plants (x,y,kind,radius)")
+      ->capture_default_str();
+  app.add_option("--algorithm", request.algorithm, "pearl|ruby|ruby-genetic|rgop|rgoppn|rgoppni")
+      ->capture_default_str();
+  app.add_option("--seed", request.seed, "seed of every random draw of the run")
+      ->capture_default_str();
+  app.add_option("--out", request.out_dir,
+                 "folder for trajectory.csv, trajectory.svg and summary.json")
+      ->required();
+  app.add_option("--lanes", lanes, "lanes to drive (default: the graph's, 5)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--start", start, "start pose X,Y,YAW in the field frame (default 0,0,0)");
+  app.add_option("--max-time", max_time, "seconds of simulated time at most (default: the graph's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--graph", graph, "simulation graph (default: launch_cfg/sim.yaml)");
+  app.add_flag("-v,--verbose", verbose, "log the graph's messages (state transitions, warnings)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    bool known = false;
+    for (auto name : findlines::algorithm_names()) known = known || name == request.algorithm;
+    if (!known) {
+      std::string names;
+      for (auto name : findlines::algorithm_names())
+        names += (names.empty() ? "" : ", ") + std::string(name);
+      throw std::invalid_argument("unknown algorithm '" + request.algorithm + "' (known: " + names +
+                                  ")");
+    }
+    if (!start.empty()) request.start = experiments::parse_pose(start);
+    if (max_time > 0) request.max_time = max_time;
+    if (lanes > 0) request.lanes = lanes;
+    request.graph = graph;
+    request.log_sink = std::make_shared<composition::StderrSink>(
+        verbose ? composition::LogLevel::kInfo : composition::LogLevel::kWarn);
+    const experiments::SimRunResult result = experiments::run_simulation(request);
+    const auto& s = result.summary;
+    std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), request.algorithm.c_str(),
+                static_cast<unsigned long long>(request.seed),
+                s.score.success ? "SUCCESS" : "FAILURE");
+    std::printf("  lanes driven %zu/%zu, crops crushed %zu, in-lane MSE %.3g m^2 (%zu samples)\n",
+                s.score.lanes_driven_count(), s.score.lanes_driven.size(), s.score.crushed.size(),
+                s.score.mse, s.score.mse_samples);
+    std::printf("  %.1f s simulated in %.2f s wall (%.0fx real time); navigation ended in %s%s%s\n",
+                s.sim_time, s.wall_time, s.wall_time > 0 ? s.sim_time / s.wall_time : 0.0,
+                s.notes.count("final_state") ? s.notes.at("final_state").c_str() : "?",
+                s.notes.count("final_reason") && !s.notes.at("final_reason").empty() ? ": " : "",
+                s.notes.count("final_reason") ? s.notes.at("final_reason").c_str() : "");
+    if (s.extra.count("findlines_time_median_s")) {
+      std::printf("  findlines: %.0f calls, median %.1f us, p99 %.1f us, %.1f points per scan\n",
+                  s.extra.at("findlines_calls"), s.extra.at("findlines_time_median_s") * 1e6,
+                  s.extra.at("findlines_time_p99_s") * 1e6, s.extra.at("points_per_scan_mean"));
+    }
+    const auto out = std::filesystem::absolute(request.out_dir);
+    std::printf("  plot: %s\n  trajectory: %s\n  summary: %s\n", (out / "trajectory.svg").c_str(),
+                (out / "trajectory.csv").c_str(), (out / "summary.json").c_str());
+    return 0;
+  } catch (const composition::GraphError& e) {
+    std::cerr << "engrais-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const sim::FieldError& e) {
+    std::cerr << "engrais-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "engrais-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "engrais-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+}

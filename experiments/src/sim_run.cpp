@@ -1,0 +1,84 @@
+#include "engrais/experiments/sim_run.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "engrais/composition/error.hpp"
+#include "engrais/composition/host.hpp"
+#include "engrais/drivers/simulated_field.hpp"
+
+namespace engrais::experiments {
+
+std::filesystem::path default_sim_graph() {
+  return ENGRAIS_DEFAULT_SIM_GRAPH;
+}
+
+geometry::Pose2 parse_pose(const std::string& text) {
+  std::stringstream in(text);
+  geometry::Pose2 pose;
+  char c1 = 0, c2 = 0;
+  if (!(in >> pose.x >> c1 >> pose.y >> c2 >> pose.yaw) || c1 != ',' || c2 != ',' || !in.eof()) {
+    throw std::invalid_argument("start '" + text + "': expected X,Y,YAW (metres, metres, radians)");
+  }
+  return pose;
+}
+
+composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
+  composition::GraphSpec graph =
+      composition::load_graph(r.graph.empty() ? default_sim_graph() : r.graph);
+  graph.seed = r.seed;
+  if (r.max_time) {
+    if (!(*r.max_time > 0)) throw std::invalid_argument("max-time must be positive seconds");
+    graph.duration = composition::from_seconds(*r.max_time);
+  }
+  if (r.lanes && *r.lanes < 1) throw std::invalid_argument("lanes must be at least 1");
+  // A CSV path is made absolute so that the graph's fields_dir does not reinterpret it.
+  std::string field = r.field;
+  if (std::filesystem::exists(field)) field = std::filesystem::absolute(field).string();
+  bool has_field = false;
+  for (auto& c : graph.components) {
+    if (c.type == "engrais::SimulatedField") {
+      has_field = true;
+      c.parameters["field"] = field;
+      c.parameters["label"] = r.algorithm;
+      if (!r.out_dir.empty())
+        c.parameters["output_dir"] = std::filesystem::absolute(r.out_dir).string();
+      if (r.start) {
+        c.parameters["start"]["x"] = r.start->x;
+        c.parameters["start"]["y"] = r.start->y;
+        c.parameters["start"]["yaw"] = r.start->yaw;
+      }
+    } else if (c.type == "engrais::Findlines") {
+      c.parameters["algorithm"] = r.algorithm;
+    } else if (c.type == "engrais::Navigator" && r.lanes) {
+      c.parameters["fsm"]["lanes"] = *r.lanes;
+    }
+  }
+  if (!has_field)
+    throw composition::GraphError(graph.file +
+                                  ": the graph has no engrais::SimulatedField component");
+  return graph;
+}
+
+SimRunResult run_simulation(const SimRunRequest& r) {
+  composition::HostOptions options;
+  options.clock = composition::ClockKind::kVirtual;
+  options.log_sink = r.log_sink ? r.log_sink : std::make_shared<composition::MemorySink>();
+  composition::Host host(compose_sim_graph(r), options);
+  drivers::SimulatedFieldComponent* field = nullptr;
+  for (const auto& c : host.graph().components) {
+    if (c.type == "engrais::SimulatedField") {
+      field = dynamic_cast<drivers::SimulatedFieldComponent*>(host.find_component(c.name));
+    }
+  }
+  if (!field)
+    throw composition::GraphError(host.graph().file + ": the simulated field did not start");
+  SimRunResult result;
+  result.exit_code = host.run();
+  result.summary = field->summary();
+  result.trajectory = field->simulation().trajectory();
+  result.findlines_calls = field->findlines_calls();
+  return result;
+}
+
+}  // namespace engrais::experiments

@@ -1,0 +1,72 @@
+# The simulated robot on a paper field: the same logical graph as launch_cfg/robot.yaml, with the
+# simulated field standing in for both SICK lidars and both Ez-Wheel motors. engrais-sim composes
+# this graph with its command-line overrides (field, algorithm, seed, lanes, start, output).
+#   build/release/bin/engrais-host --graph launch_cfg/sim.yaml      (runs engrais1 with rgop)
+graph:
+  name: engrais-sim
+  seed: 1
+  clock: virtual
+  duration: 900.0   # seconds of simulated time at most; the run ends earlier when the FSM ends
+
+topics:
+  /front/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
+  /back/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
+  /front/points: {type: engrais_msgs/msg/PointSet, reliability: best_effort, depth: 5}
+  /back/points: {type: engrais_msgs/msg/PointSet, reliability: best_effort, depth: 5}
+  /front/lines: {type: engrais_msgs/msg/LineSet, depth: 50}
+  /back/lines: {type: engrais_msgs/msg/LineSet, depth: 50}
+  /wheels/command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
+  /nav/state: {type: engrais_msgs/msg/NavState, depth: 10}
+  /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
+
+components:
+  - name: field
+    type: engrais::SimulatedField
+    parameters:
+      field: engrais1
+      physics_rate: 200.0
+      trajectory_rate: 20.0
+      start: {x: 0.0, y: 0.0, yaw: 0.0}
+      lidars:
+        front: {x: 0.50, y: 0.0, yaw: 0.0, frame_id: sick_front_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0, noise_sigma: 0.01}
+        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793, frame_id: sick_back_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0, noise_sigma: 0.01}
+      timing_topics: [/front/lines, /back/lines]
+      end_states: [End, Lost]
+    remap: {front_scan: /front/scan, back_scan: /back/scan, wheel_command: /wheels/command,
+            truth: /sim/truth, nav_state: /nav/state}
+
+  - name: filter_front
+    type: engrais::LidarFilter
+    parameters:
+      # The simulated lidars see only plants; the annulus drops returns from the robot itself.
+      annulus: {r_min: 0.15, r_max: 4.0}
+      combination: intersection
+    remap: {scan: /front/scan, points: /front/points}
+  - name: filter_back
+    type: engrais::LidarFilter
+    parameters:
+      annulus: {r_min: 0.15, r_max: 4.0}
+      combination: intersection
+    remap: {scan: /back/scan, points: /back/points}
+
+  - name: findlines_front
+    type: engrais::Findlines
+    parameters: {algorithm: rgop}
+    remap: {points: /front/points, lines: /front/lines}
+  - name: findlines_back
+    type: engrais::Findlines
+    parameters: {algorithm: rgop}
+    remap: {points: /back/points, lines: /back/lines}
+
+  - name: navigator
+    type: engrais::Navigator
+    parameters:
+      period: 0.25
+      max_speed: 0.22
+      lidars:
+        front: {x: 0.50, y: 0.0, yaw: 0.0}
+        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
+      selector: {num_lines: 4, init_samples: 10}
+      fsm: {lanes: 5}
+    remap: {front_lines: /front/lines, back_lines: /back/lines, wheel_command: /wheels/command,
+            state: /nav/state}
