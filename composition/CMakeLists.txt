@@ -16,4 +16,4 @@ target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps
 # The host binary links every component and driver; the composition code itself knows none.
 find_package(CLI11 REQUIRED)
 add_executable(engrais-host app/engrais_host.cpp)
-target_link_libraries(engrais-host PRIVATE engrais::composition engrais_components CLI11::CLI11 engrais_warnings)
+target_link_libraries(engrais-host PRIVATE engrais::composition engrais_components engrais_drivers CLI11::CLI11 engrais_warnings)
