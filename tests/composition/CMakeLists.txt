@@ -22,5 +22,11 @@ target_compile_definitions(engrais_composition_integration_tests PRIVATE
   ENGRAIS_DEMO_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/demo.yaml"
   ENGRAIS_DISCOVERY_SERVER_BIN="${ENGRAIS_FAST_DISCOVERY_SERVER}")
 add_dependencies(engrais_composition_integration_tests engrais-host)
+set(integration_env "")
+if(ENGRAIS_SANITIZE MATCHES "thread")
+  # The engrais-host children inherit this; see tsan.supp for why Fast DDS needs suppressions.
+  set(integration_env
+      "TSAN_OPTIONS=halt_on_error=1 suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+endif()
 gtest_discover_tests(engrais_composition_integration_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 60 LABELS integration)
+  PROPERTIES TIMEOUT 60 LABELS integration ENVIRONMENT "${integration_env}")
