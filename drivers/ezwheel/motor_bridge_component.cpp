@@ -97,7 +97,8 @@ class MotorBridgeComponent final : public composition::Component {
     } catch (const std::runtime_error& e) {
       context_.logger().error() << e.what();
     }
-    for (const auto& line : link_->take_events()) context_.logger().warn() << wheel_ << ": " << line;
+    for (const auto& line : link_->take_events())
+      context_.logger().warn() << wheel_ << ": " << line;
     if (auto r = link_->take_reading()) publish(*r);
   }
 

@@ -18,8 +18,8 @@ teleop::KeyboardMapping read_mapping(const Parameters& p) {
   teleop::KeyboardMapping m;
   m.linear = p.get<double>("linear_speed", m.linear);
   m.angular = p.get<double>("angular_speed", m.angular);
-  m.hold = std::chrono::milliseconds(
-      static_cast<int>(1000 * positive_seconds(p, "hold", 0.6, 5.0)));
+  m.hold =
+      std::chrono::milliseconds(static_cast<int>(1000 * positive_seconds(p, "hold", 0.6, 5.0)));
   try {
     m.validate();
   } catch (const std::invalid_argument& e) {
@@ -34,7 +34,8 @@ class KeyboardTeleopComponent final : public composition::Component {
  public:
   explicit KeyboardTeleopComponent(Context& context)
       : context_(context),
-        mapper_(read_mapping(context.parameters()), read_mode(context.parameters(), "initial_mode")),
+        mapper_(read_mapping(context.parameters()),
+                read_mode(context.parameters(), "initial_mode")),
         outputs_(context) {
     const Parameters& p = context.parameters();
     tty_ = p.get<std::string>("tty", "");
@@ -47,18 +48,19 @@ class KeyboardTeleopComponent final : public composition::Component {
     try {
       terminal_ = std::make_unique<teleop::RawTerminal>(tty_);
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error(context_.origin() + ": component '" + context_.name() + "': " +
-                               e.what());
+      throw std::runtime_error(context_.origin() + ": component '" + context_.name() +
+                               "': " + e.what());
     }
     context_.logger().info() << "keyboard teleop: arrows move, space toggles the mode, "
                                 "e = emergency, r = release, x = stop";
-    timers_ = {context_.timer(composition::from_seconds(poll_period_), [this] { poll(); }),
-               context_.timer(composition::from_seconds(publish_period_),
-                              [this] {
-                                outputs_.publish(mapper_.state(context_.now()),
-                                                 mapper_.take_mode_changed());
-                              }),
-               context_.timer(composition::from_seconds(heartbeat_period_), [this] { outputs_.beat(); })};
+    timers_ = {
+        context_.timer(composition::from_seconds(poll_period_), [this] { poll(); }),
+        context_.timer(composition::from_seconds(publish_period_),
+                       [this] {
+                         outputs_.publish(mapper_.state(context_.now()),
+                                          mapper_.take_mode_changed());
+                       }),
+        context_.timer(composition::from_seconds(heartbeat_period_), [this] { outputs_.beat(); })};
   }
 
   void stop() override {
@@ -73,7 +75,8 @@ class KeyboardTeleopComponent final : public composition::Component {
     try {
       std::size_t n;
       while ((n = terminal_->read_available(buf)) > 0) {
-        for (auto key : decoder_.feed(std::span(buf.data(), n))) mapper_.on_key(context_.now(), key);
+        for (auto key : decoder_.feed(std::span(buf.data(), n)))
+          mapper_.on_key(context_.now(), key);
       }
     } catch (const std::runtime_error& e) {
       context_.logger().warn() << e.what();

@@ -41,7 +41,8 @@ class Ps4TeleopComponent final : public composition::Component {
  public:
   explicit Ps4TeleopComponent(Context& context)
       : context_(context),
-        mapper_(read_mapping(context.parameters()), read_mode(context.parameters(), "initial_mode")),
+        mapper_(read_mapping(context.parameters()),
+                read_mode(context.parameters(), "initial_mode")),
         outputs_(context) {
     const Parameters& p = context.parameters();
     device_ = p.get<std::string>("device", "/dev/input/js0");
@@ -54,13 +55,14 @@ class Ps4TeleopComponent final : public composition::Component {
     try {
       joystick_ = std::make_unique<teleop::LinuxJoystick>(device_);
     } catch (const std::runtime_error& e) {
-      throw std::runtime_error(context_.origin() + ": component '" + context_.name() + "': " +
-                               e.what());
+      throw std::runtime_error(context_.origin() + ": component '" + context_.name() +
+                               "': " + e.what());
     }
-    timers_ = {context_.timer(composition::from_seconds(poll_period_), [this] { poll(); }),
-               context_.timer(composition::from_seconds(publish_period_),
-                              [this] { outputs_.publish(mapper_.state(), mapper_.take_mode_changed()); }),
-               context_.timer(composition::from_seconds(heartbeat_period_), [this] { outputs_.beat(); })};
+    timers_ = {
+        context_.timer(composition::from_seconds(poll_period_), [this] { poll(); }),
+        context_.timer(composition::from_seconds(publish_period_),
+                       [this] { outputs_.publish(mapper_.state(), mapper_.take_mode_changed()); }),
+        context_.timer(composition::from_seconds(heartbeat_period_), [this] { outputs_.beat(); })};
   }
 
   void stop() override {

@@ -27,18 +27,20 @@ class TeleopMixerComponent final : public composition::Component {
             "must be positive (m/s)");
     mode_ = read_mode(p, "initial_mode");
     out_ = context.publisher<WheelCommand>("command");
-    context.subscribe<TeleopCommand>("teleop", [this](const std::shared_ptr<const TeleopCommand>& m) {
-      emergency_ = m->emergency();
-      if (mode_ != teleop::Mode::kManual && !emergency_) return;
-      const bool move = m->deadman() && !emergency_;
-      const auto w = move ? teleop::mix(m->linear(), m->angular(), track_, max_wheel_speed_)
-                          : teleop::WheelSpeeds{};
-      send(w.left, w.right);
-    });
-    context.subscribe<WheelCommand>("auto_command", [this](const std::shared_ptr<const WheelCommand>& m) {
-      if (mode_ != teleop::Mode::kAutomatic || emergency_) return;
-      out_.publish(m);  // passed through untouched, header included
-    });
+    context.subscribe<TeleopCommand>(
+        "teleop", [this](const std::shared_ptr<const TeleopCommand>& m) {
+          emergency_ = m->emergency();
+          if (mode_ != teleop::Mode::kManual && !emergency_) return;
+          const bool move = m->deadman() && !emergency_;
+          const auto w = move ? teleop::mix(m->linear(), m->angular(), track_, max_wheel_speed_)
+                              : teleop::WheelSpeeds{};
+          send(w.left, w.right);
+        });
+    context.subscribe<WheelCommand>("auto_command",
+                                    [this](const std::shared_ptr<const WheelCommand>& m) {
+                                      if (mode_ != teleop::Mode::kAutomatic || emergency_) return;
+                                      out_.publish(m);  // passed through untouched, header included
+                                    });
     context.subscribe<DriveMode>("mode", [this](const std::shared_ptr<const DriveMode>& m) {
       const auto mode = m->mode() == 1 ? teleop::Mode::kAutomatic : teleop::Mode::kManual;
       if (mode == mode_) return;

@@ -18,7 +18,8 @@ class TeleopOutputs {
     heartbeat_enabled_ = p.get<bool>("heartbeat", true);
     command_ = context.publisher<engrais_msgs::msg::TeleopCommand>("command");
     mode_ = context.publisher<engrais_msgs::msg::DriveMode>("mode");
-    if (heartbeat_enabled_) heartbeat_ = context.publisher<engrais_msgs::msg::Heartbeat>("heartbeat");
+    if (heartbeat_enabled_)
+      heartbeat_ = context.publisher<engrais_msgs::msg::Heartbeat>("heartbeat");
   }
 
   void publish(const teleop::TeleopState& s, bool mode_changed) {

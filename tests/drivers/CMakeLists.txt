@@ -8,12 +8,14 @@ add_executable(engrais_drivers_tests
   sick_tim_component_test.cpp
   motor_bridge_component_test.cpp
   teleop_test.cpp
-  teleop_component_test.cpp)
+  teleop_component_test.cpp
+  robot_graph_test.cpp)
 target_include_directories(engrais_drivers_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(engrais_drivers_tests PRIVATE
   engrais::ezwheel engrais::safety engrais::sick_tim engrais::teleop
   engrais_driver_ezwheel engrais_driver_safety engrais_driver_sick_tim engrais_driver_teleop
   engrais::composition yaml-cpp GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_drivers_tests PRIVATE
-  ENGRAIS_DRIVERS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  ENGRAIS_DRIVERS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ENGRAIS_ROBOT_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/robot.yaml")
 gtest_discover_tests(engrais_drivers_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

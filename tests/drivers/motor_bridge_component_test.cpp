@@ -50,10 +50,9 @@ TEST(MotorBridgeComponent, DrivesTheSimulatedWheelThroughASerialPort) {
   auto& central = rig.context("central");
   auto commands = central.publisher<WheelCommand>("/wheels/command");
   std::vector<WheelStatus> statuses;
-  central.subscribe<WheelStatus>("/wheels/left/status",
-                                 [&](const std::shared_ptr<const WheelStatus>& m) {
-                                   statuses.push_back(*m);
-                                 });
+  central.subscribe<WheelStatus>(
+      "/wheels/left/status",
+      [&](const std::shared_ptr<const WheelStatus>& m) { statuses.push_back(*m); });
   auto heartbeat = rig.make("engrais::Heartbeat", "heartbeat", "{sender: central}",
                             {{"heartbeat", "/safety/heartbeat"}, {"teleop", "/teleop/command"}});
   auto teleop = central.publisher<engrais_msgs::msg::TeleopCommand>("/teleop/command");
@@ -78,7 +77,7 @@ TEST(MotorBridgeComponent, DrivesTheSimulatedWheelThroughASerialPort) {
   commands.publish(c);
   run(300);
   EXPECT_EQ(wheel.last_velocity(), -18);  // left wheel: forward is counter-clockwise
-  c.left(2.0);  // clamped to 0.7 m/s = 2.52 km/h
+  c.left(2.0);                            // clamped to 0.7 m/s = 2.52 km/h
   commands.publish(c);
   run(100);
   EXPECT_EQ(wheel.last_velocity(), -25);
@@ -122,8 +121,9 @@ TEST(MotorBridgeComponent, DrivesTheSimulatedWheelThroughASerialPort) {
 
 TEST(MotorBridgeComponent, MissingDeviceIsAClearError) {
   testing::ComponentRig rig;
-  auto bridge = rig.make("engrais::MotorBridge", "motor_right",
-                         "{wheel: right, forward_is_clockwise: true, device: /nonexistent/ttyUSB7}");
+  auto bridge =
+      rig.make("engrais::MotorBridge", "motor_right",
+               "{wheel: right, forward_is_clockwise: true, device: /nonexistent/ttyUSB7}");
   try {
     bridge->start();
     FAIL() << "no throw";

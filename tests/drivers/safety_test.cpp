@@ -7,7 +7,9 @@ namespace engrais::safety {
 namespace {
 
 using std::chrono::milliseconds;
-Time ms(int v) { return milliseconds(v); }
+Time ms(int v) {
+  return milliseconds(v);
+}
 
 TEST(HeartbeatWatchdog, SilenceOverHalfASecondStops) {
   HeartbeatWatchdog w;  // seed 6.2: 500 ms

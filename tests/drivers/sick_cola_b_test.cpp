@@ -114,7 +114,7 @@ TEST(ColaB, ConvertsATelegramToALaserScan) {
 
 TEST(ColaB, CorruptFramesAreReportedAndSkipped) {
   auto stream = testing::tcp_stream_from_pcapng(kCapture, 2112);
-  stream[3374 * 2 + 500] ^= 0x01;                   // a flipped bit in frame 3
+  stream[3374 * 2 + 500] ^= 0x01;                                      // a flipped bit in frame 3
   stream.insert(stream.begin() + 3374 * 5, {0x41, 0x42, 0x02, 0x02});  // garbage between frames
   std::vector<std::string> errors;
   const auto frames = frames_of(stream, 777, &errors);

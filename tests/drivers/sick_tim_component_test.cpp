@@ -107,8 +107,9 @@ TEST(SickTimComponent, PublishesTheReplayedScansAndSkipsACorruptOne) {
 
   testing::ComponentRig rig;
   std::vector<std::shared_ptr<const LaserScan>> scans;
-  rig.context("listener").subscribe<LaserScan>(
-      "/back/scan", [&](const std::shared_ptr<const LaserScan>& m) { scans.push_back(m); });
+  rig.context("listener")
+      .subscribe<LaserScan>("/back/scan",
+                            [&](const std::shared_ptr<const LaserScan>& m) { scans.push_back(m); });
   auto lidar = rig.make("engrais::SickTim", "lidar_back",
                         "{host: 127.0.0.1, port: " + std::to_string(server.port()) +
                             ", frame_id: sick_back_link, range_max: 10.0}",
@@ -123,7 +124,8 @@ TEST(SickTimComponent, PublishesTheReplayedScansAndSkipsACorruptOne) {
 
   // The client sent the start-up commands of the log, in CoLa B.
   std::vector<std::uint8_t> expected;
-  for (const auto& c : sick_tim::start_commands()) expected.insert(expected.end(), c.begin(), c.end());
+  for (const auto& c : sick_tim::start_commands())
+    expected.insert(expected.end(), c.begin(), c.end());
   EXPECT_EQ(server.received(), expected);
 
   ASSERT_EQ(scans.size(), 15u);
@@ -162,9 +164,9 @@ TEST(SickTimComponent, ConnectionFailureNamesTheScanner) {
   ::close(s);
 
   testing::ComponentRig rig;
-  auto lidar = rig.make("engrais::SickTim", "lidar_front",
-                        "{host: 127.0.0.1, port: " + std::to_string(port) +
-                            ", connect_timeout: 0.5}");
+  auto lidar =
+      rig.make("engrais::SickTim", "lidar_front",
+               "{host: 127.0.0.1, port: " + std::to_string(port) + ", connect_timeout: 0.5}");
   try {
     lidar->start();
     FAIL() << "no throw";

@@ -28,7 +28,8 @@ struct Received {
   std::vector<Heartbeat> beats;
   std::vector<WheelCommand> wheels;
   void attach(composition::Context& c) {
-    c.subscribe<TeleopCommand>("/teleop/command", [this](const auto& m) { commands.push_back(*m); });
+    c.subscribe<TeleopCommand>("/teleop/command",
+                               [this](const auto& m) { commands.push_back(*m); });
     c.subscribe<DriveMode>("/teleop/mode", [this](const auto& m) { modes.push_back(*m); });
     c.subscribe<Heartbeat>("/safety/heartbeat", [this](const auto& m) { beats.push_back(*m); });
     c.subscribe<WheelCommand>("/wheels/command", [this](const auto& m) { wheels.push_back(*m); });
@@ -39,8 +40,8 @@ const std::map<std::string, std::string> kTeleopRemaps{
     {"command", "/teleop/command"}, {"mode", "/teleop/mode"}, {"heartbeat", "/safety/heartbeat"}};
 
 TEST(Ps4TeleopComponent, ReadsJoystickEventsAndDrivesTheMixer) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("engrais_js_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("engrais_js_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto fifo = (dir / "js0").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
@@ -48,8 +49,8 @@ TEST(Ps4TeleopComponent, ReadsJoystickEventsAndDrivesTheMixer) {
   testing::ComponentRig rig;
   Received got;
   got.attach(rig.context("probe"));
-  auto ps4 = rig.make("engrais::Ps4Teleop", "ps4", "{device: " + fifo + ", sender: pc}",
-                      kTeleopRemaps);
+  auto ps4 =
+      rig.make("engrais::Ps4Teleop", "ps4", "{device: " + fifo + ", sender: pc}", kTeleopRemaps);
   auto mixer = rig.make("engrais::TeleopMixer", "mixer", "{track: 0.55, max_wheel_speed: 0.7}",
                         {{"teleop", "/teleop/command"},
                          {"mode", "/teleop/mode"},
@@ -64,8 +65,8 @@ TEST(Ps4TeleopComponent, ReadsJoystickEventsAndDrivesTheMixer) {
     ASSERT_EQ(::write(w, &e, sizeof e), static_cast<ssize_t>(sizeof e));
   };
   send(JS_EVENT_BUTTON | JS_EVENT_INIT, 9, 0);
-  send(JS_EVENT_BUTTON, 4, 1);           // deadman
-  send(JS_EVENT_AXIS, 1, -32767);        // full forward
+  send(JS_EVENT_BUTTON, 4, 1);     // deadman
+  send(JS_EVENT_AXIS, 1, -32767);  // full forward
   rig.run_for(milliseconds(200));
   ASSERT_FALSE(got.commands.empty());
   EXPECT_DOUBLE_EQ(got.commands.back().linear(), 0.5);

@@ -11,8 +11,12 @@ namespace {
 using std::chrono::milliseconds;
 using T = JoystickEvent::Type;
 
-JoystickEvent axis(int n, int v) { return {T::kAxis, n, v, false}; }
-JoystickEvent button(int n, bool down, bool initial = false) { return {T::kButton, n, down, initial}; }
+JoystickEvent axis(int n, int v) {
+  return {T::kAxis, n, v, false};
+}
+JoystickEvent button(int n, bool down, bool initial = false) {
+  return {T::kButton, n, down, initial};
+}
 
 TEST(TeleopMapper, StickNeedsTheDeadman) {
   TeleopMapper m({});
@@ -77,8 +81,8 @@ TEST(KeyDecoder, ArrowsSplitAcrossReads) {
   const std::uint8_t a[] = {0x1B, '['};
   const std::uint8_t b[] = {'A', 0x1B, '[', 'D', ' ', 'e', 'q'};
   EXPECT_TRUE(d.feed(a).empty());
-  EXPECT_EQ(d.feed(b), (std::vector<Key>{Key::kUp, Key::kLeft, Key::kSpace, Key::kEmergency,
-                                         Key::kOther}));
+  EXPECT_EQ(d.feed(b),
+            (std::vector<Key>{Key::kUp, Key::kLeft, Key::kSpace, Key::kEmergency, Key::kOther}));
 }
 
 TEST(KeyboardMapper, MotionLastsWhileKeysRepeat) {

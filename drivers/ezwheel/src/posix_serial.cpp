@@ -14,15 +14,24 @@ namespace {
 
 speed_t to_speed(int baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 921600: return B921600;
-    default: return B0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 921600:
+      return B921600;
+    default:
+      return B0;
   }
 }
 
@@ -32,7 +41,9 @@ std::runtime_error os_error(const std::string& device, const std::string& what) 
 
 }  // namespace
 
-bool is_supported_baud(int baud) { return to_speed(baud) != B0; }
+bool is_supported_baud(int baud) {
+  return to_speed(baud) != B0;
+}
 
 PosixSerial::PosixSerial(std::string device, int baud) : device_(std::move(device)) {
   if (!is_supported_baud(baud)) {

@@ -171,7 +171,9 @@ std::optional<Request> decode_request(const Frame& frame, std::string* why) {
 Bytes make_read_response(std::uint8_t session, std::span<const std::uint8_t> data) {
   return make_response(session, kResponseRead, data);
 }
-Bytes make_write_ack(std::uint8_t session) { return make_response(session, kResponseWrite, {}); }
+Bytes make_write_ack(std::uint8_t session) {
+  return make_response(session, kResponseWrite, {});
+}
 Bytes make_error_response(std::uint8_t session) {
   return make_response(session, kResponseError, {});
 }

@@ -24,8 +24,9 @@ void WheelLinkConfig::validate() const {
   positive(heartbeat_timeout, "heartbeat_timeout");
   positive(command_timeout, "command_timeout");
   if (send_period > std::chrono::milliseconds(100)) {
-    throw std::invalid_argument("send_period must be at most 0.1 s: the wheel stops without a "
-                                "command for 100 ms");
+    throw std::invalid_argument(
+        "send_period must be at most 0.1 s: the wheel stops without a "
+        "command for 100 ms");
   }
   if (response_timeout >= send_period) {
     throw std::invalid_argument("response_timeout must be shorter than send_period");
@@ -105,9 +106,15 @@ void WheelLink::send(Time now, Kind kind) {
       frame = make_velocity_request(s, target(now) * kKmhPerMps, config_.forward_is_clockwise);
       ++stats_.velocity_writes;
       break;
-    case Kind::kReadVelocity: frame = make_read_request(s, kAbsoluteVelocity); break;
-    case Kind::kReadBattery: frame = make_read_request(s, kBatteryLevel); break;
-    case Kind::kReadStructure: frame = make_read_request(s, kWheelStructure); break;
+    case Kind::kReadVelocity:
+      frame = make_read_request(s, kAbsoluteVelocity);
+      break;
+    case Kind::kReadBattery:
+      frame = make_read_request(s, kBatteryLevel);
+      break;
+    case Kind::kReadStructure:
+      frame = make_read_request(s, kWheelStructure);
+      break;
   }
   if (kind != Kind::kVelocity) ++stats_.reads;
   channel_->write(frame);
@@ -162,9 +169,14 @@ void WheelLink::complete(Time now, const Response& r) {
   }
   try {
     switch (p.kind) {
-      case Kind::kVelocity: break;
-      case Kind::kReadVelocity: round_speed_kmh_ = decode_absolute_velocity_kmh(r.data); break;
-      case Kind::kReadBattery: round_.battery_percent = decode_battery_percent(r.data); break;
+      case Kind::kVelocity:
+        break;
+      case Kind::kReadVelocity:
+        round_speed_kmh_ = decode_absolute_velocity_kmh(r.data);
+        break;
+      case Kind::kReadBattery:
+        round_.battery_percent = decode_battery_percent(r.data);
+        break;
       case Kind::kReadStructure: {
         round_.structure = decode_wheel_structure(r.data);
         round_direction_ = round_.structure->direction;

@@ -218,7 +218,8 @@ Scan to_scan(const ScanTelegram& t, const ScanConversion& c) {
   const double step = dist.angular_step / 10000.0;
   s.angle_min = static_cast<float>(start * kDeg);
   s.angle_increment = static_cast<float>(step * kDeg);
-  s.angle_max = static_cast<float>((start + step * static_cast<double>(dist.data.size() - 1)) * kDeg);
+  s.angle_max =
+      static_cast<float>((start + step * static_cast<double>(dist.data.size() - 1)) * kDeg);
   if (t.scan_frequency > 0) s.scan_time = static_cast<float>(100.0 / t.scan_frequency);
   if (t.measurement_frequency > 0) {
     s.time_increment = static_cast<float>(1.0 / (t.measurement_frequency * 100.0));

@@ -15,7 +15,9 @@
 namespace engrais::sick_tim {
 
 namespace {
-std::string reason(int err) { return std::strerror(err); }
+std::string reason(int err) {
+  return std::strerror(err);
+}
 }  // namespace
 
 void TcpClient::begin_connect() {

@@ -94,21 +94,48 @@ std::vector<Key> KeyDecoder::feed(std::span<const std::uint8_t> bytes) {
     if (escape_ == 2) {
       escape_ = 0;
       switch (b) {
-        case 'A': keys.push_back(Key::kUp); break;
-        case 'B': keys.push_back(Key::kDown); break;
-        case 'C': keys.push_back(Key::kRight); break;
-        case 'D': keys.push_back(Key::kLeft); break;
-        default: keys.push_back(Key::kOther); break;
+        case 'A':
+          keys.push_back(Key::kUp);
+          break;
+        case 'B':
+          keys.push_back(Key::kDown);
+          break;
+        case 'C':
+          keys.push_back(Key::kRight);
+          break;
+        case 'D':
+          keys.push_back(Key::kLeft);
+          break;
+        default:
+          keys.push_back(Key::kOther);
+          break;
       }
       continue;
     }
     switch (b) {
-      case 0x1B: escape_ = 1; break;
-      case ' ': keys.push_back(Key::kSpace); break;
-      case 'e': case 'E': keys.push_back(Key::kEmergency); break;
-      case 'r': case 'R': keys.push_back(Key::kRelease); break;
-      case 'x': case 'X': case 's': case 'S': keys.push_back(Key::kStop); break;
-      default: keys.push_back(Key::kOther); break;
+      case 0x1B:
+        escape_ = 1;
+        break;
+      case ' ':
+        keys.push_back(Key::kSpace);
+        break;
+      case 'e':
+      case 'E':
+        keys.push_back(Key::kEmergency);
+        break;
+      case 'r':
+      case 'R':
+        keys.push_back(Key::kRelease);
+        break;
+      case 'x':
+      case 'X':
+      case 's':
+      case 'S':
+        keys.push_back(Key::kStop);
+        break;
+      default:
+        keys.push_back(Key::kOther);
+        break;
     }
   }
   return keys;
@@ -132,21 +159,34 @@ void KeyboardMapper::on_key(Time now, Key key) {
     last_motion_ = now;
   };
   switch (key) {
-    case Key::kUp: motion(m_.linear, 0.0); break;
-    case Key::kDown: motion(-m_.linear, 0.0); break;
-    case Key::kLeft: motion(0.0, m_.angular); break;
-    case Key::kRight: motion(0.0, -m_.angular); break;
-    case Key::kStop: last_motion_.reset(); break;
+    case Key::kUp:
+      motion(m_.linear, 0.0);
+      break;
+    case Key::kDown:
+      motion(-m_.linear, 0.0);
+      break;
+    case Key::kLeft:
+      motion(0.0, m_.angular);
+      break;
+    case Key::kRight:
+      motion(0.0, -m_.angular);
+      break;
+    case Key::kStop:
+      last_motion_.reset();
+      break;
     case Key::kEmergency:
       emergency_ = true;
       last_motion_.reset();
       break;
-    case Key::kRelease: emergency_ = false; break;
+    case Key::kRelease:
+      emergency_ = false;
+      break;
     case Key::kSpace:
       mode_ = mode_ == Mode::kManual ? Mode::kAutomatic : Mode::kManual;
       mode_changed_ = true;
       break;
-    case Key::kOther: break;
+    case Key::kOther:
+      break;
   }
 }
 

@@ -63,7 +63,7 @@ class FakeEzWheel {
   std::vector<ezwheel::Request> requests;
   std::deque<Fault> faults;
   std::vector<std::uint8_t> velocity_data;
-  std::uint8_t battery = 0x42;                              // seed: 66 %
+  std::uint8_t battery = 0x42;                                  // seed: 66 %
   std::vector<std::uint8_t> structure{0xC5, 0x08, 0x0A, 0x84};  // seed's worked example
 
  private:

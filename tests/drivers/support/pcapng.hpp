@@ -44,7 +44,8 @@ inline std::vector<std::uint8_t> tcp_stream_from_pcapng(const std::string& path,
     }
     const std::uint32_t type = u32(at);
     const std::uint32_t length = u32(at + 4);
-    if (length < 12 || at + length > f.size()) throw std::runtime_error(path + ": bad block length");
+    if (length < 12 || at + length > f.size())
+      throw std::runtime_error(path + ": bad block length");
     if (type == 6) {  // enhanced packet block
       const std::uint32_t captured = u32(at + 20);
       const std::uint8_t* p = f.data() + at + 28;

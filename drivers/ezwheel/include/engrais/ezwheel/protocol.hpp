@@ -131,7 +131,7 @@ class FrameParser {
 
 // Data decoding.
 double decode_absolute_velocity_kmh(std::span<const std::uint8_t> data);  // 2 bytes, 0.1 km/h
-int decode_battery_percent(std::span<const std::uint8_t> data);          // 1 byte, 1 %
+int decode_battery_percent(std::span<const std::uint8_t> data);           // 1 byte, 1 %
 
 // Wheel structure (4 bytes, word = data4 << 24 | data3 << 16 | data2 << 8 | data1). The seed warns
 // that data 4 (speed MSBs, error, charger, battery) was not reliable on the robot; `raw` keeps it.
@@ -140,11 +140,11 @@ struct WheelStructure {
   Rotation direction = Rotation::kNone;
   bool speed_mode = false;
   bool engine_brake = false;
-  int torque = 0;           // 10 bits, no unit
-  int speed_decikmh = 0;    // 10 bits, 0.1 km/h
-  bool ok = false;          // error bit: 1 = no error
-  int charger_status = 0;   // 0 not plugged, 1 detected, 2 charging
-  int battery_status = 0;   // 0 OK, 1 50 %, 2 30 %, 3 0 %
+  int torque = 0;          // 10 bits, no unit
+  int speed_decikmh = 0;   // 10 bits, 0.1 km/h
+  bool ok = false;         // error bit: 1 = no error
+  int charger_status = 0;  // 0 not plugged, 1 detected, 2 charging
+  int battery_status = 0;  // 0 OK, 1 50 %, 2 30 %, 3 0 %
 };
 WheelStructure decode_wheel_structure(std::span<const std::uint8_t> data);
 

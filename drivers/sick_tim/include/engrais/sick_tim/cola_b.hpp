@@ -60,7 +60,7 @@ struct Channel16 {
   std::string content;  // "DIST1", "RSSI1", ...
   float scale = 1.0f;
   float offset = 0.0f;
-  std::int32_t start_angle = 0;  // 1/10000 degree, device frame
+  std::int32_t start_angle = 0;    // 1/10000 degree, device frame
   std::uint16_t angular_step = 0;  // 1/10000 degree
   std::vector<std::uint16_t> data;
 };

@@ -1,0 +1,171 @@
+# The real robot (seed 6.2, fig. 6.3): one graph spread over six hosts. Start each board with
+#   engrais-host --graph launch_cfg/robot.yaml --host <rasp1|rasp2|rasp3|rasp4|central|pc>
+#
+# Boards (seed table 6.1): rasp1 192.168.10.101 (right wheel), rasp2 .102 (left wheel),
+# rasp3 .103 (back lidar .111), rasp4 .104 (front lidar .112), central = the Jetson TX2 .105 or
+# the PC .110 (navigation, heartbeat, mode mixer), pc .110 (teleoperation).
+#
+# Topic plan
+#   lidar -> /back|front/scan -> LidarFilter -> /back|front/points -> Findlines -> /back|front/lines
+#   /back/lines, /front/lines -> navigation (central) -> /nav/wheel_command, /nav/state
+#   PS4 or keyboard (pc) -> /teleop/command (linear m/s, angular rad/s, deadman, emergency)
+#                        -> /teleop/mode (DriveMode, 0 manual / 1 automatic)
+#   TeleopMixer (central): manual -> teleop set point mixed for a 0.55 m track,
+#                          automatic -> /nav/wheel_command passed through   => /wheels/command
+#   /wheels/command -> MotorBridge right (rasp1) and left (rasp2) -> /wheels/right|left/status
+#   Heartbeat (central, 20 ms) and the teleop's own heartbeat (pc) -> /safety/heartbeat; each
+#   MotorBridge stops its wheel after 500 ms of silence or on an emergency flag.
+graph:
+  name: engrais-robot
+  seed: 1
+  clock: steady
+  # Fast DDS discovery server on the central board (start fast-discovery-server there first).
+  discovery_server: 192.168.10.105:11811
+
+hosts: [rasp1, rasp2, rasp3, rasp4, central, pc]
+
+topics:
+  # Scans and points: a late scan is worthless, a fresh one replaces it.
+  /back/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
+  /front/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
+  /back/points: {type: engrais_msgs/msg/PointSet, reliability: best_effort, depth: 5}
+  /front/points: {type: engrais_msgs/msg/PointSet, reliability: best_effort, depth: 5}
+  /back/lines: {type: engrais_msgs/msg/LineSet, reliability: reliable, depth: 50}
+  /front/lines: {type: engrais_msgs/msg/LineSet, reliability: reliable, depth: 50}
+  # Commands and safety: reliable.
+  /nav/wheel_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
+  /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10}
+  /teleop/command: {type: engrais_msgs/msg/TeleopCommand, reliability: reliable, depth: 10}
+  /teleop/mode: {type: engrais_msgs/msg/DriveMode, reliability: reliable, durability: transient_local, depth: 1}
+  /wheels/command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
+  /safety/heartbeat: {type: engrais_msgs/msg/Heartbeat, reliability: reliable, depth: 10}
+  /wheels/right/status: {type: engrais_msgs/msg/WheelStatus, reliability: best_effort, depth: 5}
+  /wheels/left/status: {type: engrais_msgs/msg/WheelStatus, reliability: best_effort, depth: 5}
+
+components:
+  # --- rasp1: right wheel ----------------------------------------------------------------------
+  - name: motor_right
+    type: engrais::MotorBridge
+    host: rasp1
+    parameters:
+      wheel: right
+      # Clockwise is seen from the back of the wheel (seed fig. 6.5). If that is the inner side,
+      # forward is counter-clockwise on the right and clockwise on the left. CHECK ON THE ROBOT
+      # with the wheels lifted before the first run.
+      forward_is_clockwise: false
+      device: /dev/ttyUSB0
+      baud: 115200          # CHECK: the seed does not state the Ez-Wheel's baud rate
+      max_speed: 0.7        # m/s rim speed
+      send_period: 0.02     # zero-order hold; the wheel needs a command at least every 0.1 s
+      poll_period: 0.25     # velocity, battery and wheel structure
+      heartbeat_timeout: 0.5
+      command_timeout: 1.0  # navigation publishes every 0.25 s
+    remap: {command: /wheels/command, heartbeat: /safety/heartbeat, status: /wheels/right/status}
+
+  # --- rasp2: left wheel -----------------------------------------------------------------------
+  - name: motor_left
+    type: engrais::MotorBridge
+    host: rasp2
+    parameters:
+      wheel: left
+      forward_is_clockwise: true   # CHECK ON THE ROBOT (see motor_right)
+      device: /dev/ttyUSB0
+      baud: 115200
+      max_speed: 0.7
+      send_period: 0.02
+      poll_period: 0.25
+      heartbeat_timeout: 0.5
+      command_timeout: 1.0
+    remap: {command: /wheels/command, heartbeat: /safety/heartbeat, status: /wheels/left/status}
+
+  # --- rasp3: back lidar -----------------------------------------------------------------------
+  - name: lidar_back
+    type: engrais::SickTim
+    host: rasp3
+    parameters: {host: 192.168.10.111, port: 2112, frame_id: sick_back_link, range_min: 0.05,
+                 range_max: 25.0}
+    remap: {scan: /back/scan}
+  - name: filter_back
+    type: engrais::LidarFilter
+    host: rasp3
+    parameters:
+      # The 270 degree field of view sees the robot's own plank behind the sensor: keep only what
+      # is ahead of the lidar and within the crop rows' reach. Tune on the robot.
+      box: {x_min: 0.05, x_max: 4.0, y_min: -2.0, y_max: 2.0}
+      annulus: {r_min: 0.15, r_max: 4.0}
+      combination: intersection
+    remap: {scan: /back/scan, points: /back/points}
+  - name: findlines_back
+    type: engrais::Findlines
+    host: rasp3
+    parameters:
+      algorithm: rgop
+      # Loop on each scan until 70 % of the period has elapsed (seed 6.2); TiM at 15 Hz.
+      repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
+    remap: {points: /back/points, lines: /back/lines}
+
+  # --- rasp4: front lidar ----------------------------------------------------------------------
+  - name: lidar_front
+    type: engrais::SickTim
+    host: rasp4
+    parameters: {host: 192.168.10.112, port: 2112, frame_id: sick_front_link, range_min: 0.05,
+                 range_max: 25.0}
+    remap: {scan: /front/scan}
+  - name: filter_front
+    type: engrais::LidarFilter
+    host: rasp4
+    parameters:
+      box: {x_min: 0.05, x_max: 4.0, y_min: -2.0, y_max: 2.0}
+      annulus: {r_min: 0.15, r_max: 4.0}
+      combination: intersection
+    remap: {scan: /front/scan, points: /front/points}
+  - name: findlines_front
+    type: engrais::Findlines
+    host: rasp4
+    parameters:
+      algorithm: rgop
+      repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
+    remap: {points: /front/points, lines: /front/lines}
+
+  # --- central: navigation, heartbeat, mode mixer ------------------------------------------------
+  # >>> NAVIGATION PLACEHOLDER (the lead is writing these components) <<<
+  # Inputs /front/lines and /back/lines (LineSet, lidar frames), outputs /nav/wheel_command
+  # (WheelCommand, m/s per wheel, every 0.25 s) and /nav/state (NavState). Example shape:
+  #  - name: navigation
+  #    type: engrais::Navigation
+  #    host: central
+  #    parameters: {...}
+  #    remap: {front_lines: /front/lines, back_lines: /back/lines,
+  #            wheel_command: /nav/wheel_command, state: /nav/state}
+  # >>> END NAVIGATION PLACEHOLDER <<<
+
+  - name: heartbeat
+    type: engrais::Heartbeat
+    host: central
+    parameters: {sender: central, period: 0.02}
+    remap: {heartbeat: /safety/heartbeat, teleop: /teleop/command}
+  - name: mixer
+    type: engrais::TeleopMixer
+    host: central
+    parameters: {track: 0.55, max_wheel_speed: 0.7, initial_mode: manual}
+    remap: {teleop: /teleop/command, mode: /teleop/mode, auto_command: /nav/wheel_command,
+            command: /wheels/command}
+
+  # --- pc: teleoperation -------------------------------------------------------------------------
+  # The PS4 controller. For the keyboard instead, swap in:
+  #  - name: keyboard
+  #    type: engrais::KeyboardTeleop
+  #    host: pc
+  #    parameters: {linear_speed: 0.3, angular_speed: 0.6, sender: pc}
+  #    remap: {command: /teleop/command, mode: /teleop/mode, heartbeat: /safety/heartbeat}
+  - name: ps4
+    type: engrais::Ps4Teleop
+    host: pc
+    parameters:
+      device: /dev/input/js0
+      sender: pc
+      max_linear: 0.5
+      max_angular: 1.0
+      deadzone: 0.1
+      initial_mode: manual
+    remap: {command: /teleop/command, mode: /teleop/mode, heartbeat: /safety/heartbeat}
