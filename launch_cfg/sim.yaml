@@ -6,7 +6,7 @@ graph:
   name: engrais-sim
   seed: 1
   clock: virtual
-  duration: 900.0   # seconds of simulated time at most; the run ends earlier when the FSM ends
+  duration: 1800.0  # seconds of simulated time at most; the run ends earlier when the FSM ends
 
 topics:
   /front/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
