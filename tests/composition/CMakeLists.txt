@@ -27,6 +27,11 @@ if(ENGRAIS_SANITIZE MATCHES "thread")
   # The engrais-host children inherit this; see tsan.supp for why Fast DDS needs suppressions.
   set(integration_env
       "TSAN_OPTIONS=halt_on_error=1 suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+elseif(ENGRAIS_SANITIZE MATCHES "address")
+  # libfastrtps 2.9.1 itself frees an object with the wrong size when a DataReader is deleted
+  # (RTPSReader::~RTPSReader, 64 bytes allocated, 56 freed); that one check is off for the
+  # engrais-host children only. The unit tests, which create no DDS entity, keep it.
+  set(integration_env "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0")
 endif()
 gtest_discover_tests(engrais_composition_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS integration ENVIRONMENT "${integration_env}")
