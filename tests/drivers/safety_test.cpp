@@ -59,6 +59,8 @@ TEST(PeriodicSchedule, FiresOncePerPeriodWithoutBursts) {
   EXPECT_TRUE(s.due(ms(1000)));   // late: one firing...
   EXPECT_FALSE(s.due(ms(1005)));  // ...then re-anchored, no catch-up burst
   EXPECT_TRUE(s.due(ms(1020)));
+  EXPECT_EQ(s.remaining(ms(1025)), milliseconds(15));
+  EXPECT_EQ(s.remaining(ms(1050)), milliseconds(0));
 }
 
 }  // namespace

@@ -83,7 +83,9 @@ void WheelLink::update(Time now) {
       pending_.reset();
     }
     send(now, Kind::kVelocity);
-  } else if (!pending_ && !reads_.empty()) {
+  } else if (!pending_ && !reads_.empty() &&
+             send_schedule_.remaining(now) >= config_.send_period / 4) {
+    // A read started just before a velocity write would only be overtaken by it.
     const Kind kind = reads_.front();
     reads_.pop_front();
     send(now, kind);

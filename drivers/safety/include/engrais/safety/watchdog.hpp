@@ -60,6 +60,8 @@ class PeriodicSchedule {
   explicit PeriodicSchedule(Duration period) : period_(period) {}
   bool due(Time now);
   Duration period() const { return period_; }
+  // Time left before the next firing; zero when due or not started.
+  Duration remaining(Time now) const { return next_ && *next_ > now ? *next_ - now : Duration{0}; }
 
  private:
   Duration period_;
