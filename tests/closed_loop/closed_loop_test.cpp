@@ -1,0 +1,66 @@
+// The whole simulation graph closed loop on the virtual clock: the robot drives a paper field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engrais/experiments/sim_run.hpp"
+
+namespace engrais::experiments {
+namespace {
+
+TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
+  SimRunRequest request;
+  request.field = "engrais1";
+  request.algorithm = "rgop";
+  request.seed = 1;
+  const SimRunResult result = run_simulation(request);
+  const auto& score = result.summary.score;
+  EXPECT_TRUE(score.success);
+  EXPECT_EQ(score.lanes_driven_count(), 5U);
+  EXPECT_TRUE(score.crushed.empty());
+  EXPECT_LE(score.mse, 6.5e-5);  // the seed's RGOP figure on this field
+  EXPECT_EQ(result.summary.notes.at("final_state"), "End");
+  EXPECT_GT(result.summary.extra.at("findlines_calls"), 1000.0);
+}
+
+TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {
+  SimRunRequest request;
+  request.field = "engrais3";  // weeds and lidar noise: plenty of randomness to get wrong
+  request.algorithm = "rgoppn";
+  request.seed = 7;
+  request.max_time = 40.0;
+  const SimRunResult a = run_simulation(request);
+  const SimRunResult b = run_simulation(request);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  ASSERT_GT(a.trajectory.size(), 700U);
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    ASSERT_EQ(a.trajectory[i].x, b.trajectory[i].x) << "sample " << i;
+    ASSERT_EQ(a.trajectory[i].y, b.trajectory[i].y) << "sample " << i;
+    ASSERT_EQ(a.trajectory[i].yaw, b.trajectory[i].yaw) << "sample " << i;
+  }
+  // And the seed matters: another seed draws other noise, so the path differs somewhere.
+  request.seed = 8;
+  const SimRunResult c = run_simulation(request);
+  bool differs = c.trajectory.size() != a.trajectory.size();
+  for (std::size_t i = 0; !differs && i < a.trajectory.size(); ++i)
+    differs = a.trajectory[i].y != c.trajectory[i].y;
+  EXPECT_TRUE(differs);
+}
+
+TEST(ClosedLoop, BadRequestsAreErrors) {
+  SimRunRequest request;
+  request.field = "no-such-field";
+  EXPECT_ANY_THROW(run_simulation(request));
+  request.field = "engrais1";
+  request.algorithm = "no-such-algorithm";
+  EXPECT_ANY_THROW(run_simulation(request));
+  EXPECT_THROW(parse_pose("1,2"), std::invalid_argument);
+  EXPECT_THROW(parse_pose("1,2,x"), std::invalid_argument);
+  const geometry::Pose2 p = parse_pose("0.5,-0.25,0.1");
+  EXPECT_DOUBLE_EQ(p.x, 0.5);
+  EXPECT_DOUBLE_EQ(p.y, -0.25);
+  EXPECT_DOUBLE_EQ(p.yaw, 0.1);
+}
+
+}  // namespace
+}  // namespace engrais::experiments
