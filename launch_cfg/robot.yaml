@@ -128,16 +128,22 @@ components:
     remap: {points: /front/points, lines: /front/lines}
 
   # --- central: navigation, heartbeat, mode mixer ------------------------------------------------
-  # >>> NAVIGATION PLACEHOLDER (the lead is writing these components) <<<
-  # Inputs /front/lines and /back/lines (LineSet, lidar frames), outputs /nav/wheel_command
-  # (WheelCommand, m/s per wheel, every 0.25 s) and /nav/state (NavState). Example shape:
-  #  - name: navigation
-  #    type: engrais::Navigation
-  #    host: central
-  #    parameters: {...}
-  #    remap: {front_lines: /front/lines, back_lines: /back/lines,
-  #            wheel_command: /nav/wheel_command, state: /nav/state}
-  # >>> END NAVIGATION PLACEHOLDER <<<
+  # Lidar mountings as in the URDF (+-0.50 m; the back one faces backward). The TiM's 0.25 s
+  # windows carry about 4 scans x repeats per lidar.
+  - name: navigator
+    type: engrais::Navigator
+    host: central
+    parameters:
+      period: 0.25
+      max_speed: 0.22
+      lidar_silence_timeout: 0.5
+      lidars:
+        front: {x: 0.50, y: 0.0, yaw: 0.0}
+        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
+      selector: {num_lines: 4, init_samples: 10}
+      fsm: {lanes: 5}
+    remap: {front_lines: /front/lines, back_lines: /back/lines,
+            wheel_command: /nav/wheel_command, state: /nav/state}
 
   - name: heartbeat
     type: engrais::Heartbeat

@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   std::string discovery;
   double duration = 0.0;
   bool list = false;
+  bool check = false;
   bool verbose = false;
   app.add_option("-g,--graph", graph_path, "graph file (YAML)");
   app.add_option("--host", host_name, "run only the components of this host");
@@ -89,6 +90,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--discovery-server", discovery, "IP:PORT of a Fast DDS discovery server");
   app.add_flag("--list-components", list, "list the registered component types and exit");
+  app.add_flag("--check", check,
+               "build every component of every host without starting any, report mistakes "
+               "and exit (0: valid)");
   app.add_flag("-v,--verbose", verbose, "log debug messages");
   CLI11_PARSE(app, argc, argv);
 
@@ -102,6 +106,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (check) {
+      const GraphSpec graph = load_graph(graph_path);
+      const GraphCheck result = check_graph(graph, !graph.hosts.empty());
+      for (const auto& w : result.warnings) std::cerr << "engrais-host: warning: " << w << "\n";
+      std::size_t crossing = 0;
+      for (const auto& [topic, hosts] : result.usage) {
+        std::set<std::string> all = hosts.publisher_hosts;
+        all.insert(hosts.subscriber_hosts.begin(), hosts.subscriber_hosts.end());
+        if (all.size() > 1) ++crossing;
+      }
+      std::cout << graph_path << ": OK, " << graph.components.size() << " components, "
+                << result.usage.size() << " topics (" << crossing << " crossing hosts), "
+                << graph.hosts.size() << " hosts\n";
+      return 0;
+    }
     HostOptions options;
     options.host = host_name;
     if (!clock_name.empty())

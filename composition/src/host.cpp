@@ -66,7 +66,7 @@ Host::Host(GraphSpec graph, HostOptions options)
   logger_ = std::make_unique<Logger>("host" + (options_.host.empty() ? "" : ":" + options_.host),
                                      &executor_->clock(), sink_);
 
-  std::map<std::string, Usage> usage;
+  std::map<std::string, TopicHosts> usage;
   if (!options_.host.empty()) usage = survey_all_hosts();
   build_local();
   if (!options_.host.empty()) wire_dds(usage);
@@ -92,37 +92,44 @@ void Host::warn(const std::string& text) {
   logger_->warn(text);
 }
 
-std::map<std::string, Host::Usage> Host::survey_all_hosts() {
+GraphCheck check_graph(const GraphSpec& graph, bool require_hosts) {
   // Build every component of every host once, on a throw-away bus, to learn which topics each one
   // publishes and subscribes (a constructor declares its topics and touches no hardware). This also
   // validates the whole graph on every board.
   VirtualExecutor scratch_executor;
   Bus scratch(scratch_executor);
-  expect_declared_types(graph_, scratch);
+  expect_declared_types(graph, scratch);
   std::map<std::string, std::string> host_of;
   auto quiet = std::make_shared<MemorySink>();
-  for (const auto& spec : graph_.components) {
-    if (spec.host.empty()) {
+  for (const auto& spec : graph.components) {
+    if (require_hosts && spec.host.empty()) {
       throw GraphError(spec.origin + ": component '" + spec.name +
                        "' has no host, but the graph is run split with --host");
     }
     host_of[spec.name] = spec.host;
-    auto context = make_context(graph_, spec, scratch, quiet);
+    auto context = make_context(graph, spec, scratch, quiet);
     auto component = Registry::global().create(spec.type, *context, spec.origin);
     context->parameters().check_all_used();
   }
-  std::map<std::string, Usage> usage;
+  GraphCheck check;
   for (Topic* t : scratch.topics()) {
-    auto& u = usage[t->name()];
+    auto& u = check.usage[t->name()];
     for (const auto& use : t->uses()) {
       (use.role == Endpoint::kPublisher ? u.publisher_hosts : u.subscriber_hosts)
           .insert(host_of[use.component]);
     }
     if (!u.subscriber_hosts.empty() && u.publisher_hosts.empty()) {
-      warn("topic '" + t->name() + "' has subscribers but no publisher on any host");
+      check.warnings.push_back("topic '" + t->name() + "' has subscribers but no publisher" +
+                               (require_hosts ? std::string(" on any host") : std::string()));
     }
   }
-  return usage;
+  return check;
+}
+
+std::map<std::string, TopicHosts> Host::survey_all_hosts() {
+  GraphCheck check = check_graph(graph_, true);
+  for (const auto& w : check.warnings) warn(w);
+  return check.usage;
 }
 
 void Host::build_local() {
@@ -141,7 +148,7 @@ void Host::build_local() {
   }
 }
 
-void Host::wire_dds(const std::map<std::string, Usage>& usage) {
+void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
   const std::string& me = options_.host;
   std::vector<std::pair<Topic*, bool>> crossing;  // (topic, export?)
   for (const auto& [name, u] : usage) {

@@ -16,6 +16,22 @@ namespace engrais::composition {
 
 class DdsBridge;
 
+// Which hosts publish and subscribe a topic.
+struct TopicHosts {
+  std::set<std::string> publisher_hosts;
+  std::set<std::string> subscriber_hosts;
+};
+
+struct GraphCheck {
+  std::map<std::string, TopicHosts> usage;
+  std::vector<std::string> warnings;
+};
+
+// Builds every component of every host (without starting any) and checks its parameters and
+// topic types; throws GraphError on the first mistake. `require_hosts`: every component must name
+// its host, as a split graph needs.
+GraphCheck check_graph(const GraphSpec& graph, bool require_hosts);
+
 struct HostOptions {
   std::string host;                  // empty: the whole graph in this process
   std::optional<ClockKind> clock;    // default: the graph's; a split graph runs on the steady clock
@@ -49,13 +65,9 @@ class Host {
   const DdsBridge* dds() const { return dds_.get(); }
 
  private:
-  struct Usage {
-    std::set<std::string> publisher_hosts;
-    std::set<std::string> subscriber_hosts;
-  };
-  std::map<std::string, Usage> survey_all_hosts();
+  std::map<std::string, TopicHosts> survey_all_hosts();
   void build_local();
-  void wire_dds(const std::map<std::string, Usage>& usage);
+  void wire_dds(const std::map<std::string, TopicHosts>& usage);
   void warn(const std::string& text);
 
   GraphSpec graph_;
