@@ -12,3 +12,18 @@ target_compile_definitions(engrais_experiments PRIVATE
 find_package(CLI11 REQUIRED)
 add_executable(engrais-sim app/engrais_sim.cpp)
 target_link_libraries(engrais-sim PRIVATE engrais_experiments engrais_components engrais_drivers engrais::findlines CLI11::CLI11 engrais_warnings)
+
+# engrais-bench: the grid of runs, statistics, the paper's reference figures and the report.
+add_library(engrais_experiments_bench OBJECT
+  src/bench_options.cpp src/bench_stats.cpp src/bench_paper.cpp src/bench_grid.cpp
+  src/bench_progress.cpp src/bench_report.cpp)
+target_include_directories(engrais_experiments_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(engrais_experiments_bench
+  PUBLIC engrais_experiments engrais::findlines CLI11::CLI11 Threads::Threads
+  PRIVATE engrais_warnings)
+target_compile_definitions(engrais_experiments_bench PRIVATE
+  ENGRAIS_BENCH_FIELDS_DIR="${PROJECT_SOURCE_DIR}/launch_cfg/fields")
+
+add_executable(engrais-bench app/engrais_bench.cpp)
+target_link_libraries(engrais-bench PRIVATE engrais_experiments_bench engrais_experiments
+  engrais_components engrais_drivers engrais::findlines CLI11::CLI11 engrais_warnings)

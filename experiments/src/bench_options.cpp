@@ -1,0 +1,171 @@
+#include "engrais/experiments/bench_options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <set>
+#include <thread>
+
+#include "engrais/findlines/line_extractor.hpp"
+
+namespace engrais::experiments {
+
+const std::vector<std::string>& default_bench_algorithms() {
+  static const std::vector<std::string> names{"pearl", "ruby",   "ruby-genetic",
+                                              "rgop",  "rgoppn", "rgoppni"};
+  return names;
+}
+
+const std::vector<std::string>& default_bench_fields() {
+  static const std::vector<std::string> names{"engrais1", "engrais2", "engrais3", "engrais4"};
+  return names;
+}
+
+std::filesystem::path bench_fields_dir() {
+  return ENGRAIS_BENCH_FIELDS_DIR;
+}
+
+std::vector<std::string> split_list(const std::string& text, const std::string& option) {
+  std::vector<std::string> items;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', begin);
+    std::string item = text.substr(begin, comma == std::string::npos ? comma : comma - begin);
+    if (item.empty())
+      throw BenchArgError(option + " '" + text + "': empty item in the comma-separated list");
+    items.push_back(std::move(item));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  return items;
+}
+
+std::string shell_join(const std::vector<std::string>& args) {
+  std::string line;
+  for (const auto& a : args) {
+    if (!line.empty()) line += ' ';
+    const bool plain = !a.empty() && std::all_of(a.begin(), a.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) ||
+             std::string_view("-_./,=:+@%").find(c) != std::string_view::npos;
+    });
+    if (plain) {
+      line += a;
+      continue;
+    }
+    line += '\'';
+    for (char c : a) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  return line;
+}
+
+namespace {
+
+std::string known_algorithms() {
+  std::string names;
+  for (auto name : findlines::algorithm_names())
+    names += (names.empty() ? "" : ", ") + std::string(name);
+  return names;
+}
+
+}  // namespace
+
+ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
+  CLI::App app{
+      "engrais-bench: runs every algorithm x field x seed in the simulator (virtual clock, in "
+      "parallel) and writes the ENGRAIS paper's five result tables with ours next to theirs",
+      args.empty() ? "engrais-bench" : args.front()};
+  std::string out, algorithms, fields, graph;
+  int seeds = 20;
+  long long first_seed = 1;
+  long long jobs = 0;
+  double max_time = 0.0;
+  int lanes = 0;
+  app.add_option("--out", out, "output folder (runs.csv, report.md, SVG plots)")->required();
+  app.add_option("--algorithms", algorithms,
+                 "comma-separated list (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni)");
+  app.add_option(
+      "--fields", fields,
+      "comma-separated engrais1..engrais4 or CSV paths (default: engrais1,...,engrais4)");
+  app.add_option("--seeds", seeds, "runs per algorithm and field")->capture_default_str();
+  app.add_option("--first-seed", first_seed, "seed of the first run; then +1, +2, ...")
+      ->capture_default_str();
+  app.add_option("--jobs", jobs, "runs at once (default: the number of cores)");
+  app.add_option("--max-time", max_time,
+                 "seconds of simulated time per run at most (default: the graph's)");
+  app.add_option("--lanes", lanes, "lanes to drive per run (default: the graph's, 5)");
+  app.add_option("--graph", graph, "simulation graph (default: launch_cfg/sim.yaml)");
+
+  std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
+  std::reverse(rest.begin(), rest.end());  // CLI11 takes a reversed vector
+  try {
+    app.parse(rest);
+  } catch (const CLI::CallForHelp&) {
+    return {std::nullopt, app.help()};
+  } catch (const CLI::CallForAllHelp&) {
+    return {std::nullopt, app.help()};
+  } catch (const CLI::ParseError& e) {
+    throw BenchArgError(e.what());
+  }
+
+  BenchOptions o;
+  o.command_line = shell_join(args);
+  o.out_dir = out;
+  if (o.out_dir.empty()) throw BenchArgError("--out: empty folder name");
+  o.graph = graph;
+
+  o.algorithms =
+      algorithms.empty() ? default_bench_algorithms() : split_list(algorithms, "--algorithms");
+  std::set<std::string> seen;
+  for (const auto& a : o.algorithms) {
+    const auto names = findlines::algorithm_names();
+    if (std::find(names.begin(), names.end(), a) == names.end())
+      throw BenchArgError("--algorithms: unknown algorithm '" + a +
+                          "' (known: " + known_algorithms() + ")");
+    if (!seen.insert(a).second) throw BenchArgError("--algorithms: '" + a + "' given twice");
+  }
+
+  seen.clear();
+  const auto specs = fields.empty() ? default_bench_fields() : split_list(fields, "--fields");
+  for (const auto& spec : specs) {
+    BenchField f;
+    f.spec = spec;
+    try {
+      f.field = sim::load_field(spec, bench_fields_dir());
+    } catch (const sim::FieldError& e) {
+      throw BenchArgError("--fields: '" + spec + "': " + e.what());
+    } catch (const std::exception& e) {
+      throw BenchArgError("--fields: '" + spec + "': " + e.what());
+    }
+    if (!seen.insert(f.field.name).second)
+      throw BenchArgError("--fields: two fields are named '" + f.field.name +
+                          "' (the name labels the tables and plots; rename one file)");
+    o.fields.push_back(std::move(f));
+  }
+
+  if (seeds < 1) throw BenchArgError("--seeds " + std::to_string(seeds) + ": must be at least 1");
+  o.seeds = seeds;
+  if (first_seed < 0)
+    throw BenchArgError("--first-seed " + std::to_string(first_seed) + ": must be >= 0");
+  o.first_seed = static_cast<std::uint64_t>(first_seed);
+
+  if (app.count("--jobs") && jobs < 1)
+    throw BenchArgError("--jobs " + std::to_string(jobs) + ": must be at least 1");
+  const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
+  o.jobs = jobs > 0 ? static_cast<unsigned>(std::min<long long>(jobs, 1024)) : cores;
+
+  if (app.count("--max-time")) {
+    if (!(max_time > 0.0))
+      throw BenchArgError("--max-time " + std::to_string(max_time) + ": must be positive seconds");
+    o.max_time = max_time;
+  }
+  if (app.count("--lanes")) {
+    if (lanes < 1) throw BenchArgError("--lanes " + std::to_string(lanes) + ": must be at least 1");
+    o.lanes = lanes;
+  }
+  if (!o.graph.empty() && !std::filesystem::exists(o.graph))
+    throw BenchArgError("--graph '" + o.graph.string() + "': no such file");
+  return {std::move(o), {}};
+}
+
+}  // namespace engrais::experiments
