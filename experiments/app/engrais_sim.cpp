@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", max_time, "seconds of simulated time at most (default: the graph's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--graph", graph, "simulation graph (default: launch_cfg/sim.yaml)");
+  app.add_option("--script", request.script,
+                 "drive open loop from a CSV t,left,right (m/s) instead of the navigation")
+      ->check(CLI::ExistingFile);
   app.add_flag("-v,--verbose", verbose, "log the graph's messages (state transitions, warnings)");
   try {
     app.parse(argc, argv);
@@ -62,17 +65,20 @@ int main(int argc, char** argv) {
         verbose ? composition::LogLevel::kInfo : composition::LogLevel::kWarn);
     const experiments::SimRunResult result = experiments::run_simulation(request);
     const auto& s = result.summary;
-    std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), request.algorithm.c_str(),
+    std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), s.label.c_str(),
                 static_cast<unsigned long long>(request.seed),
                 s.score.success ? "SUCCESS" : "FAILURE");
     std::printf("  lanes driven %zu/%zu, crops crushed %zu, in-lane MSE %.3g m^2 (%zu samples)\n",
                 s.score.lanes_driven_count(), s.score.lanes_driven.size(), s.score.crushed.size(),
                 s.score.mse, s.score.mse_samples);
-    std::printf("  %.1f s simulated in %.2f s wall (%.0fx real time); navigation ended in %s%s%s\n",
-                s.sim_time, s.wall_time, s.wall_time > 0 ? s.sim_time / s.wall_time : 0.0,
-                s.notes.count("final_state") ? s.notes.at("final_state").c_str() : "?",
-                s.notes.count("final_reason") && !s.notes.at("final_reason").empty() ? ": " : "",
-                s.notes.count("final_reason") ? s.notes.at("final_reason").c_str() : "");
+    const std::string state = s.notes.count("final_state") ? s.notes.at("final_state") : "";
+    const std::string reason = s.notes.count("final_reason") ? s.notes.at("final_reason") : "";
+    std::printf("  %.1f s simulated in %.2f s wall (%.0fx real time)", s.sim_time, s.wall_time,
+                s.wall_time > 0 ? s.sim_time / s.wall_time : 0.0);
+    if (!state.empty())
+      std::printf("; navigation ended in %s%s%s", state.c_str(), reason.empty() ? "" : ": ",
+                  reason.c_str());
+    std::printf("\n");
     if (s.extra.count("findlines_time_median_s")) {
       std::printf("  findlines: %.0f calls, median %.1f us, p99 %.1f us, %.1f points per scan\n",
                   s.extra.at("findlines_calls"), s.extra.at("findlines_time_median_s") * 1e6,

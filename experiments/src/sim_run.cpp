@@ -6,6 +6,7 @@
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
 #include "engrais/drivers/simulated_field.hpp"
+#include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::experiments {
 
@@ -40,7 +41,8 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     if (c.type == "engrais::SimulatedField") {
       has_field = true;
       c.parameters["field"] = field;
-      c.parameters["label"] = r.algorithm;
+      c.parameters["label"] =
+          r.script.empty() ? r.algorithm : "scripted " + r.script.filename().string();
       if (!r.out_dir.empty())
         c.parameters["output_dir"] = std::filesystem::absolute(r.out_dir).string();
       if (r.start) {
@@ -52,6 +54,22 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
       c.parameters["algorithm"] = r.algorithm;
     } else if (c.type == "engrais::Navigator" && r.lanes) {
       c.parameters["fsm"]["lanes"] = *r.lanes;
+    }
+  }
+  if (!r.script.empty()) {
+    // The script drives instead of the navigator, on the navigator's command topic.
+    for (auto& c : graph.components) {
+      if (c.type != "engrais::Navigator") continue;
+      const auto topic = c.remaps.count("wheel_command") ? c.remaps.at("wheel_command")
+                                                         : std::string("/wheel_command");
+      const auto sim_driver =
+          sim::ScriptedDriver::from_csv_file(r.script);  // validates before the run
+      c.type = "engrais::ScriptedDrive";
+      c.parameters = YAML::Node(YAML::NodeType::Map);
+      c.parameters["script"] = std::filesystem::absolute(r.script).string();
+      c.parameters["end_after"] =
+          sim_driver.commands().empty() ? 0.0 : sim_driver.commands().back().t;
+      c.remaps = {{"wheel_command", topic}};
     }
   }
   if (!has_field)

@@ -27,6 +27,9 @@ struct SimRunRequest {
   std::optional<int> lanes;
   std::optional<geometry::Pose2> start;
   std::optional<double> max_time;  // s of simulated time; default: the graph's duration
+  // CSV t,left,right (m/s): open-loop commands replace the navigation (the run ends with the
+  // script's last command, or at max_time).
+  std::filesystem::path script;
   std::shared_ptr<composition::LogSink> log_sink;  // default: a MemorySink (quiet)
 };
 
