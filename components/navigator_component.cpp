@@ -53,14 +53,44 @@ navigation::NavigatorParams read_params(const Parameters& p) {
   n.selector.delta_max = sel.get<double>("delta_max", n.selector.delta_max);
   n.selector.hold_cycles =
       static_cast<std::size_t>(sel.get<std::uint64_t>("hold_cycles", n.selector.hold_cycles));
+  n.selector.consistency_tolerance =
+      sel.get<double>("consistency_tolerance", n.selector.consistency_tolerance);
+  n.selector.consistency_angle = sel.get<double>("consistency_angle", n.selector.consistency_angle);
+  n.selector.refine_spacing = sel.get<bool>("refine_spacing", n.selector.refine_spacing);
+  n.selector.spacing_prior_weight =
+      sel.get<double>("spacing_prior_weight", n.selector.spacing_prior_weight);
+  n.selector.spacing_gate = sel.get<double>("spacing_gate", n.selector.spacing_gate);
+
+  const Parameters lf = p.child("lane_filter");
+  n.lane_filter.enabled = lf.get<bool>("enabled", n.lane_filter.enabled);
+  n.lane_filter.offset_gain = lf.get<double>("offset_gain", n.lane_filter.offset_gain);
+  n.lane_filter.angle_gain = lf.get<double>("angle_gain", n.lane_filter.angle_gain);
+  n.lane_filter.offset_gate = lf.get<double>("offset_gate", n.lane_filter.offset_gate);
+  n.lane_filter.angle_gate = lf.get<double>("angle_gate", n.lane_filter.angle_gate);
+  n.lane_filter.max_rejects = lf.get<int>("max_rejects", n.lane_filter.max_rejects);
+  lf.check(n.lane_filter.offset_gain > 0 && n.lane_filter.offset_gain <= 1 &&
+               n.lane_filter.angle_gain > 0 && n.lane_filter.angle_gain <= 1,
+           "offset_gain", "gains must be in (0, 1]");
+
+  const Parameters cl = p.child("clearance");
+  n.clearance.enabled = cl.get<bool>("enabled", n.clearance.enabled);
+  n.clearance.near = cl.get<double>("near", n.clearance.near);
+  n.clearance.far = cl.get<double>("far", n.clearance.far);
+  n.clearance.band = cl.get<double>("band", n.clearance.band);
+  n.clearance.max_shift = cl.get<double>("max_shift", n.clearance.max_shift);
+  n.clearance.gain = cl.get<double>("gain", n.clearance.gain);
+  cl.check(n.clearance.gain > 0 && n.clearance.gain <= 1, "gain", "must be in (0, 1]");
 
   const Parameters fsm = p.child("fsm");
   n.fsm.turn_times = fsm.get<int>("lanes", n.fsm.turn_times);
   fsm.check(n.fsm.turn_times >= 1, "lanes", "must be at least 1");
   n.fsm.body_length = fsm.get<double>("body_length", n.fsm.body_length);
   n.fsm.wheel_separation = fsm.get<double>("wheel_separation", n.fsm.wheel_separation);
+  n.lane_filter.wheel_separation = n.fsm.wheel_separation;
   n.fsm.end_of_row_margin = fsm.get<double>("end_of_row_margin", n.fsm.end_of_row_margin);
   n.fsm.end_of_row_hits = fsm.get<int>("end_of_row_hits", n.fsm.end_of_row_hits);
+  n.fsm.end_of_row_band = fsm.get<double>("end_of_row_band", n.fsm.end_of_row_band);
+  n.fsm.end_of_row_points = fsm.get<int>("end_of_row_points", n.fsm.end_of_row_points);
   n.fsm.turn_clearance = fsm.get<double>("turn_clearance", n.fsm.turn_clearance);
   n.fsm.turn_begin_angle = fsm.get<double>("turn_begin_angle", n.fsm.turn_begin_angle);
   n.fsm.turn_merge_angle = fsm.get<double>("turn_merge_angle", n.fsm.turn_merge_angle);
@@ -105,6 +135,18 @@ class NavigatorComponent final : public composition::Component {
         "back_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
           on_lines(navigation::LidarId::Back, *m);
         });
+    // The lidar filters' points (lidar frame) feed the row-end test and the wheel clearance;
+    // optional, so a graph without them keeps the lines-only behaviour.
+    if (p.get<bool>("use_points", false)) {
+      context.subscribe<engrais_msgs::msg::PointSet>(
+          "front_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
+            on_points(navigation::LidarId::Front, *m);
+          });
+      context.subscribe<engrais_msgs::msg::PointSet>(
+          "back_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
+            on_points(navigation::LidarId::Back, *m);
+          });
+    }
     context.timer(composition::from_seconds(params.period), [this] { step(); });
   }
 
@@ -113,6 +155,13 @@ class NavigatorComponent final : public composition::Component {
     last_lines_ = context_.now();
     const double stamp = composition::to_seconds(composition::from_stamp(message.header().stamp()));
     for (const auto& why : navigator_->add_lines(lidar, stamp, to_lines(message))) {
+      context_.logger().debug(why);
+    }
+  }
+
+  void on_points(navigation::LidarId lidar, const engrais_msgs::msg::PointSet& message) {
+    const double stamp = composition::to_seconds(composition::from_stamp(message.header().stamp()));
+    for (const auto& why : navigator_->add_lines(lidar, stamp, {}, to_points(message))) {
       context_.logger().debug(why);
     }
   }

@@ -66,7 +66,13 @@ components:
       lidars:
         front: {x: 0.50, y: 0.0, yaw: 0.0}
         back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
-      selector: {num_lines: 4, init_samples: 10}
-      fsm: {lanes: 5}
+      use_points: true   # the filters' points: row-end test and wheel clearance
+      selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
+                 consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,
+                 spacing_gate: 0.15}
+      lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
+                    angle_gate: 0.12, max_rejects: 4}
+      clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, max_shift: 0.03, gain: 0.3}
+      fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
     remap: {front_lines: /front/lines, back_lines: /back/lines, wheel_command: /wheels/command,
-            state: /nav/state}
+            state: /nav/state, front_points: /front/points, back_points: /back/points}

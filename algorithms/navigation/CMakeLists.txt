@@ -3,6 +3,7 @@ add_library(engrais_navigation
   src/fsm.cpp
   src/fusion.cpp
   src/fuzzy_controller.cpp
+  src/lane_filter.cpp
   src/navigator.cpp
   src/selector.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)

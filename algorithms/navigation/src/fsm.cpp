@@ -102,13 +102,18 @@ void StateMachine::enter_stop(FsmState stop, FsmState pending, double time, cons
   go(stop, time, why + " (then " + to_string(pending) + ")", out);
 }
 
-bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) const {
+std::vector<std::size_t> StateMachine::end_of_row_slots(const Selection& sel) const {
   const std::size_t n = sel.lines.size();
   const std::size_t half = n / 2;
   std::vector<std::size_t> slots{half - 1, half};
   // Before a lane change the next lane's far row matters too: the merge spin happens next to it.
   const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
   if (!last_lane && n >= 4) slots.push_back(params_.lane_shift_side > 0 ? half - 2 : half + 1);
+  return slots;
+}
+
+bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) const {
+  const auto slots = end_of_row_slots(sel);
   const double dist = end_of_row_distance(d);
   bool any = false;
   extreme = last_motion_ > 0 ? -1e300 : 1e300;
@@ -119,13 +124,33 @@ bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) c
     extreme = last_motion_ > 0 ? std::max(extreme, s.line.x_max) : std::min(extreme, s.line.x_min);
   }
   if (!any) return false;
-  return last_motion_ > 0 ? extreme <= -dist : extreme >= dist;
+  if (!(last_motion_ > 0 ? extreme <= -dist : extreme >= dist)) return false;
+  if (points_ && !points_->empty() && params_.end_of_row_points > 0) {
+    int near = 0;
+    for (const auto& p : *points_) {
+      if (last_motion_ * p.x <= -dist) continue;
+      for (std::size_t i : slots) {
+        const auto& l = sel.lines[i].line;
+        if (std::isfinite(l.slope) && std::isfinite(l.intercept) &&
+            l.distance_to(p) <= params_.end_of_row_band) {
+          ++near;
+          break;
+        }
+      }
+      if (near >= params_.end_of_row_points) return false;
+    }
+  }
+  return true;
 }
 
 FsmOutput StateMachine::step(double time, const Selection& sel, double row_spacing,
-                             const std::optional<WheelSpeeds>& measured) {
+                             const std::optional<WheelSpeeds>& measured,
+                             const std::optional<ControlInputs>& lane_inputs,
+                             const geometry::PointSet* points) {
   FsmOutput out;
+  points_ = points;
   out.inputs = compute_control_inputs(sel);
+  if (lane_inputs && out.inputs) out.inputs = lane_inputs;
   const double d = row_spacing > 0.0 ? row_spacing : sel.row_spacing;
 
   if (state_ == FsmState::End || state_ == FsmState::Lost) {
@@ -205,6 +230,7 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
     }
   }
   if (state_ == FsmState::End || state_ == FsmState::Lost) out.command = {};
+  points_ = nullptr;
   out.state = state_;
   out.lane = lane_;
   return out;

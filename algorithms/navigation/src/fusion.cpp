@@ -5,6 +5,8 @@
 #include <limits>
 #include <utility>
 
+#include "engrais/navigation/control_inputs.hpp"
+
 namespace engrais::navigation {
 
 namespace {
@@ -47,13 +49,16 @@ bool LineFusion::same(const geometry::Line& a, const geometry::Line& b) const {
 }
 
 void LineFusion::merge_into(geometry::Line& into, const geometry::Line& other) {
-  // Weighted by support; a line without support still counts once so weights never vanish.
+  // Inverse-variance weights (control_inputs.hpp): a short segment of a row end extrapolated to
+  // the robot centre must not pull a long row through it; for equal extents at equal
+  // distances this is the support weighting. Energy stays support-weighted.
+  const double sa = slope_weight(into), sb = slope_weight(other);
+  const double oa = offset_weight(into), ob = offset_weight(other);
   const double wa = static_cast<double>(std::max<std::size_t>(into.support, 1));
   const double wb = static_cast<double>(std::max<std::size_t>(other.support, 1));
-  const double w = wa + wb;
-  into.slope = (wa * into.slope + wb * other.slope) / w;
-  into.intercept = (wa * into.intercept + wb * other.intercept) / w;
-  into.energy = (wa * into.energy + wb * other.energy) / w;
+  into.slope = (sa * into.slope + sb * other.slope) / (sa + sb);
+  into.intercept = (oa * into.intercept + ob * other.intercept) / (oa + ob);
+  into.energy = (wa * into.energy + wb * other.energy) / (wa + wb);
   into.x_min = std::min(into.x_min, other.x_min);
   into.x_max = std::max(into.x_max, other.x_max);
   into.support = into.support + other.support;

@@ -1,5 +1,6 @@
 #include "engrais/navigation/navigator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -10,7 +11,8 @@ Navigator::Navigator(NavigatorParams params, Logger logger)
       logger_(std::move(logger)),
       fusion_(params_.fusion),
       selector_(params_.selector),
-      fsm_(params_.fsm, FuzzyController(params_.fuzzy)) {}
+      fsm_(params_.fsm, FuzzyController(params_.fuzzy)),
+      filter_(params_.lane_filter) {}
 
 void Navigator::log(const std::string& msg) const {
   if (logger_) logger_(msg);
@@ -35,11 +37,59 @@ std::vector<std::string> Navigator::add_lines(LidarId lidar, double stamp,
   return rejected;
 }
 
+std::optional<double> Navigator::clearance_shift(const Selection& sel, double centre, double angle,
+                                                 int motion,
+                                                 const geometry::PointSet& points) const {
+  const auto& c = params_.clearance;
+  if (!c.enabled || points.empty() || !(sel.row_spacing > 0.0)) return std::nullopt;
+  const double half_d = 0.5 * sel.row_spacing;
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  double inner_left = half_d + c.band, inner_right = -half_d - c.band;
+  bool left = false, right = false;
+  for (const auto& p : points) {
+    // Along and across the rows, the latter from the lane centre (> 0 toward the left row).
+    const double along = motion * (ca * p.x + sa * p.y);
+    const double across = -sa * p.x + ca * p.y - centre;
+    if (along < c.near || along > c.far) continue;
+    if (std::abs(across - half_d) <= c.band) {
+      inner_left = std::min(inner_left, across);
+      left = true;
+    } else if (std::abs(across + half_d) <= c.band) {
+      inner_right = std::max(inner_right, across);
+      right = true;
+    }
+  }
+  if (!left || !right) return 0.0;
+  return std::clamp(0.5 * (inner_left + inner_right), -c.max_shift, c.max_shift);
+}
+
 NavOutput Navigator::step(double time, const std::optional<WheelSpeeds>& measured) {
   NavOutput out;
   FusedWindow window = fusion_.take();
   const Selection& sel = selector_.update(window.lines);
-  FsmOutput f = fsm_.step(time, sel, sel.row_spacing, measured);
+  // Lane following acts on the filtered lane estimate; any other state restarts the filter, so
+  // a lane is always entered from a fresh measurement.
+  std::optional<ControlInputs> lane;
+  const bool following = fsm_.state() == FsmState::Forward || fsm_.state() == FsmState::Backward;
+  if (following) {
+    if (last_step_) filter_.predict(last_command_, time - *last_step_);
+    const auto centre = lane_centre(sel);
+    const auto est = filter_.update(centre, field_angle(sel));
+    const double half_d = 0.5 * sel.row_spacing;
+    if (est && sel.row_spacing > 0.0) {
+      const int motion = fsm_.state() == FsmState::Forward ? +1 : -1;
+      if (const auto s = clearance_shift(sel, est->centre, est->angle, motion, window.points))
+        shift_ += params_.clearance.gain * (*s - shift_);
+      const double target = est->centre + shift_;
+      if (const auto ratio = lane_ratio(half_d + target, half_d - target))
+        lane = ControlInputs{*ratio, est->angle};
+    }
+  } else {
+    filter_.reset();
+    shift_ = 0.0;
+  }
+  FsmOutput f = fsm_.step(time, sel, sel.row_spacing, measured, lane, &window.points);
+  last_command_ = f.command;
   if (f.lane_shift != 0) selector_.shift_lanes(f.lane_shift);
 
   out.command = f.command;

@@ -5,7 +5,10 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "engrais/navigation/control_inputs.hpp"
 
 namespace engrais::navigation {
 
@@ -13,6 +16,19 @@ namespace {
 
 double perpendicular(double slope) {
   return std::sqrt(slope * slope + 1.0);
+}
+
+// Weighted median of (value, weight) pairs; `v` must not be empty.
+double weighted_median(std::vector<std::pair<double, double>> v) {
+  std::sort(v.begin(), v.end());
+  double total = 0.0;
+  for (const auto& p : v) total += p.second;
+  double acc = 0.0;
+  for (const auto& p : v) {
+    acc += p.second;
+    if (acc >= 0.5 * total) return p.first;
+  }
+  return v.back().first;
 }
 
 }  // namespace
@@ -33,6 +49,8 @@ void Selector::reset() {
   sel_.lines.assign(params_.num_lines, SelectedLine{});
   slope_sum_ = 0.0;
   spacing_sum_ = 0.0;
+  spacing_info_ = 0.0;
+  spacing_weighted_ = 0.0;
 }
 
 const Selection& Selector::update(const geometry::LineList& candidates) {
@@ -97,6 +115,8 @@ void Selector::initialise(const geometry::LineList& c) {
   sel_.found_count = 2;
   sel_.missed_cycles = 0;
   sel_.status = TrackStatus::Tracking;
+  spacing_info_ = params_.spacing_prior_weight;
+  spacing_weighted_ = params_.spacing_prior_weight * sel_.row_spacing;
 }
 
 void Selector::track(const geometry::LineList& c) {
@@ -131,7 +151,6 @@ void Selector::track(const geometry::LineList& c) {
   });
   std::vector<bool> slot_done(n, false), cand_done(c.size(), false);
   std::size_t found = 0;
-  double slope_sum = 0.0, weight_sum = 0.0;
   std::vector<SelectedLine> next = sel_.lines;
   for (auto& s : next) s.found = false;
   for (const auto& p : pairs) {
@@ -140,9 +159,6 @@ void Selector::track(const geometry::LineList& c) {
     next[p.slot].line = c[p.cand];
     next[p.slot].line.predicted = false;
     next[p.slot].found = true;
-    const double w = static_cast<double>(std::max<std::size_t>(c[p.cand].support, 1));
-    slope_sum += w * c[p.cand].slope;
-    weight_sum += w;
     ++found;
   }
   if (found == 0) {
@@ -157,27 +173,81 @@ void Selector::track(const geometry::LineList& c) {
   sel_.found_count = found;
   sel_.missed_cycles = 0;
   sel_.status = TrackStatus::Tracking;
+  reject_inconsistent();
+  refine_spacing();
+  double slope_sum = 0.0, weight_sum = 0.0;
+  for (const auto& s : sel_.lines) {
+    if (!s.found) continue;
+    const double w = slope_weight(s.line);
+    slope_sum += w * s.line.slope;
+    weight_sum += w;
+  }
   predict_missing(slope_sum / weight_sum);
 }
 
+void Selector::reject_inconsistent() {
+  if (sel_.found_count < 2 || !(sel_.row_spacing > 0.0)) return;
+  std::vector<std::pair<double, double>> centres, angles;
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i) {
+    const auto& s = sel_.lines[i];
+    if (!s.found) continue;
+    centres.emplace_back(implied_lane_centre(sel_, i), offset_weight(s.line));
+    angles.emplace_back(std::atan(s.line.slope), slope_weight(s.line));
+  }
+  const double c = weighted_median(centres);
+  const double a = weighted_median(angles);
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i) {
+    auto& s = sel_.lines[i];
+    if (!s.found) continue;
+    const bool off = params_.consistency_tolerance > 0.0 &&
+                     std::abs(implied_lane_centre(sel_, i) - c) > params_.consistency_tolerance;
+    const bool turned = params_.consistency_angle > 0.0 &&
+                        std::abs(std::atan(s.line.slope) - a) > params_.consistency_angle;
+    if (!off && !turned) continue;
+    s.found = false;
+    --sel_.found_count;
+  }
+}
+
+void Selector::refine_spacing() {
+  if (!params_.refine_spacing || sel_.found_count < 2 || !(sel_.row_spacing > 0.0)) return;
+  // Weighted least squares of offset_i = c + place_i d over the found slots.
+  const double half = static_cast<double>(sel_.lines.size()) / 2.0 - 0.5;
+  double sw = 0.0, sp = 0.0, so = 0.0, spp = 0.0, spo = 0.0;
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i) {
+    const auto& s = sel_.lines[i];
+    if (!s.found) continue;
+    const double w = offset_weight(s.line);
+    const double place = half - static_cast<double>(i);
+    const double o = s.line.perpendicular_offset();
+    sw += w;
+    sp += w * place;
+    so += w * o;
+    spp += w * place * place;
+    spo += w * place * o;
+  }
+  const double info = spp - sp * sp / sw;  // weighted spread of the places
+  if (!(info > 1e-9)) return;
+  const double d = (spo - sp * so / sw) / info;
+  if (!std::isfinite(d) || std::abs(d - sel_.row_spacing) > params_.spacing_gate * sel_.row_spacing)
+    return;
+  spacing_info_ += info;
+  spacing_weighted_ += info * d;
+  sel_.row_spacing = std::clamp(spacing_weighted_ / spacing_info_, params_.min_row_spacing,
+                                params_.max_row_spacing);
+}
+
 void Selector::predict_missing(double field_slope) {
+  // Every missing slot from the lane centre that all rows found this cycle agree on, moved by
+  // whole row spacings and re-expressed with the field slope (slots run left to right, i.e.
+  // decreasing intercept). Not from last cycle's intercepts (D22).
+  const auto centre = lane_centre(sel_);
+  if (!centre) return;
   const std::size_t n = sel_.lines.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (sel_.lines[i].found) continue;
-    // Anchor on the nearest slot found this cycle (not on last cycle's intercepts, D22).
-    std::size_t anchor = n;
-    for (std::size_t dist = 1; dist < n && anchor == n; ++dist) {
-      if (i >= dist && sel_.lines[i - dist].found)
-        anchor = i - dist;
-      else if (i + dist < n && sel_.lines[i + dist].found)
-        anchor = i + dist;
-    }
-    if (anchor == n) continue;
-    const auto& a = sel_.lines[anchor].line;
-    // Anchor's perpendicular offset moved by whole row spacings, re-expressed with the field
-    // slope (slots run left to right, i.e. decreasing intercept).
-    const double offset = a.perpendicular_offset() +
-                          (static_cast<double>(anchor) - static_cast<double>(i)) * sel_.row_spacing;
+    const double offset =
+        *centre + (static_cast<double>(n) / 2.0 - 0.5 - static_cast<double>(i)) * sel_.row_spacing;
     geometry::Line l;
     l.slope = field_slope;
     l.intercept = offset * perpendicular(field_slope);

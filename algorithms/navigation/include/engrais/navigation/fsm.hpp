@@ -44,6 +44,13 @@ struct FsmParams {
   // (= 1.45 m) behind the robot centre, end_of_row_hits cycles in a row.
   double end_of_row_margin = 0.9;
   int end_of_row_hits = 3;
+  // With the window's points given, the lane is not finished while at least end_of_row_points
+  // plants lie within end_of_row_band of one of those rows (found or predicted) less than the
+  // end-of-row distance behind the robot: a row whose segment ahead the line finder missed
+  // (a hole in engrais4 ends one segment, the next starts later) still holds the robot in the
+  // lane. Weeds of the paper fields keep > 0.15 m from the rows.
+  double end_of_row_band = 0.12;  // m
+  int end_of_row_points = 3;
   // Before a lane change the robot also drives on until its centre will still be
   // turn_clearance beyond the row ends once the diagonal shift (d / tan(turn_begin_angle) along
   // the rows) is done, so the shift and the merge spin never reach the crop. 0 disables it.
@@ -88,8 +95,12 @@ class StateMachine {
 
   // One control cycle. `time` in seconds from the caller's clock (never the wall clock);
   // `row_spacing` is the selector's d; `measured` optional wheel odometry for the stop states.
+  // `lane_inputs`, when given, replaces compute_control_inputs(sel) for lane following (the
+  // navigator's filtered lane estimate); the selection still drives every other decision.
   FsmOutput step(double time, const Selection& sel, double row_spacing,
-                 const std::optional<WheelSpeeds>& measured = std::nullopt);
+                 const std::optional<WheelSpeeds>& measured = std::nullopt,
+                 const std::optional<ControlInputs>& lane_inputs = std::nullopt,
+                 const geometry::PointSet* points = nullptr);
 
   FsmState state() const { return state_; }
   std::size_t lane() const { return lane_; }
@@ -117,6 +128,7 @@ class StateMachine {
   void mid_state(double time, const Selection& sel, FsmOutput& out);
   void merge_state(double time, const Selection& sel, FsmOutput& out);
   bool end_of_row(const Selection& sel, double d, double& extreme) const;
+  std::vector<std::size_t> end_of_row_slots(const Selection& sel) const;
   int turn_sign() const { return last_motion_ * params_.lane_shift_side; }
   WheelCommand spin(int clockwise) const;
 
@@ -131,6 +143,7 @@ class StateMachine {
   double entered_at_ = 0.0;
   std::vector<StopSample> stop_samples_;
   std::optional<double> below_since_;
+  const geometry::PointSet* points_ = nullptr;  // this step's window, robot frame
 };
 
 }  // namespace engrais::navigation

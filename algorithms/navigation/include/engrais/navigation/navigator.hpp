@@ -11,16 +11,33 @@
 #include "engrais/navigation/fsm.hpp"
 #include "engrais/navigation/fusion.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
+#include "engrais/navigation/lane_filter.hpp"
 #include "engrais/navigation/selector.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
+
+// Lane following keeps the wheels clear of the actual plants, not only of the fitted rows:
+// the innermost plants of the two lane rows seen between `near` and `far` m ahead (in the
+// direction of travel; the wheels reach them a few seconds later) set a target shifted from
+// the lane centre toward their midpoint, by at most max_shift. Rows scattered by +-0.10 m
+// (engrais2) leave the wheels 0.05 m in the worst case, so a few centimetres matter.
+struct ClearanceParams {
+  bool enabled = true;
+  double near = 0.5;        // m ahead of the robot centre
+  double far = 1.8;         // m
+  double band = 0.2;        // m, half-width around a lane row that counts as that row
+  double max_shift = 0.03;  // m
+  double gain = 0.3;        // low-pass weight of a new shift per period, (0, 1]
+};
 
 struct NavigatorParams {
   FusionParams fusion;
   SelectorParams selector;
   FuzzyParams fuzzy;  // fll_path is required
   FsmParams fsm;
+  LaneFilterParams lane_filter;
+  ClearanceParams clearance;
   double period = 0.25;  // s, control period
   // Messages stamped more than this before the window being closed are dropped as stale.
   double max_message_age = 0.5;  // s
@@ -65,12 +82,17 @@ class Navigator {
 
  private:
   void log(const std::string& msg) const;
+  std::optional<double> clearance_shift(const Selection& sel, double centre, double angle,
+                                        int motion, const geometry::PointSet& points) const;
 
   NavigatorParams params_;
   Logger logger_;
   LineFusion fusion_;
   Selector selector_;
   StateMachine fsm_;
+  LaneFilter filter_;
+  WheelCommand last_command_;
+  double shift_ = 0.0;  // low-passed clearance shift of the target, m
   std::optional<double> last_step_;
   std::vector<std::string> rejected_;
 };

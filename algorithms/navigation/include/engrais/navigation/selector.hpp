@@ -25,6 +25,22 @@ struct SelectorParams {
   double intercept_factor = 1.2;  // intercept tolerance = factor * delta (m)
   // Cycles without any match during which the last selection is kept (D21); then "lost".
   std::size_t hold_cycles = 4;
+  // Outlier rejection: every found row implies a lane centre (its offset minus its slot's place
+  // in a lane of spacing d) and a field angle. A found line whose lane centre lies farther than
+  // consistency_tolerance from the weighted median of all of them, or whose angle is farther
+  // than consistency_angle, is a weed line or a row end fitted badly: it is dropped and its slot
+  // predicted. Weeds of the paper fields keep >= 0.15 m from the row lines. <= 0 disables.
+  double consistency_tolerance = 0.12;  // m
+  double consistency_angle = 0.15;      // rad
+  // The row spacing keeps being estimated while tracking: each cycle with rows found in two or
+  // more slots gives a least-squares spacing (offset_i = c + place_i d), averaged over the run
+  // weighted by its information. The initialisation pairs (a few metres of the first rows,
+  // extrapolated) count as spacing_prior_weight; a cycle's spacing farther than
+  // spacing_gate * d from the estimate is ignored. A spacing wrong by e shifts a lane centre
+  // predicted from an outer row by 1.5 e, which the 0.05 m clearance of engrais2 cannot take.
+  bool refine_spacing = true;
+  double spacing_prior_weight = 200.0;
+  double spacing_gate = 0.15;
 };
 
 class Selector {
@@ -48,12 +64,16 @@ class Selector {
  private:
   void initialise(const geometry::LineList& candidates);
   void track(const geometry::LineList& candidates);
+  void reject_inconsistent();
+  void refine_spacing();
   void predict_missing(double field_slope);
 
   SelectorParams params_;
   Selection sel_;
   double slope_sum_ = 0.0;
   double spacing_sum_ = 0.0;
+  double spacing_info_ = 0.0;      // information of the refined spacing so far
+  double spacing_weighted_ = 0.0;  // its information-weighted sum
 };
 
 }  // namespace engrais::navigation
