@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -13,22 +14,17 @@
 namespace engrais::experiments {
 
 double estimated_run_cost(const std::string& algorithm, const std::string& field) {
-  // CPU seconds of one engrais1 run (engrais-sim, Release, this project's 2-core CI machine).
-  double cost = 6.0;
-  if (algorithm == "pearl" || algorithm == "ruby" || algorithm == "ruby-genetic")
-    cost = 25.0;
-  else if (algorithm == "rgop" || algorithm == "rgoppni")
-    cost = 5.5;
-  else if (algorithm == "rgoppn")
-    cost = 5.0;
-  // The other fields have denser rows or longer lanes.
-  if (field == "engrais2")
-    cost *= 1.3;
-  else if (field == "engrais3")
-    cost *= 1.2;
-  else if (field == "engrais4")
-    cost *= 1.6;
-  return cost;
+  // CPU seconds of one seed-1 run (engrais-sim, Release, 2-core AMD EPYC): Pearl, Ruby and Ruby
+  // Genetic spend ~90 % of a run in findlines, and their time per call grows with the points.
+  const bool slow = algorithm == "pearl" || algorithm == "ruby" || algorithm == "ruby-genetic";
+  static const std::map<std::string, std::pair<double, double>> kByField{
+      {"engrais1", {25.0, 5.3}},
+      {"engrais2", {93.0, 5.8}},
+      {"engrais3", {59.0, 5.1}},
+      {"engrais4", {107.0, 11.8}}};
+  const auto it = kByField.find(field);
+  const auto [slow_cost, fast_cost] = it != kByField.end() ? it->second : std::pair{71.0, 7.0};
+  return slow ? slow_cost : fast_cost;
 }
 
 std::vector<BenchJob> plan_jobs(const BenchOptions& o) {

@@ -209,7 +209,9 @@ std::string report_markdown(const std::vector<RunRecord>& records, const ReportC
   md << "| runs | " << runs << (errors ? " (" + std::to_string(errors) + " failed to run)" : "")
      << " |\n";
   if (ctx.max_time) md << "| max simulated time per run | " << sig(*ctx.max_time) << " s |\n";
-  if (ctx.lanes) md << "| lanes per run | " << *ctx.lanes << " |\n";
+  if (ctx.lanes)
+    md << "| lanes per run | " << *ctx.lanes
+       << " (a run succeeds only when it drives every lane of the field) |\n";
   md << "| machine | " << md_text(ctx.machine.cpu_model) << ", " << ctx.machine.cores << " cores; "
      << md_text(ctx.machine.os) << " |\n";
   md << "| parallel runs | " << ctx.jobs << " |\n";
@@ -329,6 +331,26 @@ std::string report_markdown(const std::vector<RunRecord>& records, const ReportC
   }
   md << "\n";
 
+  md << "## Cost of a run\n\n";
+  md << "Wall time per run (all fields; several runs share the machine's cores) and the share of "
+        "it spent in findlines (sum of its call times over the run's wall time).\n\n";
+  md << "| Algorithm | runs | wall s per run (mean) | [min, max] | findlines share |\n"
+        "|---|---|---|---|---|\n";
+  for (const auto& a : ctx.algorithms) {
+    const auto runs_here = cell(records, a, "");
+    const Spread wall = spread(runs_here, [](const RunRecord& r) { return r.wall_time_s; });
+    double findlines_s = 0.0, wall_s = 0.0;
+    for (const RunRecord* r : runs_here) {
+      if (std::isfinite(r->time_mean_ms))
+        findlines_s += r->time_mean_ms * static_cast<double>(r->findlines_calls) / 1e3;
+      wall_s += r->wall_time_s;
+    }
+    md << "| " << md_text(a) << " | " << runs_here.size() << " | " << sig(wall.mean) << " | ["
+       << sig(wall.min) << ", " << sig(wall.max) << "] | "
+       << (wall_s > 0 ? percent(findlines_s / wall_s) : std::string("n/a")) << " |\n";
+  }
+  md << "\n";
+
   std::vector<const RunRecord*> failed;
   for (const auto& r : records)
     if (!r.success) failed.push_back(&r);
@@ -407,8 +429,9 @@ std::string time_vs_points_svg(const std::vector<RunRecord>& records,
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   s << "<text x=\"" << kW / 2
-    << "\" y=\"25\" text-anchor=\"middle\" font-size=\"16\">findlines "
-       "time against input points (log-log; dots: sampled calls, lines: binned median)</text>\n";
+    << "\" y=\"25\" text-anchor=\"middle\" font-size=\"14\">findlines "
+       "time against input points (log-log; dots: sampled calls, solid: binned median, dashed: fit "
+       "c n^k)</text>\n";
   // Grid and ticks: decades labelled, 2 and 5 as minor ticks.
   for (double d = ax.lo; d <= ax.hi + 1e-9; ++d) {
     for (double m : {1.0, 2.0, 5.0}) {
@@ -469,6 +492,16 @@ std::string time_vs_points_svg(const std::vector<RunRecord>& records,
       s << "<polyline points=\"" << line << "\" fill=\"none\" stroke=\"" << colour(a)
         << "\" stroke-width=\"2.5\"/>\n";
     const auto fit = fits.find(algorithms[a]);
+    if (fit != fits.end() && fit->second.ok() && !pts.empty()) {
+      double n0 = pts.front().first, n1 = n0;
+      for (const auto& p : pts) n0 = std::min(n0, p.first), n1 = std::max(n1, p.first);
+      const auto y_at = [&](double n) {
+        return std::clamp(ay.map(fit->second.c * std::pow(n, fit->second.k)), kTop, kH - kBottom);
+      };
+      s << "<line x1=\"" << fmt("%.1f", ax.map(n0)) << "\" y1=\"" << fmt("%.1f", y_at(n0))
+        << "\" x2=\"" << fmt("%.1f", ax.map(n1)) << "\" y2=\"" << fmt("%.1f", y_at(n1))
+        << "\" stroke=\"" << colour(a) << "\" stroke-width=\"1.2\" stroke-dasharray=\"6 4\"/>\n";
+    }
     std::string label = algorithms[a];
     if (fit != fits.end() && fit->second.ok()) label += " (k = " + fmt("%.2f", fit->second.k) + ")";
     const double ly = kTop + 10 + 22.0 * static_cast<double>(a);

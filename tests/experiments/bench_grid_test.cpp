@@ -120,6 +120,6 @@ TEST(BenchGrid, TinyRealGridIsReproducible) {
   EXPECT_NE(row1.substr(row1.find(',', 14)), row2.substr(row2.find(',', 14)));
   const std::string report = slurp(base / "a" / "report.md");
   EXPECT_NE(report.find("(paper 100 %)"), std::string::npos);
-  EXPECT_NE(report.find("| lanes per run | 1 |"), std::string::npos);
+  EXPECT_NE(report.find("| lanes per run | 1 ("), std::string::npos);
   std::filesystem::remove_all(base);
 }
