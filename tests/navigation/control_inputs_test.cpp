@@ -30,4 +30,24 @@ TEST(ControlInputs, AngleFromFoundLinesAndRatioFromCentrePair) {
   EXPECT_FALSE(nav::compute_control_inputs(s).has_value());
 }
 
+TEST(ControlInputs, LaneCentreFromEveryFoundRow) {
+  auto s = navtest::selection(navtest::rows(1.0, 0.04), 1.0);
+  // Both lane rows missing (a hole): the outer rows still give the centre and the ratio.
+  s.lines[1].found = s.lines[2].found = false;
+  s.found_count = 2;
+  ASSERT_TRUE(nav::lane_centre(s));
+  EXPECT_NEAR(*nav::lane_centre(s), -0.04, 1e-9);
+  const auto in = nav::compute_control_inputs(s);
+  ASSERT_TRUE(in);
+  EXPECT_NEAR(in->ratio, 0.46 / 0.54 - 1.0, 1e-9);
+}
+
+TEST(ControlInputs, ShortFarSegmentsWeighLess) {
+  const auto through = navtest::line(0.0, 0.5, -4.0, 4.0, 40);  // both lidars, through the robot
+  const auto far = navtest::line(0.0, 0.5, 3.5, 4.0, 4);        // a row end far ahead
+  EXPECT_GT(nav::offset_weight(through), 50.0 * nav::offset_weight(far));
+  EXPECT_GT(nav::slope_weight(through), 100.0 * nav::slope_weight(far));
+  EXPECT_GT(nav::slope_weight(far), 0.0);
+}
+
 }  // namespace

@@ -221,6 +221,39 @@ TEST(Fsm, LostLinesStopTheRobot) {
   EXPECT_EQ(out.command.left, 0.0);
 }
 
+TEST(Fsm, PlantsAheadOnALaneRowHoldTheRobotInTheLane) {
+  Driver d;
+  drive(d, S::Forward);
+  // The lines say every row ended behind, but the points show the right row going on ahead
+  // (its next segment was not found as a line): no end of row.
+  engrais::geometry::PointSet ahead;
+  for (double x : {1.0, 1.4, 1.8, 2.2}) ahead.push_back({x, -0.6});
+  nav::FsmOutput out;
+  for (int i = 0; i < 6; ++i) {
+    d.t += 0.25;
+    out = d.fsm.step(d.t, lane(-6, -2.5), kD, std::nullopt, std::nullopt, &ahead);
+  }
+  EXPECT_EQ(out.state, S::Forward) << out.reason;
+  // Plants off the rows (weeds in the lane) do not.
+  engrais::geometry::PointSet weeds;
+  for (double x : {1.0, 1.4, 1.8, 2.2}) weeds.push_back({x, 0.1});
+  for (int i = 0; i < 3; ++i) {
+    d.t += 0.25;
+    out = d.fsm.step(d.t, lane(-6, -2.5), kD, std::nullopt, std::nullopt, &weeds);
+  }
+  EXPECT_EQ(out.state, S::LinearStop) << out.reason;
+}
+
+TEST(Fsm, LaneInputsOverrideTheSelectionsForLaneFollowing) {
+  Driver d;
+  drive(d, S::Forward);
+  d.t += 0.25;
+  const auto out = d.fsm.step(d.t, lane(-3, 3), kD, std::nullopt, nav::ControlInputs{0.6, 0.0});
+  ASSERT_TRUE(out.inputs);
+  EXPECT_DOUBLE_EQ(out.inputs->ratio, 0.6);
+  EXPECT_LT(out.command.left, out.command.right);  // above the right row: turn left
+}
+
 TEST(Fsm, NanLineNeverReachesTheWheels) {
   Driver d;
   drive(d, S::Forward);

@@ -40,6 +40,18 @@ TEST(Fusion, WeightsBySupportAndTransformsSlopes) {
   EXPECT_NEAR(w.lines[0].intercept, (30 * 0.55 + 10 * 0.45) / 40.0, 1e-9);
 }
 
+TEST(Fusion, ShortFarSegmentPullsALongRowLittle) {
+  nav::LineFusion f;
+  // A long row through the robot (back lidar, x in [-4.5, -0.5] robot frame) and a row end far
+  // ahead whose fit is 0.1 m off at the robot centre: the long one dominates.
+  f.add(nav::LidarId::Back, {line(0.0, -0.5, 0.0, 4.0, 30)});
+  f.add(nav::LidarId::Front, {line(0.0, 0.6, 3.0, 3.5, 30)});
+  const auto w = f.take();
+  ASSERT_EQ(w.lines.size(), 1u);
+  EXPECT_LT(w.lines[0].intercept, 0.51);
+  EXPECT_EQ(w.lines[0].support, 60u);
+}
+
 TEST(Fusion, LineJoinsOnlyTheClosestModelD31) {
   nav::LineFusion f;
   f.add(nav::LidarId::Front, {line(0.0, -0.5, 0.5, 2.0, 10), line(0.0, -0.2, 0.5, 2.0, 10)});

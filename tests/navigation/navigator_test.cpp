@@ -43,6 +43,33 @@ TEST(Navigator, InitialisesThenDrivesForward) {
   EXPECT_FALSE(log.empty());
 }
 
+TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
+  nav::Navigator n(params());
+  nav::NavOutput out;
+  double t = 0;
+  // A left-row plant 0.1 m into the lane just ahead (lidar frame: robot x - 0.5).
+  const engrais::geometry::PointSet plants{{0.6, 0.5}, {0.8, -0.6}, {1.0, 0.6}};
+  for (int i = 0; i < 30; ++i) {
+    n.add_lines(nav::LidarId::Front, t, front_rows_impl(),
+                i >= 12 ? plants : engrais::geometry::PointSet{});
+    out = n.step(t += 0.25);
+  }
+  EXPECT_EQ(out.nav.state, "Forward");
+  ASSERT_TRUE(out.nav.ratio);
+  // Target 0.03 m (max_shift) right of the centre: the robot reads as nearer the left row.
+  EXPECT_NEAR(*out.nav.ratio, 0.57 / 0.63 - 1.0, 0.01);
+  auto p = params();
+  p.clearance.enabled = false;
+  nav::Navigator plain(p);
+  t = 0;
+  for (int i = 0; i < 30; ++i) {
+    plain.add_lines(nav::LidarId::Front, t, front_rows_impl(),
+                    i >= 12 ? plants : engrais::geometry::PointSet{});
+    out = plain.step(t += 0.25);
+  }
+  EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
+}
+
 TEST(Navigator, RejectsNonFiniteInputsWithReason) {
   std::vector<std::string> log;
   nav::Navigator n(params(), [&log](std::string_view m) { log.emplace_back(m); });

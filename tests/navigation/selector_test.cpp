@@ -93,6 +93,44 @@ TEST(Selector, ShiftLanesReindexes) {
   EXPECT_THROW(s.shift_lanes(4), std::invalid_argument);
 }
 
+TEST(Selector, DropsALineThatDisagreesWithTheOtherRows) {
+  auto s = initialised();
+  auto seen = rows(1.2, 0.02);
+  seen[1].intercept += 0.25;  // a weed line near the left row, e.g. through a hole of it
+  seen[1].support = 5;
+  const auto& sel = s.update(seen);
+  EXPECT_EQ(sel.found_count, 3u);
+  EXPECT_FALSE(sel.lines[1].found);
+  EXPECT_TRUE(sel.lines[1].line.predicted);
+  EXPECT_NEAR(sel.lines[1].line.perpendicular_offset(), 0.6 - 0.02, 1e-6);  // from the others
+}
+
+TEST(Selector, PredictsBothLaneRowsFromTheOuterRows) {
+  auto s = initialised();
+  auto seen = rows(1.2, -0.05);
+  seen.erase(seen.begin() + 1, seen.begin() + 3);  // both lane rows in a hole (engrais4)
+  const auto& sel = s.update(seen);
+  EXPECT_EQ(sel.found_count, 2u);
+  EXPECT_NEAR(sel.lines[1].line.perpendicular_offset(), 0.6 + 0.05, 1e-6);
+  EXPECT_NEAR(sel.lines[2].line.perpendicular_offset(), -0.6 + 0.05, 1e-6);
+}
+
+TEST(Selector, RefinesTheRowSpacingWhileTracking) {
+  auto s = initialised(1.2);  // the initialisation saw 1.2 m
+  for (int i = 0; i < 400; ++i) s.update(rows(1.1));
+  EXPECT_NEAR(s.selection().row_spacing, 1.1, 0.01);
+  // A spacing beyond the gate (a mis-indexed row) does not move it.
+  const double d = s.selection().row_spacing;
+  s.update({line(0.0, 0.55), line(0.0, -1.2)});
+  EXPECT_DOUBLE_EQ(s.selection().row_spacing, d);
+  nav::SelectorParams p;
+  p.refine_spacing = false;
+  nav::Selector fixed(p);
+  for (int i = 0; i < 10; ++i) fixed.update(rows(1.2));
+  for (int i = 0; i < 50; ++i) fixed.update(rows(1.1));
+  EXPECT_NEAR(fixed.selection().row_spacing, 1.2, 1e-9);
+}
+
 TEST(Selector, RejectsOddLineCount) {
   nav::SelectorParams p;
   p.num_lines = 3;
