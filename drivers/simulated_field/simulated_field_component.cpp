@@ -75,6 +75,9 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   params.lidars = {read_lidar(lidars.child("front"), sim::front_lidar_params()),
                    read_lidar(lidars.child("back"), sim::back_lidar_params())};
   output_dir_ = p.get<std::string>("output_dir", "");
+  // A run asked to drive fewer lanes than the field has succeeds on those lanes.
+  lanes_ = p.get<int>("lanes", 0);
+  p.check(lanes_ >= 0, "lanes", "must be >= 0 (0: every lane of the field)");
   label_ = p.get<std::string>("label", "");
   end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
   linger_ = p.get<double>("linger", 1.0);
@@ -122,6 +125,13 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
   summary_.field = simulation_->field().name;
   summary_.label = label_;
   summary_.score = simulation_->score();
+  if (lanes_ > 0 && static_cast<std::size_t>(lanes_) < summary_.score.lanes_driven.size()) {
+    const auto& driven = summary_.score.lanes_driven;
+    summary_.score.success =
+        summary_.score.crushed.empty() &&
+        std::all_of(driven.begin(), driven.begin() + lanes_, [](bool d) { return d; });
+    summary_.notes["lanes_required"] = std::to_string(lanes_);
+  }
   summary_.sim_time = simulation_->time();
   summary_.wall_time = wall_seconds;
   if (!calls_.empty()) {

@@ -41,6 +41,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     if (c.type == "engrais::SimulatedField") {
       has_field = true;
       c.parameters["field"] = field;
+      if (r.lanes) c.parameters["lanes"] = *r.lanes;
       c.parameters["label"] =
           r.script.empty() ? r.algorithm : "scripted " + r.script.filename().string();
       if (!r.out_dir.empty())

@@ -44,6 +44,7 @@ class SimulatedFieldComponent final : public composition::Component {
   std::string label_;
   std::vector<std::string> end_states_;
   double linger_ = 1.0;
+  int lanes_ = 0;
   bool ending_ = false;
   std::string final_state_;
   std::string final_reason_;
