@@ -107,15 +107,11 @@ class MotorBridgeComponent final : public composition::Component {
     m.header(components::make_header(r.stamp, frame_id_));
     m.wheel(wheel_);
     m.speed(r.speed);
-    // The Ez-Wheel reports a percentage, not volts; the message has no field for it, so it travels
-    // in status_bits (see below) and the voltage is unknown.
+    // The Ez-Wheel reports a percentage, not volts.
     m.battery_voltage(std::nan(""));
-    // Bits 0..23: wheel structure data 1..3; bits 24..31: battery percent (0xFF unknown). The
-    // structure's data 4 was unreliable on the robot (seed 6.3), so its place is reused.
-    const std::uint32_t structure = r.structure ? (r.structure->raw & 0x00FFFFFFu) : 0u;
-    const std::uint32_t battery =
-        r.battery_percent < 0 ? 0xFFu : static_cast<std::uint32_t>(r.battery_percent & 0xFF);
-    m.status_bits(structure | battery << 24);
+    m.battery_percent(r.battery_percent < 0 ? std::nan("") : static_cast<double>(r.battery_percent));
+    // Wheel structure data 1..3; data 4 was unreliable on the robot (seed 6.3) and is left out.
+    m.status_bits(r.structure ? (r.structure->raw & 0x00FFFFFFu) : 0u);
     status_.publish(std::move(m));
   }
 
