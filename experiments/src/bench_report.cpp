@@ -211,7 +211,7 @@ std::string report_markdown(const std::vector<RunRecord>& records, const ReportC
   if (ctx.max_time) md << "| max simulated time per run | " << sig(*ctx.max_time) << " s |\n";
   if (ctx.lanes)
     md << "| lanes per run | " << *ctx.lanes
-       << " (a run succeeds only when it drives every lane of the field) |\n";
+       << " (a run succeeds when it drives that many lanes without crushing a crop) |\n";
   md << "| machine | " << md_text(ctx.machine.cpu_model) << ", " << ctx.machine.cores << " cores; "
      << md_text(ctx.machine.os) << " |\n";
   md << "| parallel runs | " << ctx.jobs << " |\n";
@@ -227,7 +227,7 @@ std::string report_markdown(const std::vector<RunRecord>& records, const ReportC
      << " findlines calls of a run (both lidars), when the lidars still see whole rows; "
         "`runs.csv` also has whole-run figures. A run succeeds when the robot drives every lane "
         "end to end without a crop under a wheel (the paper judged this by eye on its plots). "
-        "The MSE is the squared lateral distance of the true pose from the lane centre, in "
+        "The MSE is the squared lateral distance of the true pose from the nominal lane centre, in "
         "lanes, at least 1 m from either end of the rows.\n\n";
   md << "Caveats on the paper's figures: its scripts never passed `world:=` to the launch file, "
         "so all four of its columns may in fact come from the easy field; its RGOPPNI MSE "
