@@ -77,6 +77,8 @@ navigation::NavigatorParams read_params(const Parameters& p) {
   n.clearance.near = cl.get<double>("near", n.clearance.near);
   n.clearance.far = cl.get<double>("far", n.clearance.far);
   n.clearance.band = cl.get<double>("band", n.clearance.band);
+  n.clearance.wheel_outer = cl.get<double>("wheel_outer", n.clearance.wheel_outer);
+  n.clearance.margin = cl.get<double>("margin", n.clearance.margin);
   n.clearance.max_shift = cl.get<double>("max_shift", n.clearance.max_shift);
   n.clearance.gain = cl.get<double>("gain", n.clearance.gain);
   cl.check(n.clearance.gain > 0 && n.clearance.gain <= 1, "gain", "must be in (0, 1]");

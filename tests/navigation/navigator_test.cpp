@@ -47,8 +47,9 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
   nav::Navigator n(params());
   nav::NavOutput out;
   double t = 0;
-  // A left-row plant 0.1 m into the lane just ahead (lidar frame: robot x - 0.5).
-  const engrais::geometry::PointSet plants{{0.6, 0.5}, {0.8, -0.6}, {1.0, 0.6}};
+  // A left-row plant 0.18 m into the lane just ahead (lidar frame: robot x - 0.5), 0.07 m from
+  // the left wheel's outer edge (0.35 m) where 0.10 m is wanted.
+  const engrais::geometry::PointSet plants{{0.6, 0.42}, {0.8, -0.6}, {1.0, 0.6}};
   for (int i = 0; i < 30; ++i) {
     n.add_lines(nav::LidarId::Front, t, front_rows_impl(),
                 i >= 12 ? plants : engrais::geometry::PointSet{});
@@ -66,6 +67,16 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
     plain.add_lines(nav::LidarId::Front, t, front_rows_impl(),
                     i >= 12 ? plants : engrais::geometry::PointSet{});
     out = plain.step(t += 0.25);
+  }
+  EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
+  // Plants that leave the margin anyway (a row scattered by 0.05 m) move nothing.
+  nav::Navigator wide(params());
+  const engrais::geometry::PointSet comfortable{{0.6, 0.55}, {0.8, -0.55}};
+  t = 0;
+  for (int i = 0; i < 30; ++i) {
+    wide.add_lines(nav::LidarId::Front, t, front_rows_impl(),
+                   i >= 12 ? comfortable : engrais::geometry::PointSet{});
+    out = wide.step(t += 0.25);
   }
   EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
 }

@@ -59,8 +59,11 @@ std::optional<double> Navigator::clearance_shift(const Selection& sel, double ce
       right = true;
     }
   }
-  if (!left || !right) return 0.0;
-  return std::clamp(0.5 * (inner_left + inner_right), -c.max_shift, c.max_shift);
+  // Limits on the target (from the lane centre) that keep `margin` to the innermost plants.
+  const double hi = left ? inner_left - c.wheel_outer - c.margin : 1e9;
+  const double lo = right ? inner_right + c.wheel_outer + c.margin : -1e9;
+  const double target = lo <= hi ? std::clamp(0.0, lo, hi) : 0.5 * (lo + hi);
+  return std::clamp(target, -c.max_shift, c.max_shift);
 }
 
 NavOutput Navigator::step(double time, const std::optional<WheelSpeeds>& measured) {

@@ -19,16 +19,20 @@ namespace engrais::navigation {
 
 // Lane following keeps the wheels clear of the actual plants, not only of the fitted rows:
 // the innermost plants of the two lane rows seen between `near` and `far` m ahead (in the
-// direction of travel; the wheels reach them a few seconds later) set a target shifted from
-// the lane centre toward their midpoint, by at most max_shift. Rows scattered by +-0.10 m
-// (engrais2) leave the wheels 0.05 m in the worst case, so a few centimetres matter.
+// direction of travel; the wheels reach them a few seconds later) must stay `margin` beyond the
+// wheels' outer edges (wheel_outer from the robot centre). When the lane centre leaves less,
+// the target moves away from the offending plants (between both sides' limits, or midway when
+// both are violated), by at most max_shift. Rows scattered by +-0.10 m (engrais2) leave the
+// wheels 0.05 m in the worst case; on wide lanes (engrais1, engrais3) nothing moves.
 struct ClearanceParams {
   bool enabled = true;
-  double near = 0.5;        // m ahead of the robot centre
-  double far = 1.8;         // m
-  double band = 0.2;        // m, half-width around a lane row that counts as that row
-  double max_shift = 0.03;  // m
-  double gain = 0.3;        // low-pass weight of a new shift per period, (0, 1]
+  double near = 0.5;          // m ahead of the robot centre
+  double far = 1.8;           // m
+  double band = 0.2;          // m, half-width around a lane row that counts as that row
+  double wheel_outer = 0.35;  // m, track / 2 + wheel width / 2
+  double margin = 0.10;       // m wanted between a wheel's outer edge and a plant centre
+  double max_shift = 0.03;    // m
+  double gain = 0.3;          // low-pass weight of a new shift per period, (0, 1]
 };
 
 struct NavigatorParams {
