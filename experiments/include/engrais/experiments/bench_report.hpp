@@ -2,8 +2,10 @@
 // ours next to theirs), trajectories_<field>.svg and time_vs_points.svg.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +35,8 @@ struct ReportContext {
   std::optional<int> lanes;
 };
 
-// The header line of runs.csv; the time columns are the ones ending in _ms or wall_time_s.
+// runs.csv: a header, then one row per run sorted by algorithm, field, seed. The columns that
+// time something on the wall clock end in _ms or are wall_time_s; all others are reproducible.
 std::string runs_csv(const std::vector<RunRecord>& records);
 
 // Per algorithm (in `algorithms` order), fit of findlines ms against input points over every call.
