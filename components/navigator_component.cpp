@@ -60,6 +60,11 @@ navigation::NavigatorParams read_params(const Parameters& p) {
   n.selector.spacing_prior_weight =
       sel.get<double>("spacing_prior_weight", n.selector.spacing_prior_weight);
   n.selector.spacing_gate = sel.get<double>("spacing_gate", n.selector.spacing_gate);
+  n.selector.slip_tolerance = sel.get<double>("slip_tolerance", n.selector.slip_tolerance);
+  n.selector.jump_gate = sel.get<double>("jump_gate", n.selector.jump_gate);
+  n.selector.jump_angle = sel.get<double>("jump_angle", n.selector.jump_angle);
+  n.selector.jump_relock_cycles = static_cast<std::size_t>(
+      sel.get<std::uint64_t>("jump_relock_cycles", n.selector.jump_relock_cycles));
 
   const Parameters lf = p.child("lane_filter");
   n.lane_filter.enabled = lf.get<bool>("enabled", n.lane_filter.enabled);

@@ -69,7 +69,8 @@ components:
       use_points: true   # the filters' points: row-end test and wheel clearance
       selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
                  consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,
-                 spacing_gate: 0.15}
+                 spacing_gate: 0.15, slip_tolerance: 0.25, jump_gate: 0.2, jump_angle: 0.2,
+                 jump_relock_cycles: 3}
       lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
                     angle_gate: 0.12, max_rejects: 4}
       clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,

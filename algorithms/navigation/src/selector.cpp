@@ -51,6 +51,9 @@ void Selector::reset() {
   spacing_sum_ = 0.0;
   spacing_info_ = 0.0;
   spacing_weighted_ = 0.0;
+  last_centre_.reset();
+  last_angle_.reset();
+  jump_cycles_ = 0;
 }
 
 const Selection& Selector::update(const geometry::LineList& candidates) {
@@ -115,6 +118,8 @@ void Selector::initialise(const geometry::LineList& c) {
   sel_.found_count = 2;
   sel_.missed_cycles = 0;
   sel_.status = TrackStatus::Tracking;
+  last_centre_ = lane_centre(sel_);
+  last_angle_ = field_angle(sel_);
   spacing_info_ = params_.spacing_prior_weight;
   spacing_weighted_ = params_.spacing_prior_weight * sel_.row_spacing;
 }
@@ -169,11 +174,22 @@ void Selector::track(const geometry::LineList& c) {
     if (sel_.missed_cycles > params_.hold_cycles) sel_.status = TrackStatus::Lost;
     return;
   }
+  std::vector<SelectedLine> held = std::move(sel_.lines);
   sel_.lines = std::move(next);
   sel_.found_count = found;
+  correct_slip();
+  reject_inconsistent();
+  reject_jumps();
+  if (sel_.found_count == 0) {
+    // Everything found was implausible: as a cycle without any match.
+    sel_.lines = std::move(held);
+    for (auto& s : sel_.lines) s.found = false;
+    ++sel_.missed_cycles;
+    if (sel_.missed_cycles > params_.hold_cycles) sel_.status = TrackStatus::Lost;
+    return;
+  }
   sel_.missed_cycles = 0;
   sel_.status = TrackStatus::Tracking;
-  reject_inconsistent();
   refine_spacing();
   double slope_sum = 0.0, weight_sum = 0.0;
   for (const auto& s : sel_.lines) {
@@ -183,6 +199,61 @@ void Selector::track(const geometry::LineList& c) {
     weight_sum += w;
   }
   predict_missing(slope_sum / weight_sum);
+  if (const auto c = lane_centre(sel_)) last_centre_ = c;
+  if (const auto a = field_angle(sel_)) last_angle_ = a;
+}
+
+void Selector::reject_jumps() {
+  if (!(params_.jump_gate > 0.0) || !last_centre_ || !last_angle_ || sel_.found_count == 0 ||
+      !(sel_.row_spacing > 0.0))
+    return;
+  std::vector<bool> ok(sel_.lines.size(), false);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i) {
+    const auto& s = sel_.lines[i];
+    if (!s.found) continue;
+    ok[i] = std::abs(implied_lane_centre(sel_, i) - *last_centre_) <= params_.jump_gate &&
+            std::abs(std::atan(s.line.slope) - *last_angle_) <= params_.jump_angle;
+    if (ok[i]) ++kept;
+  }
+  if (kept == 0) {
+    if (++jump_cycles_ > params_.jump_relock_cycles) {
+      jump_cycles_ = 0;  // the rows really are there: re-lock on them
+      return;
+    }
+  } else {
+    jump_cycles_ = 0;
+  }
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i) {
+    if (!sel_.lines[i].found || ok[i]) continue;
+    sel_.lines[i].found = false;
+    --sel_.found_count;
+  }
+}
+
+void Selector::correct_slip() {
+  if (!(params_.slip_tolerance > 0.0) || !last_centre_ || !(sel_.row_spacing > 0.0)) return;
+  std::vector<std::pair<double, double>> centres;
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i)
+    if (sel_.lines[i].found)
+      centres.emplace_back(implied_lane_centre(sel_, i), offset_weight(sel_.lines[i].line));
+  if (centres.empty()) return;
+  const double jump = (weighted_median(centres) - *last_centre_) / sel_.row_spacing;
+  const long k = std::lround(jump);
+  if (k == 0 || std::abs(jump - static_cast<double>(k)) > params_.slip_tolerance) return;
+  // A row in slot i with a centre k spacings off belongs to slot i - k.
+  const auto n = static_cast<long>(sel_.lines.size());
+  std::vector<SelectedLine> next(sel_.lines.size());
+  std::size_t found = 0;
+  for (long i = 0; i < n; ++i) {
+    const long j = i - k;
+    if (!sel_.lines[static_cast<std::size_t>(i)].found || j < 0 || j >= n) continue;
+    next[static_cast<std::size_t>(j)] = sel_.lines[static_cast<std::size_t>(i)];
+    ++found;
+  }
+  if (found == 0) return;
+  sel_.lines = std::move(next);
+  sel_.found_count = found;
 }
 
 void Selector::reject_inconsistent() {
@@ -284,6 +355,7 @@ void Selector::shift_lanes(int lanes) {
     next[static_cast<std::size_t>(i)] = SelectedLine{l, false};
   }
   sel_.lines = std::move(next);
+  if (last_centre_) *last_centre_ += static_cast<double>(lanes) * sel_.row_spacing;
   sel_.found_count = static_cast<std::size_t>(
       std::count_if(sel_.lines.begin(), sel_.lines.end(), [](const auto& s) { return s.found; }));
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 
 #include "engrais/geometry/types.hpp"
 #include "engrais/navigation/types.hpp"
@@ -38,6 +39,19 @@ struct SelectorParams {
   // extrapolated) count as spacing_prior_weight; a cycle's spacing farther than
   // spacing_gate * d from the estimate is ignored. A spacing wrong by e shifts a lane centre
   // predicted from an outer row by 1.5 e, which the 0.05 m clearance of engrais2 cannot take.
+  // Slip correction: the lane centre moves a few centimetres per period at most, in every state.
+  // When this cycle's rows agree on a centre k whole spacings (within slip_tolerance * d) from
+  // the last one, each row was matched k slots off (row ends and stubs while turning at the
+  // end of a lane): the lines are moved back to their slots. <= 0 disables.
+  double slip_tolerance = 0.25;
+  // Continuity: a found line whose lane centre lies farther than jump_gate from the last
+  // cycle's, or whose angle is farther than jump_angle from the last field angle, is dropped
+  // (a lone stub at a row end while the robot spins would otherwise move the whole selection
+  // by half a lane, and the next cycle would match every row one slot off). When every found
+  // line is dropped so for more than jump_relock_cycles in a row, they are taken as they are.
+  double jump_gate = 0.2;   // m, <= 0 disables
+  double jump_angle = 0.2;  // rad
+  std::size_t jump_relock_cycles = 3;
   bool refine_spacing = true;
   double spacing_prior_weight = 200.0;
   double spacing_gate = 0.15;
@@ -64,7 +78,9 @@ class Selector {
  private:
   void initialise(const geometry::LineList& candidates);
   void track(const geometry::LineList& candidates);
+  void correct_slip();
   void reject_inconsistent();
+  void reject_jumps();
   void refine_spacing();
   void predict_missing(double field_slope);
 
@@ -72,6 +88,9 @@ class Selector {
   Selection sel_;
   double slope_sum_ = 0.0;
   double spacing_sum_ = 0.0;
+  std::optional<double> last_centre_;  // lane centre of the last cycle with rows found
+  std::optional<double> last_angle_;   // field angle of that cycle, rad
+  std::size_t jump_cycles_ = 0;
   double spacing_info_ = 0.0;      // information of the refined spacing so far
   double spacing_weighted_ = 0.0;  // its information-weighted sum
 };
