@@ -7,28 +7,13 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include "csv_text.hpp"
 
 namespace engrais::sim {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_commas(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
+using detail::split_commas;
+using detail::trim;
 
 [[noreturn]] void fail(const std::string& source, std::size_t line, const std::string& what) {
   throw FieldError(source + ":" + std::to_string(line) + ": " + what);

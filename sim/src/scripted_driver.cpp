@@ -8,16 +8,12 @@
 #include <limits>
 #include <stdexcept>
 #include <string_view>
+#include "csv_text.hpp"
 
 namespace engrais::sim {
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
-}
+using detail::trim;
 
 }  // namespace
 
