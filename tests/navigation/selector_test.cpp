@@ -131,6 +131,23 @@ TEST(Selector, RefinesTheRowSpacingWhileTracking) {
   EXPECT_NEAR(fixed.selection().row_spacing, 1.2, 1e-9);
 }
 
+TEST(Selector, ALoneLineThatMovesTheLaneByHalfASpacingIsHeldOff) {
+  auto s = initialised();
+  // A row-end stub while spinning: one short line 0.55 m from where slot 0's row is.
+  auto stub = line(0.0, 1.8 + 0.35, 3.5, 4.0, 4);
+  const auto& sel = s.update({stub});
+  EXPECT_EQ(sel.found_count, 0u);
+  EXPECT_EQ(sel.status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(sel.lines[1].line.intercept, 0.6, 1e-9);  // held where it was
+  // The real rows a few centimetres on are accepted again.
+  EXPECT_EQ(s.update(rows(1.2, 0.03)).found_count, 4u);
+  // Rows that really are elsewhere (after a long blind spell) are re-locked on.
+  const auto far = rows(1.2, 0.3);
+  for (std::size_t i = 0; i < s.params().jump_relock_cycles; ++i)
+    EXPECT_EQ(s.update(far).found_count, 0u);
+  EXPECT_EQ(s.update(far).found_count, 4u);
+}
+
 TEST(Selector, RejectsOddLineCount) {
   nav::SelectorParams p;
   p.num_lines = 3;
