@@ -25,6 +25,8 @@ navigation::NavigatorParams read_params(const Parameters& p) {
   n.max_message_age = p.get<double>("max_message_age", n.max_message_age);
 
   n.fuzzy.fll_path = p.get<std::string>("fll", ENGRAIS_DEFAULT_FLL);
+  n.ratio_gain = p.get<double>("ratio_gain", n.ratio_gain);
+  p.check(n.ratio_gain > 0, "ratio_gain", "must be positive");
   n.fuzzy.max_speed = p.get<double>("max_speed", n.fuzzy.max_speed);
   p.check(n.fuzzy.max_speed > 0, "max_speed", "must be positive (m/s)");
 

@@ -63,6 +63,7 @@ components:
     parameters:
       period: 0.25
       max_speed: 0.22
+      ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
       lidars:
         front: {x: 0.50, y: 0.0, yaw: 0.0}
         back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}

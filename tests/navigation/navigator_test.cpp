@@ -81,6 +81,33 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
   EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
 }
 
+TEST(Navigator, RatioGainScalesAndSaturatesTheLaneRatio) {
+  // Rows seen 0.1 m to the right of where a centred robot sees them.
+  engrais::geometry::LineList off;
+  for (double b : {1.7, 0.5, -0.7, -1.9}) off.push_back(line(0.0, b, 0.2, 3.0, 20));
+  const auto ratio_with = [&](double gain) {
+    auto p = params();
+    p.ratio_gain = gain;
+    p.clearance.enabled = false;
+    nav::Navigator n(p);
+    nav::NavOutput out;
+    double t = 0;
+    for (int i = 0; i < 12; ++i) {
+      n.add_lines(nav::LidarId::Front, t, front_rows_impl());
+      out = n.step(t += 0.25);
+    }
+    for (int i = 0; i < 30; ++i) {
+      n.add_lines(nav::LidarId::Front, t, off);
+      out = n.step(t += 0.25);
+    }
+    return out.nav.ratio.value_or(NAN);
+  };
+  const double one = ratio_with(1.0);
+  EXPECT_LT(one, -0.1);                           // nearer the left row
+  EXPECT_NEAR(ratio_with(2.0), 2.0 * one, 0.01);  // the filter follows slightly different paths
+  EXPECT_DOUBLE_EQ(ratio_with(50.0), -1.0);
+}
+
 TEST(Navigator, RejectsNonFiniteInputsWithReason) {
   std::vector<std::string> log;
   nav::Navigator n(params(), [&log](std::string_view m) { log.emplace_back(m); });

@@ -85,7 +85,7 @@ NavOutput Navigator::step(double time, const std::optional<WheelSpeeds>& measure
         shift_ += params_.clearance.gain * (*s - shift_);
       const double target = est->centre + shift_;
       if (const auto ratio = lane_ratio(half_d + target, half_d - target))
-        lane = ControlInputs{*ratio, est->angle};
+        lane = ControlInputs{std::clamp(params_.ratio_gain * *ratio, -1.0, 1.0), est->angle};
     }
   } else {
     filter_.reset();

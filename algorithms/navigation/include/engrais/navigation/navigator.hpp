@@ -42,6 +42,11 @@ struct NavigatorParams {
   FsmParams fsm;
   LaneFilterParams lane_filter;
   ClearanceParams clearance;
+  // Gain on the lane ratio fed to the fuzzy controller (saturated to [-1, 1]; the FLL's terms
+  // and rules are unchanged). The rules' ratio response is sized for the original's wide lanes;
+  // a lane entered a few centimetres off after a lane change must be centred within the
+  // first metre on engrais2's narrow lanes. 1 = the original.
+  double ratio_gain = 1.0;
   double period = 0.25;  // s, control period
   // Messages stamped more than this before the window being closed are dropped as stale.
   double max_message_age = 0.5;  // s
