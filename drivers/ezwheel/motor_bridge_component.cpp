@@ -109,7 +109,8 @@ class MotorBridgeComponent final : public composition::Component {
     m.speed(r.speed);
     // The Ez-Wheel reports a percentage, not volts.
     m.battery_voltage(std::nan(""));
-    m.battery_percent(r.battery_percent < 0 ? std::nan("") : static_cast<double>(r.battery_percent));
+    m.battery_percent(r.battery_percent < 0 ? std::nan("")
+                                            : static_cast<double>(r.battery_percent));
     // Wheel structure data 1..3; data 4 was unreliable on the robot (seed 6.3) and is left out.
     m.status_bits(r.structure ? (r.structure->raw & 0x00FFFFFFu) : 0u);
     status_.publish(std::move(m));
