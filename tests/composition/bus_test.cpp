@@ -1,5 +1,6 @@
 // The in-process bus and the component registry.
 #include <gtest/gtest.h>
+#include "error_of.hpp"
 
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/error.hpp"
@@ -18,15 +19,7 @@ Context::Config config(const std::string& name) {
   return c;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const GraphError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no GraphError thrown";
-  return {};
-}
+using engrais::composition::test_support::error_of;
 
 TEST(Bus, SubscriberReceivesTheVeryPointerThatWasPublished) {
   VirtualExecutor executor;

@@ -1,6 +1,7 @@
 // Graph files: each mistake is its own GraphError naming file, line and what is wrong; and the
 // host's checks and warnings on a parsed graph.
 #include <gtest/gtest.h>
+#include "error_of.hpp"
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
@@ -12,15 +13,7 @@ namespace {
 
 using testing::lines;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const GraphError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no GraphError thrown";
-  return {};
-}
+using engrais::composition::test_support::error_of;
 
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)

@@ -1,6 +1,7 @@
 // Parameter blocks: typed reads, required keys, nested blocks and the unknown-key check.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include "error_of.hpp"
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/parameters.hpp"
@@ -15,15 +16,7 @@ Parameters block(const std::string& body) {
   return Parameters(keep.back()["params"], "p.yaml", "component 'filter'");
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const GraphError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no GraphError thrown";
-  return {};
-}
+using engrais::composition::test_support::error_of;
 
 TEST(Parameters, TypedReadsAndFallbacks) {
   const auto p = block(
