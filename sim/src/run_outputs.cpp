@@ -231,9 +231,26 @@ std::string trajectories_svg(const Field& field, const std::vector<PlotTrajector
     const char* colour = kColours[i % kColours.size()];
     o << "<polyline fill=\"none\" stroke=\"" << colour
       << "\" stroke-width=\"1.5\" stroke-linejoin=\"round\" points=\"";
+    // A 20 Hz log moves the robot well under a pixel per sample; points closer than half a pixel
+    // to the last one drawn change nothing on screen but made a long run's plot megabytes big.
+    constexpr double kMinStepPx = 0.5;
+    double last_x = 0.0, last_y = 0.0;
+    bool drawn = false;
+    const TrajectorySample* pending = nullptr;
     for (const TrajectorySample& s : paths[i].samples) {
-      if (std::isfinite(s.x) && std::isfinite(s.y)) o << sx(s.x) << ',' << sy(s.y) << ' ';
+      if (!std::isfinite(s.x) || !std::isfinite(s.y)) continue;
+      const double px = sx(s.x), py = sy(s.y);
+      if (drawn && std::hypot(px - last_x, py - last_y) < kMinStepPx) {
+        pending = &s;  // the path's last point is always drawn
+        continue;
+      }
+      o << px << ',' << py << ' ';
+      last_x = px;
+      last_y = py;
+      drawn = true;
+      pending = nullptr;
     }
+    if (pending) o << sx(pending->x) << ',' << sy(pending->y) << ' ';
     o << "\"/>\n";
     for (const CrushedCrop& c : paths[i].crushed) {
       const double cx = sx(c.x), cy = sy(c.y), d = 5.0;
