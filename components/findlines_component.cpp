@@ -61,12 +61,6 @@ findlines::Params read_params(const Parameters& p) {
   return f;
 }
 
-std::int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 }  // namespace
 
 class FindlinesComponent final : public composition::Component {
@@ -99,20 +93,23 @@ class FindlinesComponent final : public composition::Component {
   }
 
  private:
+  // Wall-clock nanoseconds of the algorithm's own timing, from the findlines library.
+  const findlines::NanosecondClock steady_ns_ = findlines::steady_nanosecond_clock();
+
   void on_points(const engrais_msgs::msg::PointSet& message) {
     points_ = to_points(message);
     if (!repeat_) {
       // Wall-clock time of the algorithm alone, as the paper measures it; it is reported, never
       // fed back, so the run stays reproducible on the virtual clock.
-      const auto t0 = steady_ns();
+      const auto t0 = steady_ns_();
       const findlines::Result result = extractor_->extract(points_);
-      publish(message.header(), result, static_cast<double>(steady_ns() - t0) * 1e-9);
+      publish(message.header(), result, static_cast<double>(steady_ns_() - t0) * 1e-9);
       return;
     }
-    std::int64_t last = steady_ns();
+    std::int64_t last = steady_ns_();
     for (const auto& result :
-         findlines::extract_within_budget(*extractor_, points_, repeat_options_, steady_ns)) {
-      const std::int64_t now = steady_ns();
+         findlines::extract_within_budget(*extractor_, points_, repeat_options_, steady_ns_)) {
+      const std::int64_t now = steady_ns_();
       publish(message.header(), result, static_cast<double>(now - last) * 1e-9);
       last = now;
     }
