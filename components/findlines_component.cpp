@@ -31,6 +31,7 @@ findlines::Params read_params(const Parameters& p) {
   findlines::Params f;
   f.samples_per_model = read_count(p, "samples_per_model", f.samples_per_model);
   f.max_iterations = read_count(p, "max_iterations", f.max_iterations);
+  f.stall_iterations = read_count(p, "stall_iterations", f.stall_iterations);
   f.divide_factor = read_count(p, "divide_factor", f.divide_factor);
   f.outlier_penalty = p.get<double>("outlier_penalty", f.outlier_penalty);
   f.outlier_distance = p.get<double>("outlier_distance", f.outlier_distance);
@@ -51,6 +52,7 @@ findlines::Params read_params(const Parameters& p) {
   f.clustered_labelling = read_labelling(p, "clustered_labelling", f.clustered_labelling);
   f.stem_radius = p.get<double>("stem_radius", f.stem_radius);
   f.alpha_max_cycles = read_count(p, "alpha_max_cycles", f.alpha_max_cycles);
+  f.warm_start = p.get<bool>("warm_start", f.warm_start);
   f.orthogonal_fit = p.get<bool>("orthogonal_fit", f.orthogonal_fit);
   f.weighted_fit = p.get<bool>("weighted_fit", f.weighted_fit);
   try {

@@ -4,6 +4,7 @@ add_library(engrais_findlines
   src/engine.cpp
   src/line_extractor.cpp
   src/line_fit.cpp
+  src/min_cut.cpp
   src/neighbourhood.cpp
   src/params.cpp
   src/repeat.cpp)
@@ -11,4 +12,4 @@ add_library(engrais::findlines ALIAS engrais_findlines)
 target_include_directories(engrais_findlines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_findlines
   PUBLIC engrais::geometry
-  PRIVATE Eigen3::Eigen Boost::headers engrais_warnings)
+  PRIVATE Eigen3::Eigen engrais_warnings)

@@ -1,8 +1,8 @@
 // Time per scan and accuracy of the six findlines algorithms and PCL's sequential RANSAC on the
 // same scans of the four paper fields. Counters: median_us / p99_us per scan (thread CPU time),
-// points (input
-// after clustering), recall / precision of the true rows (intercept within 5 cm, angle within
-// 2 deg), icpt_err_cm (mean |intercept error| of the found rows).
+// points (input after clustering), top10_median_us / top10_points (the tenth of the scans with
+// the most points), max_points, recall / precision of the true rows (intercept within 5 cm, angle
+// within 2 deg), icpt_err_cm (mean |intercept error| of the found rows).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -63,6 +63,7 @@ void run(benchmark::State& state, const std::function<Runner()>& make) {
   const auto& scans = engrais::findlines::bench::all_scans();
   Runner runner = make();
   std::vector<double> us;
+  std::vector<std::pair<std::size_t, double>> by_points;  // (input points, us) per scan
   us.reserve(scans.size());
   Accuracy acc;
   double points = 0;
@@ -74,10 +75,25 @@ void run(benchmark::State& state, const std::function<Runner()>& make) {
     const double t1 = thread_us();
     benchmark::DoNotOptimize(r);
     us.push_back(t1 - t0);
+    by_points.emplace_back(r.input_points, t1 - t0);
     acc.add(r, c);
     points += static_cast<double>(r.input_points);
   }
   std::sort(us.begin(), us.end());
+  // The largest scans: how the time grows with the number of points (the seed argues Pearl and
+  // Ruby grow super-linearly), and the figure for the biggest inputs.
+  std::sort(by_points.begin(), by_points.end());
+  const std::size_t top = std::max<std::size_t>(by_points.size() / 10, 1);
+  std::vector<double> top_us;
+  double top_points = 0;
+  for (std::size_t k = by_points.size() - top; k < by_points.size(); ++k) {
+    top_us.push_back(by_points[k].second);
+    top_points += static_cast<double>(by_points[k].first);
+  }
+  std::sort(top_us.begin(), top_us.end());
+  state.counters["top10_median_us"] = top_us[top_us.size() / 2];
+  state.counters["top10_points"] = top_points / static_cast<double>(top);
+  state.counters["max_points"] = static_cast<double>(by_points.back().first);
   state.counters["median_us"] = us[us.size() / 2];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
   state.counters["points"] = points / static_cast<double>(us.size());
@@ -106,14 +122,15 @@ int main(int argc, char** argv) {
   std::printf("%zu scans rendered by the %s\n", scans.size(),
               engrais::findlines::bench::renderer_name());
   const auto iterations = static_cast<benchmark::IterationCount>(scans.size());
-  for (const auto name : engrais::findlines::algorithm_names()) {
+  const auto add = [iterations](const std::string& label, std::string_view name,
+                                const engrais::findlines::Params& params) {
     benchmark::RegisterBenchmark(
-        std::string(name).c_str(),
-        [name](benchmark::State& s) {
-          run(s, [name] {
+        label.c_str(),
+        [name, params](benchmark::State& s) {
+          run(s, [name, params] {
             // One extractor per lidar, as on the robot; scans come in driving order.
-            auto front = std::shared_ptr(engrais::findlines::make_line_extractor(name, {}, 1));
-            auto back = std::shared_ptr(engrais::findlines::make_line_extractor(name, {}, 2));
+            auto front = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 1));
+            auto back = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 2));
             return Runner([front, back](const ScanCase& c) {
               return (c.lidar == 0 ? front : back)->extract(c.points);
             });
@@ -121,6 +138,14 @@ int main(int argc, char** argv) {
         })
         ->Iterations(iterations)
         ->Unit(benchmark::kMicrosecond);
+  };
+  for (const auto name : engrais::findlines::algorithm_names()) add(std::string(name), name, {});
+  // The raw-point algorithms with the original's greedy labelling instead of the expansion, so
+  // that the two labellings can be compared on the same scans.
+  engrais::findlines::Params greedy;
+  greedy.raw_labelling = engrais::findlines::Labelling::kGreedy;
+  for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
+    add(std::string(name) + "+greedy", name, greedy);
   }
   for (const bool cluster : {false, true}) {
     benchmark::RegisterBenchmark(cluster ? "pcl-ransac-clustered" : "pcl-ransac",

@@ -2,6 +2,7 @@
 // samples; here such inputs give no line, never NaN.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <random>
 
@@ -80,4 +81,35 @@ TEST(LineFit, FarFromTheOriginKeepsPrecision) {
   const auto line = fit_line(pts);
   ASSERT_TRUE(line);
   EXPECT_NEAR(line->slope, 0.5, 1e-6);
+}
+
+// The closed-form principal axis of the accumulator against Eigen's eigen-decomposition of the
+// same scatter matrix, on random clouds of every elongation and direction.
+TEST(LineFit, OrthogonalFitMatchesEigensolverOnRandomClouds) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5), spread(0.01, 2.0), u(-1.0, 1.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double t = angle(rng), along = spread(rng), across = spread(rng) * (trial % 4 == 0);
+    PointSet pts;
+    for (int i = 0; i < 3 + trial % 20; ++i) {
+      const double s = along * u(rng), n = across * u(rng) + 0.001 * u(rng);
+      pts.push_back(
+          {5.0 + s * std::cos(t) - n * std::sin(t), -2.0 + s * std::sin(t) + n * std::cos(t), 1.0});
+    }
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : pts) mean += Eigen::Vector2d(p.x, p.y);
+    mean /= static_cast<double>(pts.size());
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (const auto& p : pts) {
+      const Eigen::Vector2d d = Eigen::Vector2d(p.x, p.y) - mean;
+      scatter += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(scatter);
+    const Eigen::Vector2d axis = solver.eigenvectors().col(1);
+    const auto line = fit_line(pts, {true, false});
+    if (std::abs(axis.x()) < 1e-3) continue;  // steeper than the fit may return
+    ASSERT_TRUE(line) << "trial " << trial;
+    EXPECT_NEAR(std::atan(line->slope), std::atan(axis.y() / axis.x()), 1e-9) << "trial " << trial;
+    EXPECT_NEAR(line->intercept, mean.y() - line->slope * mean.x(), 1e-6) << "trial " << trial;
+  }
 }

@@ -1,30 +1,13 @@
 #include "engrais/findlines/alpha_expansion.hpp"
 
-// GCC 12 reports a false -Wmaybe-uninitialized inside Boost.Graph's edge iterators (an
-// optional<> it cannot see through); it is silenced for these headers only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
-#pragma GCC diagnostic pop
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "engrais/findlines/min_cut.hpp"
+
 namespace engrais::findlines {
 namespace {
-
-using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-using Graph = boost::adjacency_list<
-    boost::vecS, boost::vecS, boost::directedS,
-    boost::property<
-        boost::vertex_color_t, boost::default_color_type,
-        boost::property<boost::vertex_distance_t, long,
-                        boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>,
-    boost::property<
-        boost::edge_capacity_t, double,
-        boost::property<boost::edge_residual_capacity_t, double,
-                        boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
 
 struct Normal {
   double nx, ny, c;
@@ -99,49 +82,75 @@ void greedy_labelling(const LabellingProblem& problem, std::span<std::int32_t> l
 }
 
 struct AlphaExpansion::Impl {
+  struct Pair {
+    std::uint32_t i, j;        // band indices
+    double capacity, reverse;  // arcs i -> j and j -> i
+  };
   std::vector<Normal> normals;
   std::vector<double> current_cost;   // D_p(L(p))
   std::vector<std::int32_t> node_of;  // graph vertex of point p, -1 when not in the band
   std::vector<std::uint32_t> band;    // points in the graph
   std::vector<double> alpha_cost;     // D_p(alpha) for band points
   std::vector<double> cost0, cost1;   // unary cost of keeping / switching, per band point
-  Graph graph;
+  std::vector<Pair> pairs;
+  std::vector<std::uint32_t> queue, into_offsets, into_from, fill;
+  std::vector<std::int32_t> vertex_of;  // band index -> cut vertex, -1 outside the closure
+  std::vector<std::size_t> settled_at;  // per label + 1: move count when it last changed nothing
+  MinCut cut;
 
-  void add_arc(std::size_t u, std::size_t v, double capacity) {
-    const auto e = boost::add_edge(u, v, graph).first;
-    const auto r = boost::add_edge(v, u, graph).first;
-    boost::put(boost::edge_capacity, graph, e, capacity);
-    boost::put(boost::edge_capacity, graph, r, 0.0);
-    boost::put(boost::edge_reverse, graph, e, r);
-    boost::put(boost::edge_reverse, graph, r, e);
-  }
-
+  // The points that may take each label (label + 1: L_empty first) and their data costs, found
+  // once per run instead of once per expansion.
+  void find_admissible(const LabellingProblem& pr);
   // Returns true when some label changed.
   bool expand(const LabellingProblem& pr, std::span<std::int32_t> labels, std::int32_t alpha);
+  // The move on the band gathered by expand().
+  bool cut_band(const LabellingProblem& pr, std::span<std::int32_t> labels, std::int32_t alpha);
+
+  std::vector<std::uint32_t> admissible_offsets, admissible_point;
+  std::vector<double> admissible_cost;
 };
+
+void AlphaExpansion::Impl::find_admissible(const LabellingProblem& pr) {
+  const std::size_t n = pr.points.size();
+  admissible_offsets.assign(1, 0);
+  admissible_point.clear();
+  admissible_cost.clear();
+  for (std::int32_t label = kOutlierLabel; label < static_cast<std::int32_t>(normals.size());
+       ++label) {
+    for (std::size_t p = 0; p < n; ++p) {
+      const double c = data_cost(pr, normals, p, label);
+      if (!std::isfinite(c)) continue;
+      admissible_point.push_back(static_cast<std::uint32_t>(p));
+      admissible_cost.push_back(c);
+    }
+    admissible_offsets.push_back(static_cast<std::uint32_t>(admissible_point.size()));
+  }
+}
 
 bool AlphaExpansion::Impl::expand(const LabellingProblem& pr, std::span<std::int32_t> labels,
                                   std::int32_t alpha) {
-  const std::size_t n = labels.size();
   band.clear();
   alpha_cost.clear();
-  for (std::size_t p = 0; p < n; ++p) {
-    node_of[p] = -1;
+  const auto slot = static_cast<std::size_t>(alpha + 1);
+  for (std::uint32_t k = admissible_offsets[slot]; k < admissible_offsets[slot + 1]; ++k) {
+    const std::uint32_t p = admissible_point[k];
     if (labels[p] == alpha) continue;
-    const double c = data_cost(pr, normals, p, alpha);
-    if (!std::isfinite(c)) continue;
     node_of[p] = static_cast<std::int32_t>(band.size());
-    band.push_back(static_cast<std::uint32_t>(p));
-    alpha_cost.push_back(c);
+    band.push_back(p);
+    alpha_cost.push_back(admissible_cost[k]);
   }
   if (band.empty()) return false;
+  const bool changed = cut_band(pr, labels, alpha);
+  for (const std::uint32_t p : band) node_of[p] = -1;
+  return changed;
+}
 
+bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::int32_t> labels,
+                                    std::int32_t alpha) {
   const std::size_t m = band.size();
-  const std::size_t source = m, sink = m + 1;
-  graph.clear();
-  for (std::size_t i = 0; i < m + 2; ++i) boost::add_vertex(graph);
   cost0.assign(m, 0.0);
   cost1.assign(m, 0.0);
+  pairs.clear();
   const Neighbourhood* nb = pr.neighbourhood;
   for (std::size_t i = 0; i < m; ++i) {
     const std::uint32_t p = band[i];
@@ -154,12 +163,19 @@ bool AlphaExpansion::Impl::expand(const LabellingProblem& pr, std::span<std::int
       const std::int32_t jq = node_of[q];
       if (jq >= 0) {
         if (q < p) continue;  // each pair once
-        // E(x_p, x_q) with E00 = w[l_p != l_q], E01 = E10 = w, E11 = 0, written as
-        // E00 + (E10 - E00) x_p + (E11 - E10) x_q + (E01 + E10 - E00 - E11) (1 - x_p) x_q.
-        const double e00 = labels[p] != labels[q] ? w : 0.0;
-        cost1[i] += w - e00;
-        cost0[static_cast<std::size_t>(jq)] += w;
-        add_arc(i, static_cast<std::size_t>(jq), 2.0 * w - e00);
+        // The Potts term on the move variables (x = 1: switch to alpha), with no unary part
+        // for neighbours that agree, so that only real gains reach the sink:
+        //   same label:      w |x_p - x_q|          -> arcs p -> q and q -> p of w
+        //   different labels: w (1 - x_p x_q) = w (1 - x_p) + w x_p (1 - x_q)
+        //                                          -> w on keeping p, arc q -> p of w
+        const auto j = static_cast<std::uint32_t>(jq);
+        const auto self = static_cast<std::uint32_t>(i);
+        if (labels[p] == labels[q]) {
+          pairs.push_back({self, j, w, w});
+        } else {
+          cost0[i] += w;
+          pairs.push_back({j, self, w, 0.0});
+        }
       } else {
         // q keeps its label during this move (it is alpha already or may not take alpha).
         if (labels[p] != labels[q]) cost0[i] += w;
@@ -167,24 +183,85 @@ bool AlphaExpansion::Impl::expand(const LabellingProblem& pr, std::span<std::int
       }
     }
   }
+  // Every pairwise term is a non-negative arc, so a move can only pay off when some point gains
+  // by switching on its own: with no i -> sink arc nothing reaches the sink and the cut keeps
+  // every label. Most expansions end here, before any graph is built.
+  queue.clear();
   for (std::size_t i = 0; i < m; ++i) {
-    // Source side keeps the label; the s->i arc is cut when i switches, the i->t arc when it
-    // keeps, so each carries the cost of that choice (minus the common part).
-    const double net = cost1[i] - cost0[i];
-    if (net > 0.0) {
-      add_arc(source, i, net);
-    } else if (net < 0.0) {
-      add_arc(i, sink, -net);
+    if (cost1[i] < cost0[i]) queue.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (queue.empty()) return false;
+
+  // Only the vertices with a path of pairwise arcs to a gainer can end on the sink side or carry
+  // flow; the others keep their label whatever the cut, so the graph is built on the gainers'
+  // upstream closure alone (the same cut, on a fraction of the band).
+  into_offsets.assign(m + 1, 0);
+  for (const auto& pair : pairs) {
+    ++into_offsets[pair.j + 1];
+    if (pair.reverse > 0.0) ++into_offsets[pair.i + 1];
+  }
+  for (std::size_t i = 0; i < m; ++i) into_offsets[i + 1] += into_offsets[i];
+  into_from.resize(into_offsets[m]);
+  fill.assign(into_offsets.begin(), into_offsets.end() - 1);
+  for (const auto& pair : pairs) {
+    into_from[fill[pair.j]++] = pair.i;
+    if (pair.reverse > 0.0) into_from[fill[pair.i]++] = pair.j;
+  }
+  vertex_of.assign(m, -1);
+  for (std::size_t k = 0; k < queue.size(); ++k) vertex_of[queue[k]] = 0;
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    const std::uint32_t j = queue[k];
+    for (std::uint32_t a = into_offsets[j]; a < into_offsets[j + 1]; ++a) {
+      const std::uint32_t i = into_from[a];
+      if (vertex_of[i] < 0) {
+        vertex_of[i] = 0;
+        queue.push_back(i);
+      }
     }
   }
-  boost::boykov_kolmogorov_max_flow(graph, source, sink);
+  bool any_loss = false;
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    vertex_of[queue[k]] = static_cast<std::int32_t>(k);
+    any_loss = any_loss || cost1[queue[k]] > cost0[queue[k]];
+  }
+  if (!any_loss) {
+    // No source arc in the closure: no flow, and every vertex of it reaches the sink.
+    for (const std::uint32_t i : queue) {
+      labels[band[i]] = alpha;
+      current_cost[band[i]] = alpha_cost[i];
+    }
+    return true;
+  }
 
-  const auto color = boost::get(boost::vertex_color, graph);
+  cut.reset(static_cast<std::uint32_t>(queue.size()));
+  for (const auto& pair : pairs) {
+    // An arc out of the closure is never cut (its head stays on the source side); none enters.
+    const std::int32_t u = vertex_of[pair.i], v = vertex_of[pair.j];
+    if (u >= 0 && v >= 0) {
+      cut.add_edge(static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(v), pair.capacity,
+                   pair.reverse);
+    }
+  }
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    // Source side keeps the label; the s->i arc is cut when i switches, the i->t arc when it
+    // keeps, so each carries the cost of that choice (minus the common part).
+    const std::uint32_t i = queue[k];
+    const double net = cost1[i] - cost0[i];
+    const auto node = static_cast<std::uint32_t>(k);
+    if (net > 0.0) {
+      cut.add_terminal(node, net, 0.0);
+    } else if (net < 0.0) {
+      cut.add_terminal(node, 0.0, -net);
+    }
+  }
+  cut.solve();
+
   bool changed = false;
-  for (std::size_t i = 0; i < m; ++i) {
-    // White = sink tree: every vertex that can still reach the sink. Free (grey) vertices keep
-    // their label, so a tie never flips a point back and forth between two labels.
-    if (boost::get(color, i) == boost::color_traits<boost::default_color_type>::white()) {
+  for (std::size_t k = 0; k < queue.size(); ++k) {
+    // Sink side: every vertex that can still reach the sink. Free vertices keep their label,
+    // so a tie never flips a point back and forth between two labels.
+    if (cut.on_sink_side(static_cast<std::uint32_t>(k))) {
+      const std::uint32_t i = queue[k];
       const std::uint32_t p = band[i];
       labels[p] = alpha;
       current_cost[p] = alpha_cost[i];
@@ -215,6 +292,7 @@ ExpansionStats AlphaExpansion::run(const LabellingProblem& problem, std::span<st
     }
     s.current_cost[p] = c;
   }
+  s.find_admissible(problem);
   if (energy_trace != nullptr) {
     energy_trace->clear();
     energy_trace->push_back(energy_with(problem, s.normals, labels));
@@ -222,14 +300,22 @@ ExpansionStats AlphaExpansion::run(const LabellingProblem& problem, std::span<st
 
   ExpansionStats stats;
   const auto label_count = static_cast<std::int32_t>(s.normals.size());
+  // An expansion that changed nothing changes nothing again until some other one moves a point:
+  // it is skipped while the move count is the one it last failed at (exact, not a heuristic).
+  constexpr std::size_t kNever = std::numeric_limits<std::size_t>::max();
+  s.settled_at.assign(static_cast<std::size_t>(label_count) + 1, kNever);
   for (std::size_t cycle = 0; cycle < max_cycles; ++cycle) {
     ++stats.cycles;
     bool any = false;
     for (std::int32_t alpha = kOutlierLabel; alpha < label_count; ++alpha) {
+      std::size_t& settled = s.settled_at[static_cast<std::size_t>(alpha + 1)];
+      if (settled == stats.moves) continue;
       ++stats.cuts;
       if (s.expand(problem, labels, alpha)) {
         ++stats.moves;
         any = true;
+      } else {
+        settled = stats.moves;
       }
       if (energy_trace != nullptr) {
         energy_trace->push_back(energy_with(problem, s.normals, labels));

@@ -263,7 +263,8 @@ void Engine::assign() {
       }
       mask_[p] = mask;
     }
-  } else {
+  } else if (!(warm_ && labelling_ == Labelling::kAlphaExpansion)) {
+    // The greedy labelling: the whole of it, or the expansion's starting point on a cold start.
     for (std::size_t p = 0; p < n; ++p) {
       double best = limit;
       std::int32_t label = kOutlierLabel;
@@ -277,6 +278,8 @@ void Engine::assign() {
       }
       label_[p] = label;
     }
+  }
+  if (!variant_.shared_points) {
     if (labelling_ == Labelling::kAlphaExpansion && m > 0) {
       lines_.clear();
       for (const auto& model : models_) lines_.push_back({model.a, model.b});
@@ -466,7 +469,9 @@ Result Engine::run(std::span<const geometry::Point2> raw) {
   // (the original inverted this in pearl/ruby (D1) and never lowered it in rgop..rgoppni (D2)).
   double best_energy = std::numeric_limits<double>::infinity();
   best_models_.clear();
+  std::size_t stalled = 0;  // consecutive iterations that did not lower the energy
   for (std::size_t it = 0; it < params_.max_iterations; ++it) {
+    warm_ = it > 0 && params_.warm_start;
     populate();
     fuse();
     assign();
@@ -479,11 +484,13 @@ Result Engine::run(std::span<const geometry::Point2> raw) {
     select();
     const double e = energy();
     if (e < best_energy) {
+      stalled = 0;
       best_energy = e;
       best_models_ = models_;
       best_label_ = label_;
       best_mask_ = mask_;
     } else {
+      if (variant_.stop_when_no_decrease && ++stalled >= params_.stall_iterations) break;
       models_ = best_models_;
       label_ = best_label_;
       mask_ = best_mask_;

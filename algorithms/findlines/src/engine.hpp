@@ -30,6 +30,10 @@ struct Variant {
   bool split_sides = false;    // positive / negative sampling (rgoppn, rgoppni)
   bool shared_points = false;  // points are never consumed (rgoppni)
   Selection selection = Selection::kFitness;
+  // Pearl's step 3 (seed 2.1.2): the procedure ends at the first iteration that does not lower
+  // the energy; Ruby "in every other way behaves just like Pearl". The genetic variants
+  // (algorithm 1) restore the best configuration and go on to max_iterations.
+  bool stop_when_no_decrease = false;
 };
 
 struct Model {
@@ -104,6 +108,7 @@ class Engine {
   std::vector<LineCoefficients> lines_;
   std::vector<std::uint32_t> order_;
   AlphaExpansion alpha_;
+  bool warm_ = false;  // this iteration's expansion starts from the labels it inherits
 };
 
 }  // namespace engrais::findlines::detail

@@ -14,10 +14,11 @@ using detail::Variant;
 
 // The seed's chapter 2, one row per section.
 constexpr std::array<Variant, 6> kVariants{{
-    // 2.1: raw points, fresh models each call, floor(N/6) candidates, ratio erase.
-    {"pearl", false, false, false, false, false, Selection::kEnergyRatio},
+    // 2.1: raw points, fresh models each call, floor(N/6) candidates, ratio erase, ends when the
+    // energy stops decreasing.
+    {"pearl", false, false, false, false, false, Selection::kEnergyRatio, true},
     // 2.2: pearl that remembers its lines and values parallel ones.
-    {"ruby", false, true, false, false, false, Selection::kEnergyRatioParallel},
+    {"ruby", false, true, false, false, false, Selection::kEnergyRatioParallel, true},
     // 2.3: population of 40, fitness (eq. 2.4) keeps the best.
     {"ruby-genetic", false, true, true, false, false, Selection::kFitness},
     // 2.4: the same on centre-of-mass clusters.

@@ -39,11 +39,22 @@ std::optional<LineCoefficients> LineAccumulator::solve(bool orthogonal) const {
 
   double slope = 0.0;
   if (orthogonal) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver;
-    solver.computeDirect(scatter);
-    const Eigen::Vector2d dir = solver.eigenvectors().col(1);  // largest eigenvalue
-    if (std::abs(dir.x()) * kMaxSlope <= std::abs(dir.y())) return std::nullopt;
-    slope = dir.y() / dir.x();
+    // Principal axis of the 2x2 scatter [[a, b], [b, c]] in closed form: the eigenvector of
+    // lambda = (a + c) / 2 + sqrt(((a - c) / 2)^2 + b^2), taken from the better-conditioned row.
+    const double a = scatter(0, 0), b = scatter(0, 1), c = scatter(1, 1);
+    const double half = 0.5 * (a - c);
+    const double root = std::sqrt(half * half + b * b);
+    double dx = 0.0, dy = 0.0;
+    if (half >= 0.0) {
+      dx = half + root;  // lambda - c
+      dy = b;
+    } else {
+      dx = b;
+      dy = root - half;  // lambda - a
+    }
+    if (!(std::abs(dx) + std::abs(dy) > kDegenerate * spread)) return std::nullopt;  // isotropic
+    if (std::abs(dx) * kMaxSlope <= std::abs(dy)) return std::nullopt;
+    slope = dy / dx;
   } else {
     if (scatter(0, 0) <= kDegenerate * spread) return std::nullopt;
     slope = scatter(0, 1) / scatter(0, 0);

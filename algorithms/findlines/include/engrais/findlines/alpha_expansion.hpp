@@ -39,11 +39,11 @@ struct ExpansionStats {
 };
 
 // Alpha-expansion (Boykov, Veksler, Zabih 2001): for each label alpha in turn, the best move
-// "any subset of points switches to alpha" is a minimum s-t cut, solved with Boost.Graph's
-// boykov_kolmogorov_max_flow. Only points that may take alpha enter the graph; the others are
-// constants, which keeps each cut as small as the line's 2 * outlier_distance band. A move never
-// raises the energy, so the energy is non-increasing from one expansion to the next.
-// Reuse one object to reuse its buffers; not thread-safe.
+// "any subset of points switches to alpha" is a minimum s-t cut, solved by MinCut (min_cut.hpp,
+// which says why it is not Boost.Graph's max-flow). Only points that may take alpha enter the
+// graph; the others are constants, which keeps each cut as small as the line's 2 * outlier_distance
+// band. A move never raises the energy, so the energy is non-increasing from one expansion to the
+// next. Reuse one object to reuse its buffers; not thread-safe.
 class AlphaExpansion {
  public:
   AlphaExpansion();

@@ -15,6 +15,11 @@ struct Params {
   // --- common to all six ---
   std::size_t samples_per_model = 3;  // points drawn to seed one candidate line
   std::size_t max_iterations = 10;
+  // pearl/ruby: the call ends after this many consecutive iterations that do not lower the
+  // energy; the genetic variants always run max_iterations (seed algorithm 1). Seed 2.1.2 step 3
+  // ends at the first (1), but from fresh models that misses a near row on some clean scans
+  // (tests/findlines FindsTheTwoNearestRowsOnCleanScans fails with 1 and 2).
+  std::size_t stall_iterations = 3;
   std::size_t divide_factor = 6;  // pearl/ruby: floor(outliers / 6) new candidates
   double outlier_penalty = 3.0;   // energy of one point labelled L_empty
   double outlier_distance = 0.2;  // m; a point may join a line only closer than this
@@ -58,6 +63,10 @@ struct Params {
   Labelling raw_labelling = Labelling::kAlphaExpansion;
   Labelling clustered_labelling = Labelling::kGreedy;
   std::size_t alpha_max_cycles = 4;  // sweeps over all labels; stops earlier when none changes
+  // After a call's first iteration the expansion starts from the labels the previous iteration
+  // left (PEARL "uses the last iteration when computing the new one", seed 2.1) instead of
+  // from the greedy labelling: the same accuracy on bench_findlines' scans for ~25 % less time.
+  bool warm_start = true;
 
   // --- line fits ---
   bool orthogonal_fit = true;  // total least squares (eq. 2.3 is perpendicular); false = OLS y(x)

@@ -1,0 +1,59 @@
+// Minimum s-t cut of a small directed graph, for the alpha-expansion moves.
+//
+// Written by hand rather than taken from Boost.Graph: bench_findlines showed Boost's
+// boykov_kolmogorov_max_flow on an adjacency_list spending ~45 % of Pearl's time in malloc/free
+// (one vector per vertex, property maps and queues rebuilt for every cut) and ~25 % building the
+// graph, for cuts of ~25 vertices of which a Pearl call solves ~180. This one keeps flat edge
+// arrays across cuts (no allocation once warm) and runs Dinic's algorithm, which on graphs this
+// small is as fast as Boykov-Kolmogorov and simpler to get right. The tests check it against
+// Boost's max-flow on random graphs.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace engrais::findlines {
+
+class MinCut {
+ public:
+  // Starts a new graph of `nodes` vertices (plus the source and the sink), keeping the buffers.
+  void reset(std::uint32_t nodes);
+
+  // Arcs source -> node and node -> sink; non-positive capacities add nothing.
+  void add_terminal(std::uint32_t node, double source_capacity, double sink_capacity);
+
+  // Arc from -> to of `capacity` and to -> from of `reverse_capacity` (both >= 0).
+  void add_edge(std::uint32_t from, std::uint32_t to, double capacity, double reverse_capacity);
+
+  // Maximum flow value (= the minimum cut's capacity).
+  double solve();
+
+  // After solve(): true when `node` can still reach the sink in the residual graph, i.e. it is
+  // on the sink side of every minimum cut that is closest to the sink. This is the same set for
+  // every maximum flow, so the answer does not depend on the augmenting order; vertices on
+  // neither side (free) report false.
+  bool on_sink_side(std::uint32_t node) const { return sink_side_[node] != 0; }
+
+  std::uint32_t nodes() const { return nodes_; }
+
+ private:
+  void add_arc_pair(std::uint32_t from, std::uint32_t to, double capacity, double reverse);
+  bool build_levels();
+  double push(std::uint32_t node, double limit);
+  void mark_sink_side();
+
+  std::uint32_t nodes_ = 0;    // non-terminal vertices; the source is nodes_, the sink nodes_ + 1
+  double through_flow_ = 0.0;  // source -> node -> sink flow taken out by add_terminal
+  struct Arc {
+    double residual;
+    std::uint32_t to;
+    std::int32_t next;  // next arc of the same tail, -1 at the end
+  };
+  std::vector<std::int32_t> head_;  // first arc of each vertex, -1 when none
+  std::vector<Arc> arcs_;           // arc e and its reverse are e and e ^ 1
+  std::vector<std::int32_t> level_, current_;
+  std::vector<std::uint32_t> queue_;
+  std::vector<char> sink_side_;
+};
+
+}  // namespace engrais::findlines
