@@ -79,7 +79,7 @@ RunRecord make_record(const std::string& algorithm, const std::string& field, st
   for (const auto& [n, t] : calls) {
     points.push_back(n);
     ms.push_back(t * 1e3);
-    r.loglog.add(n, t * 1e3);
+    if (n >= kFitMinPoints) r.loglog.add(n, t * 1e3);
   }
   r.points_per_scan = mean(points);
   r.time_mean_ms = mean(ms);

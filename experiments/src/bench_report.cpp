@@ -315,7 +315,9 @@ std::string report_markdown(const std::vector<RunRecord>& records, const ReportC
   md << "## Growth of findlines time with the number of points\n\n";
   md << "The paper argues that Pearl and Ruby grow super-linearly (probably O(n^2)) and the "
         "genetic variants linearly. Fit of time = c * n^k by least squares on log t against "
-        "log n, over every findlines call of every run (all fields); see `time_vs_points.svg`.\n\n";
+        "log n, over every findlines call with at least "
+     << fmt("%.0f", kFitMinPoints)
+     << " points of every run (all fields); see `time_vs_points.svg`.\n\n";
   md << "| Algorithm | k | c (ms at n = 1) | R^2 (log-log) | calls |\n|---|---|---|---|---|\n";
   const auto fits = fit_by_algorithm(records);
   for (const auto& a : ctx.algorithms) {

@@ -22,6 +22,9 @@ namespace engrais::experiments {
 inline constexpr std::size_t kPaperWindowCalls = 500;
 // Calls kept per run for the time-vs-points chart (evenly spaced); the fit uses every call.
 inline constexpr std::size_t kChartCallsPerRun = 400;
+// The power-law fit leaves out calls with fewer points: below min_model_points a call returns
+// before its first iteration, and up to about ten its fixed costs hide how the time grows.
+inline constexpr double kFitMinPoints = 10.0;
 
 struct BenchJob {
   std::size_t index = 0;  // canonical: (algorithm * fields + field) * seeds + seed offset
