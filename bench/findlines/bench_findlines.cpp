@@ -59,8 +59,8 @@ double thread_us() {
   return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
 }
 
-void run(benchmark::State& state, const std::function<Runner()>& make) {
-  const auto& scans = engrais::findlines::bench::all_scans();
+void run(benchmark::State& state, const std::function<Runner()>& make,
+         const std::vector<ScanCase>& scans = engrais::findlines::bench::all_scans()) {
   Runner runner = make();
   std::vector<double> us;
   std::vector<std::pair<std::size_t, double>> by_points;  // (input points, us) per scan
@@ -115,54 +115,60 @@ engrais::geometry::PointSet corrected(const engrais::geometry::PointSet& in, boo
   return cluster ? engrais::findlines::cluster_center_of_mass(out, 0.10) : out;
 }
 
+// One benchmark over a scan set; every scan is one timed call.
+void register_bench(const std::string& label, std::function<Runner()> make,
+                    const std::vector<ScanCase>& scans) {
+  benchmark::RegisterBenchmark(
+      label.c_str(), [make = std::move(make), &scans](benchmark::State& s) { run(s, make, scans); })
+      ->Iterations(static_cast<benchmark::IterationCount>(scans.size()))
+      ->Unit(benchmark::kMicrosecond);
+}
+
+std::function<Runner()> extractor(std::string_view name, const engrais::findlines::Params& params) {
+  return [name, params] {
+    // One extractor per lidar, as on the robot; scans come in driving order.
+    auto front = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 1));
+    auto back = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 2));
+    return Runner([front, back](const ScanCase& c) {
+      return (c.lidar == 0 ? front : back)->extract(c.points);
+    });
+  };
+}
+
+std::function<Runner()> pcl_ransac(bool cluster) {
+  return [cluster] {
+    return Runner([cluster](const ScanCase& c) {
+      engrais::findlines::bench::RansacOptions opt;
+      opt.min_inliers = cluster ? 4 : 8;
+      return engrais::findlines::bench::pcl_sequential_ransac(corrected(c.points, cluster), opt);
+    });
+  };
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const auto& scans = engrais::findlines::bench::all_scans();
-  std::printf("%zu scans rendered by the %s\n", scans.size(),
-              engrais::findlines::bench::renderer_name());
-  const auto iterations = static_cast<benchmark::IterationCount>(scans.size());
-  const auto add = [iterations](const std::string& label, std::string_view name,
-                                const engrais::findlines::Params& params) {
-    benchmark::RegisterBenchmark(
-        label.c_str(),
-        [name, params](benchmark::State& s) {
-          run(s, [name, params] {
-            // One extractor per lidar, as on the robot; scans come in driving order.
-            auto front = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 1));
-            auto back = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 2));
-            return Runner([front, back](const ScanCase& c) {
-              return (c.lidar == 0 ? front : back)->extract(c.points);
-            });
-          });
-        })
-        ->Iterations(iterations)
-        ->Unit(benchmark::kMicrosecond);
-  };
-  for (const auto name : engrais::findlines::algorithm_names()) add(std::string(name), name, {});
+  const auto& dense = engrais::findlines::bench::dense_scans();
+  std::printf("%zu scans rendered by the %s, %zu dense-field scans\n", scans.size(),
+              engrais::findlines::bench::renderer_name(), dense.size());
+  for (const auto name : engrais::findlines::algorithm_names()) {
+    register_bench(std::string(name), extractor(name, {}), scans);
+  }
   // The raw-point algorithms with the original's greedy labelling instead of the expansion, so
   // that the two labellings can be compared on the same scans.
   engrais::findlines::Params greedy;
   greedy.raw_labelling = engrais::findlines::Labelling::kGreedy;
   for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
-    add(std::string(name) + "+greedy", name, greedy);
+    register_bench(std::string(name) + "+greedy", extractor(name, greedy), scans);
   }
-  for (const bool cluster : {false, true}) {
-    benchmark::RegisterBenchmark(cluster ? "pcl-ransac-clustered" : "pcl-ransac",
-                                 [cluster](benchmark::State& s) {
-                                   run(s, [cluster] {
-                                     return Runner([cluster](const ScanCase& c) {
-                                       engrais::findlines::bench::RansacOptions opt;
-                                       opt.min_inliers = cluster ? 4 : 8;
-                                       const auto pts = corrected(c.points, cluster);
-                                       return engrais::findlines::bench::pcl_sequential_ransac(pts,
-                                                                                               opt);
-                                     });
-                                   });
-                                 })
-        ->Iterations(iterations)
-        ->Unit(benchmark::kMicrosecond);
+  register_bench("pcl-ransac", pcl_ransac(false), scans);
+  register_bench("pcl-ransac-clustered", pcl_ransac(true), scans);
+  // The 360-point inputs for the raw-point algorithms, PCL beside them.
+  for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
+    register_bench(std::string(name) + "@dense", extractor(name, {}), dense);
   }
+  register_bench("pcl-ransac@dense", pcl_ransac(false), dense);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

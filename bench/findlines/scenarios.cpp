@@ -72,6 +72,17 @@ std::vector<std::pair<double, double>> fit_rows(const std::vector<Stem>& stems) 
   return rows;
 }
 
+// Row y = a x + b of the field frame in the sensor frame; visible when >= 5 returns lie on it.
+TrueRow true_row(double a, double b, const geometry::Pose2& sensor,
+                 const geometry::PointSet& points) {
+  const auto t = testing::line_in_sensor(a, b, sensor);
+  int near = 0;
+  for (const auto& p : points) {
+    near += std::abs(t.slope * p.x - p.y + t.intercept) / std::sqrt(t.slope * t.slope + 1) < 0.1;
+  }
+  return {t.slope, t.intercept, near >= 5};
+}
+
 std::vector<ScanCase> build() {
   std::vector<ScanCase> out;
   std::mt19937_64 rng(2024);
@@ -111,18 +122,7 @@ std::vector<ScanCase> build() {
           c.points = lidar_filter::scan_to_points(
               {scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max});
 #endif
-          for (const auto& [a, b] : rows) {
-            const auto t = testing::line_in_sensor(a, b, sensor);
-            TrueRow row{t.slope, t.intercept, false};
-            int near = 0;
-            for (const auto& p : c.points) {
-              near +=
-                  std::abs(t.slope * p.x - p.y + t.intercept) / std::sqrt(t.slope * t.slope + 1) <
-                  0.1;
-            }
-            row.visible = near >= 5;
-            c.rows.push_back(row);
-          }
+          for (const auto& [a, b] : rows) c.rows.push_back(true_row(a, b, sensor, c.points));
           out.push_back(std::move(c));
         }
       }
@@ -131,7 +131,41 @@ std::vector<ScanCase> build() {
   return out;
 }
 
+std::vector<ScanCase> build_dense() {
+  constexpr double kDenseSpacing = 0.6, kStemStep = 0.05;
+  std::vector<Stem> stems;
+  for (int row = -3; row <= 3; ++row) {
+    for (double x = -6.0; x <= 6.0; x += kStemStep)
+      stems.push_back({x, row * kDenseSpacing, 0.02, row});
+  }
+  std::vector<ScanCase> out;
+  std::mt19937_64 rng(360);
+  for (int k = 0; k < 200; ++k) {
+    // Between two rows, up to 8 cm off the lane centre and 10 degrees off the rows.
+    const double lateral = kDenseSpacing / 2 + 0.08 * std::sin(0.7 * k);
+    const double yaw = 10.0 * std::numbers::pi / 180 * std::sin(0.31 * k);
+    const geometry::Pose2 sensor{0.05 * k - 5.0, lateral,
+                                 yaw + (k % 2 == 0 ? 0.0 : std::numbers::pi)};
+    const auto scan = testing::cast_scan(stems, sensor, testing::ScanSpec{}, rng);
+    ScanCase c;
+    c.field = "dense";
+    c.lidar = k % 2;
+    c.points = lidar_filter::scan_to_points(
+        {scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max});
+    for (int row = -3; row <= 3; ++row) {
+      c.rows.push_back(true_row(0.0, row * kDenseSpacing, sensor, c.points));
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace
+
+const std::vector<ScanCase>& dense_scans() {
+  static const std::vector<ScanCase> scans = build_dense();
+  return scans;
+}
 
 const std::vector<ScanCase>& all_scans() {
   static const std::vector<ScanCase> scans = build();

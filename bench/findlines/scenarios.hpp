@@ -24,6 +24,9 @@ struct ScanCase {
 // Every field in driving order: lanes 0..4, a pose every `step` m with a slowly varying heading
 // (+-8 deg) and lateral offset (+-0.12 m), front and back lidars interleaved.
 const std::vector<ScanCase>& all_scans();
+// Scans of a dense synthetic field (rows 0.6 m apart, a stem every 5 cm) in which nearly every
+// beam returns: the ~360-point inputs of the Pearl target, beyond the paper fields.
+const std::vector<ScanCase>& dense_scans();
 const char* renderer_name();
 
 }  // namespace engrais::findlines::bench

@@ -93,8 +93,6 @@ struct AlphaExpansion::Impl {
   std::vector<double> alpha_cost;     // D_p(alpha) for band points
   std::vector<double> cost0, cost1;   // unary cost of keeping / switching, per band point
   std::vector<Pair> pairs;
-  std::vector<std::uint32_t> queue, into_offsets, into_from, fill;
-  std::vector<std::int32_t> vertex_of;  // band index -> cut vertex, -1 outside the closure
   std::vector<std::size_t> settled_at;  // per label + 1: move count when it last changed nothing
   MinCut cut;
 
@@ -186,68 +184,17 @@ bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::i
   // Every pairwise term is a non-negative arc, so a move can only pay off when some point gains
   // by switching on its own: with no i -> sink arc nothing reaches the sink and the cut keeps
   // every label. Most expansions end here, before any graph is built.
-  queue.clear();
+  bool any_gain = false;
+  for (std::size_t i = 0; i < m && !any_gain; ++i) any_gain = cost1[i] < cost0[i];
+  if (!any_gain) return false;
+
+  cut.reset(static_cast<std::uint32_t>(m));
+  for (const auto& pair : pairs) cut.add_edge(pair.i, pair.j, pair.capacity, pair.reverse);
   for (std::size_t i = 0; i < m; ++i) {
-    if (cost1[i] < cost0[i]) queue.push_back(static_cast<std::uint32_t>(i));
-  }
-  if (queue.empty()) return false;
-
-  // Only the vertices with a path of pairwise arcs to a gainer can end on the sink side or carry
-  // flow; the others keep their label whatever the cut, so the graph is built on the gainers'
-  // upstream closure alone (the same cut, on a fraction of the band).
-  into_offsets.assign(m + 1, 0);
-  for (const auto& pair : pairs) {
-    ++into_offsets[pair.j + 1];
-    if (pair.reverse > 0.0) ++into_offsets[pair.i + 1];
-  }
-  for (std::size_t i = 0; i < m; ++i) into_offsets[i + 1] += into_offsets[i];
-  into_from.resize(into_offsets[m]);
-  fill.assign(into_offsets.begin(), into_offsets.end() - 1);
-  for (const auto& pair : pairs) {
-    into_from[fill[pair.j]++] = pair.i;
-    if (pair.reverse > 0.0) into_from[fill[pair.i]++] = pair.j;
-  }
-  vertex_of.assign(m, -1);
-  for (std::size_t k = 0; k < queue.size(); ++k) vertex_of[queue[k]] = 0;
-  for (std::size_t k = 0; k < queue.size(); ++k) {
-    const std::uint32_t j = queue[k];
-    for (std::uint32_t a = into_offsets[j]; a < into_offsets[j + 1]; ++a) {
-      const std::uint32_t i = into_from[a];
-      if (vertex_of[i] < 0) {
-        vertex_of[i] = 0;
-        queue.push_back(i);
-      }
-    }
-  }
-  bool any_loss = false;
-  for (std::size_t k = 0; k < queue.size(); ++k) {
-    vertex_of[queue[k]] = static_cast<std::int32_t>(k);
-    any_loss = any_loss || cost1[queue[k]] > cost0[queue[k]];
-  }
-  if (!any_loss) {
-    // No source arc in the closure: no flow, and every vertex of it reaches the sink.
-    for (const std::uint32_t i : queue) {
-      labels[band[i]] = alpha;
-      current_cost[band[i]] = alpha_cost[i];
-    }
-    return true;
-  }
-
-  cut.reset(static_cast<std::uint32_t>(queue.size()));
-  for (const auto& pair : pairs) {
-    // An arc out of the closure is never cut (its head stays on the source side); none enters.
-    const std::int32_t u = vertex_of[pair.i], v = vertex_of[pair.j];
-    if (u >= 0 && v >= 0) {
-      cut.add_edge(static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(v), pair.capacity,
-                   pair.reverse);
-    }
-  }
-  for (std::size_t k = 0; k < queue.size(); ++k) {
     // Source side keeps the label; the s->i arc is cut when i switches, the i->t arc when it
     // keeps, so each carries the cost of that choice (minus the common part).
-    const std::uint32_t i = queue[k];
     const double net = cost1[i] - cost0[i];
-    const auto node = static_cast<std::uint32_t>(k);
+    const auto node = static_cast<std::uint32_t>(i);
     if (net > 0.0) {
       cut.add_terminal(node, net, 0.0);
     } else if (net < 0.0) {
@@ -257,11 +204,10 @@ bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::i
   cut.solve();
 
   bool changed = false;
-  for (std::size_t k = 0; k < queue.size(); ++k) {
+  for (std::size_t i = 0; i < m; ++i) {
     // Sink side: every vertex that can still reach the sink. Free vertices keep their label,
     // so a tie never flips a point back and forth between two labels.
-    if (cut.on_sink_side(static_cast<std::uint32_t>(k))) {
-      const std::uint32_t i = queue[k];
+    if (cut.on_sink_side(static_cast<std::uint32_t>(i))) {
       const std::uint32_t p = band[i];
       labels[p] = alpha;
       current_cost[p] = alpha_cost[i];

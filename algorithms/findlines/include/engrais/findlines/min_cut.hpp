@@ -5,8 +5,10 @@
 // (one vector per vertex, property maps and queues rebuilt for every cut) and ~25 % building the
 // graph, for cuts of ~25 vertices of which a Pearl call solves ~180. This one keeps flat edge
 // arrays across cuts (no allocation once warm) and runs Dinic's algorithm, which on graphs this
-// small is as fast as Boykov-Kolmogorov and simpler to get right. The tests check it against
-// Boost's max-flow on random graphs.
+// small is as fast as Boykov-Kolmogorov and simpler to get right. The terminal arcs are kept as
+// one residual per vertex (as Boykov-Kolmogorov's code does), and the two-arc paths
+// source -> u -> v -> sink are saturated before the first level graph. The tests check it
+// against Boost's max-flow on random graphs.
 #pragma once
 
 #include <cstdint>
@@ -37,22 +39,25 @@ class MinCut {
   std::uint32_t nodes() const { return nodes_; }
 
  private:
-  void add_arc_pair(std::uint32_t from, std::uint32_t to, double capacity, double reverse);
+  double push_direct();
   bool build_levels();
   double push(std::uint32_t node, double limit);
-  void mark_sink_side();
+  void mark_sink_side(std::vector<char>& out);
 
-  std::uint32_t nodes_ = 0;    // non-terminal vertices; the source is nodes_, the sink nodes_ + 1
-  double through_flow_ = 0.0;  // source -> node -> sink flow taken out by add_terminal
   struct Arc {
     double residual;
     std::uint32_t to;
     std::int32_t next;  // next arc of the same tail, -1 at the end
   };
+  std::uint32_t nodes_ = 0;
+  double through_flow_ = 0.0;       // source -> node -> sink flow taken out by add_terminal
+  std::vector<double> terminal_;    // residual source -> node (> 0) or node -> sink (< 0)
   std::vector<std::int32_t> head_;  // first arc of each vertex, -1 when none
   std::vector<Arc> arcs_;           // arc e and its reverse are e and e ^ 1
   std::vector<std::int32_t> level_, current_;
+  std::int32_t sink_level_ = -1;  // level of the vertices next to the sink in this phase
   std::vector<std::uint32_t> queue_;
+  std::vector<char> reaches_sink_;  // before any flow
   std::vector<char> sink_side_;
 };
 
