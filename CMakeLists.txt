@@ -13,6 +13,7 @@ option(ENGRAIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENGRAIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(ENGRAIS_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 
+include(GNUInstallDirs)
 include(cmake/EngraisWarnings.cmake)
 include(cmake/EngraisDependencies.cmake)
 
@@ -39,3 +40,8 @@ endif()
 if(ENGRAIS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# `cmake --install build/release --prefix /opt/engrais`: the three programs and the shipped
+# configuration, which they find relative to themselves (composition/data_path.hpp).
+install(TARGETS engrais-host engrais-sim engrais-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY launch_cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/engrais)

@@ -1,6 +1,7 @@
 add_library(engrais_composition STATIC
   src/bus.cpp
   src/context.cpp
+  src/data_path.cpp
   src/dds_bridge.cpp
   src/executor.cpp
   src/graph_loader.cpp
@@ -12,6 +13,12 @@ add_library(engrais::composition ALIAS engrais_composition)
 target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps Threads::Threads
                       PRIVATE engrais_warnings)
+# data_path(): the installed data folder relative to the installed programs, and the sources.
+file(RELATIVE_PATH engrais_data_from_bin "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
+     "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/engrais")
+set_property(SOURCE src/data_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ENGRAIS_INSTALLED_DATA_FROM_BIN="${engrais_data_from_bin}"
+             ENGRAIS_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
 # The host binary links every component and driver; the composition code itself knows none.
 find_package(CLI11 REQUIRED)

@@ -21,8 +21,6 @@ target_include_directories(engrais_experiments_bench PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(engrais_experiments_bench
   PUBLIC engrais_experiments engrais::findlines CLI11::CLI11 Threads::Threads
   PRIVATE engrais_warnings)
-target_compile_definitions(engrais_experiments_bench PRIVATE
-  ENGRAIS_BENCH_FIELDS_DIR="${PROJECT_SOURCE_DIR}/launch_cfg/fields")
 
 add_executable(engrais-bench app/engrais_bench.cpp)
 target_link_libraries(engrais-bench PRIVATE engrais_experiments_bench engrais_experiments

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "engrais/composition/data_path.hpp"
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
   std::string discovery;
   double duration = 0.0;
   bool list = false;
+  bool data_dir = false;
   bool check = false;
   bool verbose = false;
   app.add_option("-g,--graph", graph_path, "graph file (YAML)");
@@ -90,6 +92,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--discovery-server", discovery, "IP:PORT of a Fast DDS discovery server");
   app.add_flag("--list-components", list, "list the registered component types and exit");
+  app.add_flag("--data-dir", data_dir,
+               "print the folder the shipped launch_cfg/ is read from and exit (see "
+               "ENGRAIS_DATA_DIR)");
   app.add_flag("--check", check,
                "build every component of every host without starting any, report mistakes "
                "and exit (0: valid)");
@@ -99,6 +104,10 @@ int main(int argc, char** argv) {
   if (list) {
     for (const auto& [type, summary] : Registry::global().list())
       std::cout << type << "\n    " << summary << "\n";
+    return 0;
+  }
+  if (data_dir) {
+    std::cout << engrais::composition::data_path("launch_cfg").parent_path().string() << "\n";
     return 0;
   }
   if (graph_path.empty()) {

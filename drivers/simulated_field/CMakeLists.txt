@@ -3,8 +3,6 @@ target_include_directories(engrais_driver_simulated_field PUBLIC ${CMAKE_CURRENT
 target_link_libraries(engrais_driver_simulated_field
   PUBLIC engrais::composition engrais::sim engrais_components_support
   PRIVATE engrais_warnings)
-target_compile_definitions(engrais_driver_simulated_field PRIVATE
-  ENGRAIS_DEFAULT_FIELDS_DIR="${PROJECT_SOURCE_DIR}/launch_cfg/fields")
 # Usage requirements through the OBJECT library, objects through TARGET_OBJECTS (an OBJECT
 # library's objects do not travel through an INTERFACE link on their own).
 target_link_libraries(engrais_drivers INTERFACE engrais_driver_simulated_field

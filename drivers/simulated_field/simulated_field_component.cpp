@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/composition/data_path.hpp"
 
 namespace engrais::drivers {
 
@@ -56,7 +57,8 @@ double percentile(std::vector<double> values, double q) {
 SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(context) {
   const Parameters& p = context.parameters();
   const auto field_name = p.require<std::string>("field");
-  const auto fields_dir = p.get<std::string>("fields_dir", ENGRAIS_DEFAULT_FIELDS_DIR);
+  const auto fields_dir =
+      p.get<std::string>("fields_dir", composition::data_path("launch_cfg/fields").string());
   sim::Field field;
   try {
     field = sim::load_field(field_name, fields_dir);

@@ -6,6 +6,7 @@
 #include <set>
 #include <thread>
 
+#include "engrais/composition/data_path.hpp"
 #include "engrais/findlines/line_extractor.hpp"
 
 namespace engrais::experiments {
@@ -22,7 +23,7 @@ const std::vector<std::string>& default_bench_fields() {
 }
 
 std::filesystem::path bench_fields_dir() {
-  return ENGRAIS_BENCH_FIELDS_DIR;
+  return composition::data_path("launch_cfg/fields");
 }
 
 std::vector<std::string> split_list(const std::string& text, const std::string& option) {

@@ -5,11 +5,13 @@ add_executable(engrais_composition_tests
   bus_test.cpp
   executor_test.cpp
   parameters_test.cpp
-  graph_test.cpp)
+  graph_test.cpp
+  data_path_test.cpp)
 target_link_libraries(engrais_composition_tests PRIVATE engrais::composition engrais_components
   GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_composition_tests PRIVATE
-  ENGRAIS_DEMO_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/demo.yaml")
+  ENGRAIS_DEMO_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/demo.yaml"
+  ENGRAIS_SOURCE_TREE="${ENGRAIS_SOURCE_DIR}")
 gtest_discover_tests(engrais_composition_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 # End-to-end: the engrais-host binary on the demo graph, in one process and split over Fast DDS.

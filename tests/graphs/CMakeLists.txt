@@ -14,3 +14,10 @@ add_test(NAME engrais_sim_missing_out COMMAND sh ${expect_2} "out" $<TARGET_FILE
 add_test(NAME engrais_host_unknown_component_type COMMAND sh ${expect_2} "unknown component type 'engrais::Nope'" $<TARGET_FILE:engrais-host> --graph ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_type.yaml --check)
 set_tests_properties(engrais_sim_unknown_field engrais_sim_unknown_algorithm engrais_sim_bad_start engrais_sim_missing_out
                      engrais_host_unknown_component_type PROPERTIES LABELS graphs TIMEOUT 60)
+
+# cmake --install to a scratch prefix, and the installed programs find their launch_cfg/ there.
+add_test(NAME installed_layout
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/installed_layout.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/installed)
+set_tests_properties(installed_layout PROPERTIES PASS_REGULAR_EXPRESSION "installed layout OK"
+                     LABELS graphs TIMEOUT 120)
