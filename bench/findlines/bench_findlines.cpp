@@ -1,8 +1,9 @@
 // Time per scan and accuracy of the six findlines algorithms and PCL's sequential RANSAC on the
 // same scans of the four paper fields. Counters: median_us / p99_us per scan (thread CPU time),
 // points (input after clustering), top10_median_us / top10_points (the tenth of the scans with
-// the most points), max_points, recall / precision of the true rows (intercept within 5 cm, angle
-// within 2 deg), icpt_err_cm (mean |intercept error| of the found rows).
+// the most points), max_points, recall (lane_recall: of the nearest visible row on each side) /
+// precision of the true rows (intercept within 5 cm, angle within 2 deg), icpt_err_cm (mean
+// |intercept error| of the found rows).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -25,12 +26,16 @@ using engrais::findlines::bench::ScanCase;
 
 struct Accuracy {
   double rows = 0, found = 0, lines = 0, good = 0, error = 0;
+  // The visible rows nearest the sensor on each side (smallest |b| with b >= 0 and b < 0): the
+  // lane's own rows, the ones navigation needs.
+  double lane_rows = 0, lane_found = 0;
 
   static bool near(const engrais::geometry::Line& l, const engrais::findlines::bench::TrueRow& r) {
     return std::abs(l.intercept - r.intercept) <= 0.05 &&
            std::abs(std::atan(l.slope) - std::atan(r.slope)) <= 2.0 * std::numbers::pi / 180;
   }
   void add(const Result& res, const ScanCase& c) {
+    const engrais::findlines::bench::TrueRow* lane[2] = {nullptr, nullptr};  // left, right
     for (const auto& row : c.rows) {
       if (!row.visible) continue;
       ++rows;
@@ -42,6 +47,14 @@ struct Accuracy {
         ++found;
         error += best;
       }
+      const auto*& side = lane[row.intercept >= 0 ? 0 : 1];
+      if (side == nullptr || std::abs(row.intercept) < std::abs(side->intercept)) side = &row;
+    }
+    for (const auto* row : lane) {
+      if (row == nullptr) continue;
+      ++lane_rows;
+      lane_found += std::any_of(res.lines.begin(), res.lines.end(),
+                                [&](const auto& l) { return near(l, *row); });
     }
     for (const auto& l : res.lines) {
       ++lines;
@@ -98,6 +111,7 @@ void run(benchmark::State& state, const std::function<Runner()>& make,
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
   state.counters["points"] = points / static_cast<double>(us.size());
   state.counters["recall"] = acc.found / std::max(acc.rows, 1.0);
+  state.counters["lane_recall"] = acc.lane_found / std::max(acc.lane_rows, 1.0);
   state.counters["precision"] = acc.good / std::max(acc.lines, 1.0);
   state.counters["icpt_err_cm"] = 100.0 * acc.error / std::max(acc.found, 1.0);
   state.counters["lines"] = acc.lines / static_cast<double>(us.size());
