@@ -1,10 +1,13 @@
 add_library(engrais_navigation
+  src/control_cycle.cpp
   src/control_inputs.cpp
   src/fsm.cpp
   src/fusion.cpp
   src/fuzzy_controller.cpp
   src/lane_filter.cpp
+  src/lane_guidance.cpp
   src/navigator.cpp
+  src/row_tracker.cpp
   src/selector.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)
 target_include_directories(engrais_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

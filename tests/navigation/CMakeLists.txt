@@ -1,5 +1,6 @@
 add_executable(engrais_navigation_tests
   closed_loop_test.cpp
+  control_cycle_test.cpp
   control_inputs_test.cpp
   fsm_test.cpp
   fusion_test.cpp

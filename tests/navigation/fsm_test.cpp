@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engrais/navigation/fuzzy_controller.hpp"
+
 #include <cmath>
 
 #include "test_helpers.hpp"
@@ -15,12 +17,19 @@ namespace {
 
 constexpr double kD = 1.2;  // turn exit distance: 0.8 + 1.2 / tan(40 deg) = 2.23 m
 
+// The FSM with the fuzzy controller answering its requests, as the navigator composes them.
 struct Driver {
-  explicit Driver(nav::FsmParams p = {}) : fsm(p, nav::FuzzyController::from_file(navtest::kFll)) {}
+  explicit Driver(nav::FsmParams p = {})
+      : fsm(p), fuzzy(nav::FuzzyController::from_file(navtest::kFll)) {}
   nav::FsmOutput step(const nav::Selection& s,
-                      const std::optional<nav::WheelSpeeds>& odo = std::nullopt) {
+                      const std::optional<nav::WheelSpeeds>& odo = std::nullopt,
+                      const std::optional<nav::ControlInputs>& lane_inputs = std::nullopt,
+                      const engrais::geometry::PointSet* points = nullptr) {
     t += 0.25;
-    return fsm.step(t, s, kD, odo);
+    std::optional<nav::WheelCommand> answer;
+    if (const auto ask = fsm.controller_inputs(s, lane_inputs))
+      answer = fuzzy.command(ask->ratio, ask->angle);
+    return fsm.step(t, s, kD, answer, odo, lane_inputs, points);
   }
   // Steps with the same (still) input until the state changes.
   nav::FsmOutput until_change(const nav::Selection& s, int max_steps = 40) {
@@ -30,6 +39,7 @@ struct Driver {
     return out;
   }
   nav::StateMachine fsm;
+  nav::FuzzyController fuzzy;
   double t = 0.0;
 };
 
@@ -229,26 +239,19 @@ TEST(Fsm, PlantsAheadOnALaneRowHoldTheRobotInTheLane) {
   engrais::geometry::PointSet ahead;
   for (double x : {1.0, 1.4, 1.8, 2.2}) ahead.push_back({x, -0.6});
   nav::FsmOutput out;
-  for (int i = 0; i < 6; ++i) {
-    d.t += 0.25;
-    out = d.fsm.step(d.t, lane(-6, -2.5), kD, std::nullopt, std::nullopt, &ahead);
-  }
+  for (int i = 0; i < 6; ++i) out = d.step(lane(-6, -2.5), std::nullopt, std::nullopt, &ahead);
   EXPECT_EQ(out.state, S::Forward) << out.reason;
   // Plants off the rows (weeds in the lane) do not.
   engrais::geometry::PointSet weeds;
   for (double x : {1.0, 1.4, 1.8, 2.2}) weeds.push_back({x, 0.1});
-  for (int i = 0; i < 3; ++i) {
-    d.t += 0.25;
-    out = d.fsm.step(d.t, lane(-6, -2.5), kD, std::nullopt, std::nullopt, &weeds);
-  }
+  for (int i = 0; i < 3; ++i) out = d.step(lane(-6, -2.5), std::nullopt, std::nullopt, &weeds);
   EXPECT_EQ(out.state, S::LinearStop) << out.reason;
 }
 
 TEST(Fsm, LaneInputsOverrideTheSelectionsForLaneFollowing) {
   Driver d;
   drive(d, S::Forward);
-  d.t += 0.25;
-  const auto out = d.fsm.step(d.t, lane(-3, 3), kD, std::nullopt, nav::ControlInputs{0.6, 0.0});
+  const auto out = d.step(lane(-3, 3), std::nullopt, nav::ControlInputs{0.6, 0.0});
   ASSERT_TRUE(out.inputs);
   EXPECT_DOUBLE_EQ(out.inputs->ratio, 0.6);
   EXPECT_LT(out.command.left, out.command.right);  // above the right row: turn left
@@ -282,8 +285,38 @@ TEST(Fsm, EndsAfterTheLastLane) {
 TEST(Fsm, RejectsInconsistentParams) {
   nav::FsmParams p;
   p.turn_merge_angle = 1.0;  // above the begin angle
-  EXPECT_THROW(nav::StateMachine(p, nav::FuzzyController::from_file(navtest::kFll)),
-               std::invalid_argument);
+  EXPECT_THROW(nav::StateMachine{p}, std::invalid_argument);
+}
+
+TEST(Fsm, AsksTheControllerOnlyWhileFollowingALaneInItsDirectionOfTravel) {
+  Driver d;
+  const auto tilted = lane(-3, 3, 0.0, 0.1);
+  EXPECT_FALSE(d.fsm.controller_inputs(tilted));  // Initial: nothing to follow yet
+  drive(d, S::Forward);
+  const auto forward = d.fsm.controller_inputs(tilted);
+  ASSERT_TRUE(forward);
+  EXPECT_NEAR(forward->angle, 0.1, 1e-9);
+  EXPECT_FALSE(d.fsm.controller_inputs(nav::Selection{}));  // nothing usable
+  Driver b;
+  drive(b, S::Backward);
+  const auto backward = b.fsm.controller_inputs(tilted);
+  ASSERT_TRUE(backward);
+  EXPECT_NEAR(backward->angle, -0.1, 1e-9);  // the forward problem seen from behind
+  EXPECT_DOUBLE_EQ(backward->ratio, forward->ratio);
+}
+
+TEST(Fsm, NoAnswerFromTheControllerHoldsTheRobotStill) {
+  Driver d;
+  drive(d, S::Forward);
+  d.t += 0.25;
+  auto out = d.fsm.step(d.t, lane(-3, 3, 0.05), kD, std::nullopt);
+  EXPECT_EQ(out.state, S::Forward);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_EQ(out.command.right, 0.0);
+  EXPECT_NE(out.reason.find("gave no output"), std::string::npos) << out.reason;
+  d.t += 0.25;
+  out = d.fsm.step(d.t, lane(-3, 3, 0.05), kD, nav::WheelCommand{NAN, 0.1});
+  EXPECT_EQ(out.command.left, 0.0);  // a NaN answer is no answer
 }
 
 }  // namespace

@@ -59,8 +59,7 @@ double near_end_x(const geometry::Line& l) {
 
 }  // namespace
 
-StateMachine::StateMachine(FsmParams params, FuzzyController fuzzy)
-    : params_(std::move(params)), fuzzy_(std::move(fuzzy)) {
+StateMachine::StateMachine(FsmParams params) : params_(std::move(params)) {
   const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!positive(params_.body_length) || !positive(params_.wheel_separation) ||
       !positive(params_.turn_begin_angle) || !(params_.turn_merge_angle >= 0.0) ||
@@ -143,14 +142,30 @@ bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) c
   return true;
 }
 
+std::optional<ControlInputs> StateMachine::inputs_of(
+    const Selection& sel, const std::optional<ControlInputs>& lane_inputs) {
+  auto inputs = compute_control_inputs(sel);
+  if (lane_inputs && inputs) inputs = lane_inputs;
+  return inputs;
+}
+
+std::optional<ControlInputs> StateMachine::controller_inputs(
+    const Selection& sel, const std::optional<ControlInputs>& lane_inputs) const {
+  const int motion = lane_motion();
+  if (motion == 0 || !usable(sel)) return std::nullopt;
+  auto inputs = inputs_of(sel, lane_inputs);
+  if (inputs) inputs->angle *= motion;
+  return inputs;
+}
+
 FsmOutput StateMachine::step(double time, const Selection& sel, double row_spacing,
+                             const std::optional<WheelCommand>& controller,
                              const std::optional<WheelSpeeds>& measured,
                              const std::optional<ControlInputs>& lane_inputs,
                              const geometry::PointSet* points) {
   FsmOutput out;
   points_ = points;
-  out.inputs = compute_control_inputs(sel);
-  if (lane_inputs && out.inputs) out.inputs = lane_inputs;
+  out.inputs = inputs_of(sel, lane_inputs);
   const double d = row_spacing > 0.0 ? row_spacing : sel.row_spacing;
 
   if (state_ == FsmState::End || state_ == FsmState::Lost) {
@@ -174,13 +189,12 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
       out.reason = std::string("waiting for the selector (") + to_string(sel.status) + ")";
     }
   } else {
-    const bool usable = sel.status == TrackStatus::Tracking && sel.has_found();
     bool ok = false;
-    if (usable) {
+    if (usable(sel)) {
       switch (state_) {
         case FsmState::Forward:
         case FsmState::Backward:
-          lane_state(time, sel, d, out);
+          lane_state(time, sel, d, controller, out);
           ok = out.reason.empty() || out.transitioned;
           break;
         case FsmState::LinearStop:
@@ -236,16 +250,16 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
   return out;
 }
 
-void StateMachine::lane_state(double time, const Selection& sel, double d, FsmOutput& out) {
-  last_motion_ = state_ == FsmState::Forward ? +1 : -1;
+void StateMachine::lane_state(double time, const Selection& sel, double d,
+                              const std::optional<WheelCommand>& controller, FsmOutput& out) {
+  last_motion_ = lane_motion();
   if (!out.inputs) {
     out.reason = "no control inputs from the centre rows";
     return;
   }
-  // Driving backward is the forward problem seen from a frame turned by pi (reference 5).
-  const double angle = last_motion_ > 0 ? out.inputs->angle : -out.inputs->angle;
-  auto cmd = fuzzy_.command(out.inputs->ratio, angle);
-  if (!cmd) {
+  // The controller answered controller_inputs(): the forward problem (reference 5).
+  auto cmd = controller;
+  if (!cmd || !std::isfinite(cmd->left) || !std::isfinite(cmd->right)) {
     out.reason = "fuzzy controller gave no output";
     return;
   }

@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "engrais/navigation/control_inputs.hpp"
-#include "engrais/navigation/fuzzy_controller.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
@@ -89,23 +88,40 @@ struct FsmOutput {
   std::optional<ControlInputs> inputs;
 };
 
+// The lane-following controller (the fuzzy controller) is not part of the state machine: each
+// cycle the caller asks controller_inputs() what the controller must be given, has it answered
+// (possibly by another component, on another board), and passes the answer to step().
 class StateMachine {
  public:
-  StateMachine(FsmParams params, FuzzyController fuzzy);
+  explicit StateMachine(FsmParams params);
+
+  // The lane-following controller's inputs for the coming step() with the same selection and
+  // lane_inputs: the ratio and the field angle in the direction of travel (driving backward is
+  // the forward problem seen from a frame turned by pi, reference 5). nullopt when that step
+  // will not follow a lane (another state, no usable selection, no control inputs), so the
+  // controller need not be asked.
+  std::optional<ControlInputs> controller_inputs(
+      const Selection& sel, const std::optional<ControlInputs>& lane_inputs = std::nullopt) const;
 
   // One control cycle. `time` in seconds from the caller's clock (never the wall clock);
-  // `row_spacing` is the selector's d; `measured` optional wheel odometry for the stop states.
+  // `row_spacing` is the selector's d; `controller` the controller's answer (forward frame,
+  // m/s) to controller_inputs(), nullopt when it gave none (the robot is then held still);
+  // `measured` optional wheel odometry for the stop states.
   // `lane_inputs`, when given, replaces compute_control_inputs(sel) for lane following (the
-  // navigator's filtered lane estimate); the selection still drives every other decision.
+  // filtered lane estimate of LaneGuidance); the selection still drives every other decision.
   FsmOutput step(double time, const Selection& sel, double row_spacing,
+                 const std::optional<WheelCommand>& controller,
                  const std::optional<WheelSpeeds>& measured = std::nullopt,
                  const std::optional<ControlInputs>& lane_inputs = std::nullopt,
                  const geometry::PointSet* points = nullptr);
 
   FsmState state() const { return state_; }
+  // +1 while following a lane forward, -1 backward, 0 in any other state.
+  int lane_motion() const {
+    return state_ == FsmState::Forward ? +1 : state_ == FsmState::Backward ? -1 : 0;
+  }
   std::size_t lane() const { return lane_; }
   const FsmParams& params() const { return params_; }
-  const FuzzyController& fuzzy() const { return fuzzy_; }
 
   // Distance past the row ends (m) at which the current lane counts as finished.
   double end_of_row_distance(double row_spacing) const;
@@ -121,7 +137,13 @@ class StateMachine {
   void go(FsmState next, double time, const std::string& why, FsmOutput& out);
   void enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
                   FsmOutput& out);
-  void lane_state(double time, const Selection& sel, double d, FsmOutput& out);
+  static bool usable(const Selection& sel) {
+    return sel.status == TrackStatus::Tracking && sel.has_found();
+  }
+  static std::optional<ControlInputs> inputs_of(const Selection& sel,
+                                                const std::optional<ControlInputs>& lane_inputs);
+  void lane_state(double time, const Selection& sel, double d,
+                  const std::optional<WheelCommand>& controller, FsmOutput& out);
   void stop_state(double time, const Selection& sel, const std::optional<WheelSpeeds>& measured,
                   FsmOutput& out);
   void begin_state(double time, const Selection& sel, FsmOutput& out);
@@ -133,7 +155,6 @@ class StateMachine {
   WheelCommand spin(int clockwise) const;
 
   FsmParams params_;
-  FuzzyController fuzzy_;
   FsmState state_ = FsmState::Initial;
   FsmState pending_ = FsmState::Initial;
   int last_motion_ = +1;  // +1 forward, -1 backward

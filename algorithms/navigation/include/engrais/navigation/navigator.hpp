@@ -1,5 +1,7 @@
-// Closed-loop facade: fusion + selector + fuzzy controller + FSM, stepped once per control
-// period (250 ms), so that a component only has to move messages in and out.
+// The whole navigation in one object, stepped once per control period (250 ms): RowTracker
+// (fusion + selector), ControlCycle (lane guidance + FSM) and the fuzzy controller, composed
+// exactly as the graph's engrais::RowSelector, engrais::RowFsm and engrais::FuzzyController
+// components compose them over topics. For algorithm tests and tools that need no transport.
 #pragma once
 
 #include <functional>
@@ -8,32 +10,17 @@
 #include <string_view>
 #include <vector>
 
+#include "engrais/navigation/control_cycle.hpp"
 #include "engrais/navigation/fsm.hpp"
 #include "engrais/navigation/fusion.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
 #include "engrais/navigation/lane_filter.hpp"
+#include "engrais/navigation/lane_guidance.hpp"
+#include "engrais/navigation/row_tracker.hpp"
 #include "engrais/navigation/selector.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
-
-// Lane following keeps the wheels clear of the actual plants, not only of the fitted rows:
-// the innermost plants of the two lane rows seen between `near` and `far` m ahead (in the
-// direction of travel; the wheels reach them a few seconds later) must stay `margin` beyond the
-// wheels' outer edges (wheel_outer from the robot centre). When the lane centre leaves less,
-// the target moves away from the offending plants (between both sides' limits, or midway when
-// both are violated), by at most max_shift. Rows scattered by +-0.10 m (engrais2) leave the
-// wheels 0.05 m in the worst case; on wide lanes (engrais1, engrais3) nothing moves.
-struct ClearanceParams {
-  bool enabled = true;
-  double near = 0.5;          // m ahead of the robot centre
-  double far = 1.8;           // m
-  double band = 0.2;          // m, half-width around a lane row that counts as that row
-  double wheel_outer = 0.35;  // m, track / 2 + wheel width / 2
-  double margin = 0.10;       // m wanted between a wheel's outer edge and a plant centre
-  double max_shift = 0.03;    // m
-  double gain = 0.3;          // low-pass weight of a new shift per period, (0, 1]
-};
 
 struct NavigatorParams {
   FusionParams fusion;
@@ -42,12 +29,8 @@ struct NavigatorParams {
   FsmParams fsm;
   LaneFilterParams lane_filter;
   ClearanceParams clearance;
-  // Gain on the lane ratio fed to the fuzzy controller (saturated to [-1, 1]; the FLL's terms
-  // and rules are unchanged). The rules' ratio response is sized for the original's wide lanes;
-  // a lane entered a few centimetres off after a lane change must be centred within the
-  // first metre on engrais2's narrow lanes. 1 = the original.
-  double ratio_gain = 1.0;
-  double period = 0.25;  // s, control period
+  double ratio_gain = 1.0;  // see LaneGuidanceParams
+  double period = 0.25;     // s, control period
   // Messages stamped more than this before the window being closed are dropped as stale.
   double max_message_age = 0.5;  // s
 };
@@ -85,24 +68,18 @@ class Navigator {
   // Closes the window at `time` (s): fuse, select, step the FSM.
   NavOutput step(double time, const std::optional<WheelSpeeds>& measured = std::nullopt);
 
-  const Selector& selector() const { return selector_; }
-  const StateMachine& fsm() const { return fsm_; }
+  const Selector& selector() const { return tracker_.selector(); }
+  const StateMachine& fsm() const { return cycle_.fsm(); }
   const NavigatorParams& params() const { return params_; }
 
  private:
   void log(const std::string& msg) const;
-  std::optional<double> clearance_shift(const Selection& sel, double centre, double angle,
-                                        int motion, const geometry::PointSet& points) const;
 
   NavigatorParams params_;
   Logger logger_;
-  LineFusion fusion_;
-  Selector selector_;
-  StateMachine fsm_;
-  LaneFilter filter_;
-  WheelCommand last_command_;
-  double shift_ = 0.0;  // low-passed clearance shift of the target, m
-  std::optional<double> last_step_;
+  RowTracker tracker_;
+  ControlCycle cycle_;
+  FuzzyController fuzzy_;
   std::vector<std::string> rejected_;
 };
 

@@ -1,0 +1,69 @@
+// Lane-following inputs of the fuzzy controller: the lane filter's estimate of the lane centre
+// and field angle, the target moved for wheel clearance, and the ratio gain. Kept apart from the
+// state machine so that the FSM only decides *when* to follow a lane, and from the controller so
+// that the controller stays the original's (ratio, angle) -> wheels map.
+#pragma once
+
+#include <optional>
+
+#include "engrais/geometry/types.hpp"
+#include "engrais/navigation/control_inputs.hpp"
+#include "engrais/navigation/lane_filter.hpp"
+#include "engrais/navigation/types.hpp"
+
+namespace engrais::navigation {
+
+// Lane following keeps the wheels clear of the actual plants, not only of the fitted rows:
+// the innermost plants of the two lane rows seen between `near` and `far` m ahead (in the
+// direction of travel; the wheels reach them a few seconds later) must stay `margin` beyond the
+// wheels' outer edges (wheel_outer from the robot centre). When the lane centre leaves less,
+// the target moves away from the offending plants (between both sides' limits, or midway when
+// both are violated), by at most max_shift. Rows scattered by +-0.10 m (engrais2) leave the
+// wheels 0.05 m in the worst case; on wide lanes (engrais1, engrais3) nothing moves.
+struct ClearanceParams {
+  bool enabled = true;
+  double near = 0.5;          // m ahead of the robot centre
+  double far = 1.8;           // m
+  double band = 0.2;          // m, half-width around a lane row that counts as that row
+  double wheel_outer = 0.35;  // m, track / 2 + wheel width / 2
+  double margin = 0.10;       // m wanted between a wheel's outer edge and a plant centre
+  double max_shift = 0.03;    // m
+  double gain = 0.3;          // low-pass weight of a new shift per period, (0, 1]
+};
+
+struct LaneGuidanceParams {
+  LaneFilterParams lane_filter;
+  ClearanceParams clearance;
+  // Gain on the lane ratio fed to the fuzzy controller (saturated to [-1, 1]; the FLL's terms
+  // and rules are unchanged). The rules' ratio response is sized for the original's wide lanes;
+  // a lane entered a few centimetres off after a lane change must be centred within the
+  // first metre on engrais2's narrow lanes. 1 = the original.
+  double ratio_gain = 1.0;
+};
+
+class LaneGuidance {
+ public:
+  explicit LaneGuidance(LaneGuidanceParams params = {});
+
+  // One control period at `time` (s). `motion`: +1 while the FSM follows a lane forward, -1
+  // backward, 0 otherwise; 0 restarts the filter, so a lane is always entered from a fresh
+  // measurement. `last_command`: what the wheels were told since the previous call, for the
+  // filter's prediction. `points`: the window's plants, robot frame, for the clearance.
+  // nullopt when not following or when the lane gives no ratio.
+  std::optional<ControlInputs> update(double time, int motion, const Selection& sel,
+                                      const geometry::PointSet& points,
+                                      const WheelCommand& last_command);
+
+  const LaneGuidanceParams& params() const { return params_; }
+
+ private:
+  std::optional<double> clearance_shift(const Selection& sel, double centre, double angle,
+                                        int motion, const geometry::PointSet& points) const;
+
+  LaneGuidanceParams params_;
+  LaneFilter filter_;
+  double shift_ = 0.0;  // low-passed clearance shift of the target, m
+  std::optional<double> last_time_;
+};
+
+}  // namespace engrais::navigation
