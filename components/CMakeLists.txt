@@ -10,7 +10,9 @@ add_library(engrais_components OBJECT
   demo_checker.cpp
   lidar_filter_component.cpp
   findlines_component.cpp
-  navigator_component.cpp)
+  row_selector_component.cpp
+  fuzzy_controller_component.cpp
+  row_fsm_component.cpp)
 target_link_libraries(engrais_components
   PUBLIC engrais_components_support engrais::lidar_filter engrais::findlines engrais::navigation
   PRIVATE engrais_warnings)

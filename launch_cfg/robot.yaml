@@ -7,7 +7,9 @@
 #
 # Topic plan
 #   lidar -> /back|front/scan -> LidarFilter -> /back|front/points -> Findlines -> /back|front/lines
-#   /back/lines, /front/lines -> navigation (central) -> /nav/wheel_command, /nav/state
+#   /back/lines, /front/lines -> RowSelector (central) -> /nav/selection -> RowFsm (central)
+#   RowFsm -> /nav/control_inputs -> FuzzyController (central) -> /nav/lane_command -> RowFsm
+#   RowFsm -> /nav/wheel_command, /nav/state, and /nav/lane_shift -> RowSelector
 #   PS4 or keyboard (pc) -> /teleop/command (linear m/s, angular rad/s, deadman, emergency)
 #                        -> /teleop/mode (DriveMode, 0 manual / 1 automatic)
 #   TeleopMixer (central): manual -> teleop set point mixed for a 0.55 m track,
@@ -35,6 +37,11 @@ topics:
   # Commands and safety: reliable.
   /nav/wheel_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
   /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10}
+  # Between the navigation stages: reliable, a lost lane shift would misplace every row slot.
+  /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10}
+  /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, reliability: reliable, depth: 10}
+  /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
+  /nav/lane_shift: {type: engrais_msgs/msg/LaneShift, reliability: reliable, depth: 10}
   /teleop/command: {type: engrais_msgs/msg/TeleopCommand, reliability: reliable, depth: 10}
   /teleop/mode: {type: engrais_msgs/msg/DriveMode, reliability: reliable, durability: transient_local, depth: 1}
   /wheels/command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
@@ -130,19 +137,33 @@ components:
   # --- central: navigation, heartbeat, mode mixer ------------------------------------------------
   # Lidar mountings as in the URDF (+-0.50 m; the back one faces backward). The TiM's 0.25 s
   # windows carry about 4 scans x repeats per lidar.
-  - name: navigator
-    type: engrais::Navigator
+  - name: selector
+    type: engrais::RowSelector
     host: central
     parameters:
       period: 0.25
-      max_speed: 0.22
-      lidar_silence_timeout: 0.5
       lidars:
         front: {x: 0.50, y: 0.0, yaw: 0.0}
         back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
       selector: {num_lines: 4, init_samples: 10}
+    remap: {front_lines: /front/lines, back_lines: /back/lines, selection: /nav/selection,
+            lane_shift: /nav/lane_shift}
+  - name: fuzzy
+    type: engrais::FuzzyController
+    host: central
+    parameters: {max_speed: 0.22}
+    remap: {inputs: /nav/control_inputs, command: /nav/lane_command}
+  - name: fsm
+    type: engrais::RowFsm
+    host: central
+    # use_wheel_status: true (remap left_status/right_status to /wheels/left|right/status)
+    # would end the stop states on odometry instead of the rows' apparent motion; not yet
+    # tried on the robot.
+    parameters:
+      lidar_silence_timeout: 0.5
       fsm: {lanes: 5}
-    remap: {front_lines: /front/lines, back_lines: /back/lines,
+    remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
+            lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
             wheel_command: /nav/wheel_command, state: /nav/state}
 
   - name: heartbeat

@@ -17,6 +17,10 @@ topics:
   /back/lines: {type: engrais_msgs/msg/LineSet, depth: 50}
   /wheels/command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
   /nav/state: {type: engrais_msgs/msg/NavState, depth: 10}
+  /nav/selection: {type: engrais_msgs/msg/RowSelection, depth: 10}
+  /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, depth: 10}
+  /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
+  /nav/lane_shift: {type: engrais_msgs/msg/LaneShift, depth: 10}
   /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
 
 components:
@@ -58,24 +62,37 @@ components:
     parameters: {algorithm: rgop}
     remap: {points: /back/points, lines: /back/lines}
 
-  - name: navigator
-    type: engrais::Navigator
+  # Navigation, one period every 250 ms: the selector closes the period and publishes the rows,
+  # the FSM asks the fuzzy controller for the wheels while it follows a lane and commands them.
+  - name: selector
+    type: engrais::RowSelector
     parameters:
       period: 0.25
-      max_speed: 0.22
-      ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
       lidars:
         front: {x: 0.50, y: 0.0, yaw: 0.0}
         back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
-      use_points: true   # the filters' points: row-end test and wheel clearance
+      use_points: true   # the filters' points: the FSM's row-end test and wheel clearance
       selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
                  consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,
                  spacing_gate: 0.15, slip_tolerance: 0.25, jump_gate: 0.2, jump_angle: 0.2,
                  jump_relock_cycles: 3}
+    remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
+            back_points: /back/points, selection: /nav/selection, lane_shift: /nav/lane_shift}
+
+  - name: fuzzy
+    type: engrais::FuzzyController
+    parameters: {max_speed: 0.22}
+    remap: {inputs: /nav/control_inputs, command: /nav/lane_command}
+
+  - name: fsm
+    type: engrais::RowFsm
+    parameters:
+      ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
       lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
                     angle_gate: 0.12, max_rejects: 4}
       clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
-    remap: {front_lines: /front/lines, back_lines: /back/lines, wheel_command: /wheels/command,
-            state: /nav/state, front_points: /front/points, back_points: /back/points}
+    remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
+            lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
+            wheel_command: /wheels/command, state: /nav/state}

@@ -1,5 +1,6 @@
 #include "engrais/experiments/sim_run.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -53,14 +54,18 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
       }
     } else if (c.type == "engrais::Findlines") {
       c.parameters["algorithm"] = r.algorithm;
-    } else if (c.type == "engrais::Navigator" && r.lanes) {
+    } else if (c.type == "engrais::RowFsm" && r.lanes) {
       c.parameters["fsm"]["lanes"] = *r.lanes;
     }
   }
   if (!r.script.empty()) {
-    // The script drives instead of the navigator, on the navigator's command topic.
+    // The script drives instead of the navigation: it takes the FSM's command topic, and the
+    // selector and the fuzzy controller, which only serve the FSM, leave the graph.
+    std::erase_if(graph.components, [](const composition::ComponentSpec& c) {
+      return c.type == "engrais::RowSelector" || c.type == "engrais::FuzzyController";
+    });
     for (auto& c : graph.components) {
-      if (c.type != "engrais::Navigator") continue;
+      if (c.type != "engrais::RowFsm") continue;
       const auto topic = c.remaps.count("wheel_command") ? c.remaps.at("wheel_command")
                                                          : std::string("/wheel_command");
       const auto sim_driver =

@@ -114,10 +114,16 @@ GraphRun run_graph(const std::string& middle, const std::string& field, double d
       "truth: /sim/truth, "
       "nav_state: /nav/state}\n" +
       middle +
-      "  - name: navigator\n"
-      "    type: engrais::Navigator\n"
-      "    remap: {front_lines: /front/lines, back_lines: /back/lines, wheel_command: "
-      "/wheels/command, state: "
+      "  - name: selector\n"
+      "    type: engrais::RowSelector\n"
+      "    remap: {front_lines: /front/lines, back_lines: /back/lines, selection: /nav/selection, "
+      "lane_shift: /nav/lane_shift}\n"
+      "  - {name: fuzzy, type: engrais::FuzzyController, remap: {inputs: /nav/control_inputs, "
+      "command: /nav/lane_command}}\n"
+      "  - name: fsm\n"
+      "    type: engrais::RowFsm\n"
+      "    remap: {selection: /nav/selection, control_inputs: /nav/control_inputs, lane_command: "
+      "/nav/lane_command, lane_shift: /nav/lane_shift, wheel_command: /wheels/command, state: "
       "/nav/state}\n"
       "  - {name: probe, type: test::Probe, remap: {state: /nav/state, truth: /sim/truth}}\n";
   GraphRun run;

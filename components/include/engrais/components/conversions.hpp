@@ -10,21 +10,29 @@
 
 namespace engrais::components {
 
-inline geometry::PointSet to_points(const engrais_msgs::msg::PointSet& message) {
-  geometry::PointSet points;
-  points.reserve(message.points().size());
-  for (const auto& p : message.points()) points.push_back({p.x(), p.y(), p.weight()});
-  return points;
+inline geometry::PointSet to_points(const std::vector<engrais_msgs::msg::Point2D>& points) {
+  geometry::PointSet out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back({p.x(), p.y(), p.weight()});
+  return out;
 }
 
-inline void to_message(const geometry::PointSet& points, engrais_msgs::msg::PointSet& message) {
-  auto& out = message.points();
+inline geometry::PointSet to_points(const engrais_msgs::msg::PointSet& message) {
+  return to_points(message.points());
+}
+
+inline void to_message(const geometry::PointSet& points,
+                       std::vector<engrais_msgs::msg::Point2D>& out) {
   out.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     out[i].x(points[i].x);
     out[i].y(points[i].y);
     out[i].weight(points[i].weight);
   }
+}
+
+inline void to_message(const geometry::PointSet& points, engrais_msgs::msg::PointSet& message) {
+  to_message(points, message.points());
 }
 
 inline engrais_msgs::msg::LineModel to_message(const geometry::Line& line) {

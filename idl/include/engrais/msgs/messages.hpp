@@ -41,6 +41,9 @@ ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::DriveMode, "engrais_msgs/msg/DriveMode
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::TeleopCommand, "engrais_msgs/msg/TeleopCommand");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::WheelStatus, "engrais_msgs/msg/WheelStatus");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::NavState, "engrais_msgs/msg/NavState");
+ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::RowSelection, "engrais_msgs/msg/RowSelection");
+ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::ControlInputs, "engrais_msgs/msg/ControlInputs");
+ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::LaneShift, "engrais_msgs/msg/LaneShift");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::Pose2DStamped, "engrais_msgs/msg/Pose2DStamped");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::Count, "engrais_msgs/msg/Count");
 

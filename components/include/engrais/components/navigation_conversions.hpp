@@ -1,0 +1,56 @@
+// Conversions between the navigation stages' messages (RowSelection, ControlInputs) and the
+// navigation library's types, shared by the row selector and the FSM components.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "engrais/components/conversions.hpp"
+#include "engrais/navigation/types.hpp"
+
+namespace engrais::components {
+
+inline std::optional<navigation::TrackStatus> parse_track_status(std::string_view text) {
+  using navigation::TrackStatus;
+  for (TrackStatus s : {TrackStatus::Initialising, TrackStatus::Tracking, TrackStatus::Lost})
+    if (text == navigation::to_string(s)) return s;
+  return std::nullopt;
+}
+
+// The selection's fields; the caller fills the header and the transport's own fields
+// (lane_shifts, lidar_silence).
+inline engrais_msgs::msg::RowSelection to_message(const navigation::Selection& sel,
+                                                  const geometry::PointSet& points) {
+  engrais_msgs::msg::RowSelection m;
+  for (const auto& slot : sel.lines) {
+    engrais_msgs::msg::SelectedLine s;
+    s.line(to_message(slot.line));
+    s.found(slot.found);
+    m.lines().push_back(std::move(s));
+  }
+  m.row_spacing(sel.row_spacing);
+  m.status(navigation::to_string(sel.status));
+  m.found_count(static_cast<std::uint32_t>(sel.found_count));
+  m.init_samples(static_cast<std::uint32_t>(sel.init_samples));
+  m.missed_cycles(static_cast<std::uint32_t>(sel.missed_cycles));
+  to_message(points, m.points());
+  return m;
+}
+
+// nullopt when the status is not one of navigation::to_string(TrackStatus).
+inline std::optional<navigation::Selection> to_selection(const engrais_msgs::msg::RowSelection& m) {
+  const auto status = parse_track_status(m.status());
+  if (!status) return std::nullopt;
+  navigation::Selection sel;
+  sel.lines.reserve(m.lines().size());
+  for (const auto& s : m.lines()) sel.lines.push_back({to_line(s.line()), s.found()});
+  sel.row_spacing = m.row_spacing();
+  sel.status = *status;
+  sel.found_count = m.found_count();
+  sel.init_samples = m.init_samples();
+  sel.missed_cycles = m.missed_cycles();
+  return sel;
+}
+
+}  // namespace engrais::components

@@ -1,0 +1,273 @@
+// engrais::RowFsm: the row-end state machine (seed 3.6) and its lane guidance (lane filter,
+// wheel clearance, ratio gain). Each row selection opens a control period; while following a
+// lane the FSM asks the lane controller (engrais::FuzzyController) for the wheels and finishes
+// the period on its answer, otherwise at once. Publishes the wheel command, the navigation state
+// and, after a lane change, the lane shift the row selector must apply.
+//
+// On one host the request and the answer are delivered at the period's own time, so the loop
+// closes within the period; across hosts the wheel command leaves one round trip later. An
+// answer that has not come by the next selection is taken as no output (the robot holds still).
+#include <cmath>
+
+#include "engrais/components/navigation_conversions.hpp"
+#include "engrais/composition/component.hpp"
+#include "engrais/navigation/control_cycle.hpp"
+
+namespace engrais::components {
+
+using composition::Context;
+using composition::Parameters;
+
+namespace {
+
+navigation::LaneGuidanceParams read_guidance(const Parameters& p) {
+  navigation::LaneGuidanceParams g;
+  g.ratio_gain = p.get<double>("ratio_gain", g.ratio_gain);
+  p.check(g.ratio_gain > 0, "ratio_gain", "must be positive");
+
+  const Parameters lf = p.child("lane_filter");
+  auto& f = g.lane_filter;
+  f.enabled = lf.get<bool>("enabled", f.enabled);
+  f.offset_gain = lf.get<double>("offset_gain", f.offset_gain);
+  f.angle_gain = lf.get<double>("angle_gain", f.angle_gain);
+  f.offset_gate = lf.get<double>("offset_gate", f.offset_gate);
+  f.angle_gate = lf.get<double>("angle_gate", f.angle_gate);
+  f.max_rejects = lf.get<int>("max_rejects", f.max_rejects);
+  lf.check(f.offset_gain > 0 && f.offset_gain <= 1 && f.angle_gain > 0 && f.angle_gain <= 1,
+           "offset_gain", "gains must be in (0, 1]");
+  lf.check(f.offset_gate > 0 && f.angle_gate > 0, "offset_gate", "gates must be positive");
+  lf.check(f.max_rejects >= 0, "max_rejects", "must be >= 0");
+
+  const Parameters cl = p.child("clearance");
+  auto& c = g.clearance;
+  c.enabled = cl.get<bool>("enabled", c.enabled);
+  c.near = cl.get<double>("near", c.near);
+  c.far = cl.get<double>("far", c.far);
+  c.band = cl.get<double>("band", c.band);
+  c.wheel_outer = cl.get<double>("wheel_outer", c.wheel_outer);
+  c.margin = cl.get<double>("margin", c.margin);
+  c.max_shift = cl.get<double>("max_shift", c.max_shift);
+  c.gain = cl.get<double>("gain", c.gain);
+  cl.check(c.gain > 0 && c.gain <= 1, "gain", "must be in (0, 1]");
+  return g;
+}
+
+navigation::FsmParams read_fsm(const Parameters& fsm) {
+  navigation::FsmParams f;
+  f.turn_times = fsm.get<int>("lanes", f.turn_times);
+  fsm.check(f.turn_times >= 1, "lanes", "must be at least 1");
+  f.body_length = fsm.get<double>("body_length", f.body_length);
+  f.wheel_separation = fsm.get<double>("wheel_separation", f.wheel_separation);
+  fsm.check(f.wheel_separation > 0, "wheel_separation", "must be positive (m)");
+  f.end_of_row_margin = fsm.get<double>("end_of_row_margin", f.end_of_row_margin);
+  f.end_of_row_hits = fsm.get<int>("end_of_row_hits", f.end_of_row_hits);
+  f.end_of_row_band = fsm.get<double>("end_of_row_band", f.end_of_row_band);
+  f.end_of_row_points = fsm.get<int>("end_of_row_points", f.end_of_row_points);
+  f.turn_clearance = fsm.get<double>("turn_clearance", f.turn_clearance);
+  f.turn_begin_angle = fsm.get<double>("turn_begin_angle", f.turn_begin_angle);
+  f.turn_merge_angle = fsm.get<double>("turn_merge_angle", f.turn_merge_angle);
+  f.mid_centre_tolerance = fsm.get<double>("mid_centre_tolerance", f.mid_centre_tolerance);
+  f.mid_centre_precision = fsm.get<double>("mid_centre_precision", f.mid_centre_precision);
+  f.spin_speed = fsm.get<double>("spin_speed", f.spin_speed);
+  f.mid_speed = fsm.get<double>("mid_speed", f.mid_speed);
+  f.unit_speed = fsm.get<double>("unit_speed", f.unit_speed);
+  f.stop_dwell = fsm.get<double>("stop_dwell", f.stop_dwell);
+  f.stop_timeout = fsm.get<double>("stop_timeout", f.stop_timeout);
+  f.lost_timeout = fsm.get<double>("lost_timeout", f.lost_timeout);
+  f.lane_shift_side = fsm.get<int>("lane_shift_side", f.lane_shift_side);
+  fsm.check(f.lane_shift_side == 1 || f.lane_shift_side == -1, "lane_shift_side",
+            "must be +1 or -1");
+  return f;
+}
+
+}  // namespace
+
+class RowFsmComponent final : public composition::Component {
+ public:
+  explicit RowFsmComponent(Context& context)
+      : context_(context),
+        command_publisher_(context.publisher<engrais_msgs::msg::WheelCommand>("wheel_command")),
+        state_publisher_(context.publisher<engrais_msgs::msg::NavState>("state")),
+        inputs_publisher_(context.publisher<engrais_msgs::msg::ControlInputs>("control_inputs")),
+        shift_publisher_(context.publisher<engrais_msgs::msg::LaneShift>("lane_shift")) {
+    const Parameters& p = context.parameters();
+    navigation::ControlCycleParams params;
+    params.guidance = read_guidance(p);
+    params.fsm = read_fsm(p.child("fsm"));
+    // The lane filter predicts the robot's turn from the commanded wheels on the same track.
+    params.guidance.lane_filter.wheel_separation = params.fsm.wheel_separation;
+    silence_timeout_ = p.get<double>("lidar_silence_timeout", 0.5);
+    p.check(silence_timeout_ > 0, "lidar_silence_timeout", "must be positive (seconds)");
+    frame_id_ = p.get<std::string>("frame_id", "base_link");
+    try {
+      cycle_ = std::make_unique<navigation::ControlCycle>(params);
+    } catch (const std::invalid_argument& e) {
+      p.fail("fsm", e.what());
+    }
+    context.subscribe<engrais_msgs::msg::RowSelection>(
+        "selection", [this](const std::shared_ptr<const engrais_msgs::msg::RowSelection>& m) {
+          on_selection(*m);
+        });
+    context.subscribe<engrais_msgs::msg::WheelCommand>(
+        "lane_command", [this](const std::shared_ptr<const engrais_msgs::msg::WheelCommand>& m) {
+          on_lane_command(*m);
+        });
+    // Measured wheel speeds let the stop states end on the wheels rather than on the rows'
+    // apparent motion; optional, so a graph without odometry keeps the rows-only test.
+    if (p.get<bool>("use_wheel_status", false)) {
+      status_max_age_ = p.get<double>("wheel_status_max_age", 0.5);
+      p.check(status_max_age_ > 0, "wheel_status_max_age", "must be positive (seconds)");
+      context.subscribe<engrais_msgs::msg::WheelStatus>(
+          "left_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
+            left_ = {context_.now(), m->speed()};
+          });
+      context.subscribe<engrais_msgs::msg::WheelStatus>(
+          "right_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
+            right_ = {context_.now(), m->speed()};
+          });
+    }
+  }
+
+ private:
+  struct WheelReading {
+    composition::Time at{};
+    double speed = 0.0;
+  };
+
+  void on_selection(const engrais_msgs::msg::RowSelection& message) {
+    if (cycle_->pending()) {
+      context_.logger().warn("no answer from the lane controller within a period; holding still");
+      finish(std::nullopt);
+    }
+    const auto selection = to_selection(message);
+    if (!selection) {
+      hold("row selection with unknown status '" + message.status() + "'");
+      return;
+    }
+    // After a lane change the selector must have re-indexed its slots before the FSM uses them.
+    if (message.lane_shifts() != lane_shifts_) {
+      hold("waiting for the selector to apply the lane shift");
+      return;
+    }
+    stamp_ = message.header().stamp();
+    lidar_silence_ = message.lidar_silence();
+    const auto ask = cycle_->begin(composition::to_seconds(composition::from_stamp(stamp_)),
+                                   *selection, to_points(message.points()));
+    row_spacing_ = selection->row_spacing;
+    selected_ = message.lines();
+    if (!ask) {
+      finish(std::nullopt);
+      return;
+    }
+    engrais_msgs::msg::ControlInputs request;
+    request.header(message.header());
+    request.ratio(ask->ratio);
+    request.angle(ask->angle);
+    inputs_publisher_.publish(std::move(request));
+  }
+
+  void on_lane_command(const engrais_msgs::msg::WheelCommand& answer) {
+    if (!cycle_->pending() ||
+        composition::from_stamp(answer.header().stamp()) != composition::from_stamp(stamp_)) {
+      context_.logger().debug("lane controller answer for another period dropped");
+      return;
+    }
+    finish(navigation::WheelCommand{answer.left(), answer.right()});
+  }
+
+  std::optional<navigation::WheelSpeeds> measured() const {
+    const composition::Time now = context_.now();
+    const composition::Duration max_age = composition::from_seconds(status_max_age_);
+    if (!left_ || !right_ || now - left_->at > max_age || now - right_->at > max_age)
+      return std::nullopt;
+    return navigation::WheelSpeeds{left_->speed, right_->speed};
+  }
+
+  void finish(const std::optional<navigation::WheelCommand>& answer) {
+    navigation::FsmOutput out = cycle_->finish(answer, measured());
+    if (out.lane_shift != 0) {
+      lane_shifts_ += out.lane_shift;
+      engrais_msgs::msg::LaneShift shift;
+      shift.header(make_header(context_.now(), frame_id_));
+      shift.lanes(out.lane_shift);
+      shift_publisher_.publish(std::move(shift));
+    }
+    publish(out);
+  }
+
+  // Zero command without stepping the FSM.
+  void hold(const std::string& why) {
+    navigation::FsmOutput out;
+    out.state = cycle_->fsm().state();
+    out.lane = cycle_->fsm().lane();
+    out.reason = "holding still: " + why;
+    publish(out);
+  }
+
+  void publish(navigation::FsmOutput& out) {
+    const composition::Time now = context_.now();
+    const std::string state_name = navigation::to_string(out.state);
+    std::string reason = out.reason;
+    // Never drive blind: a silent lidar pipeline stops the wheels even if the FSM would go on.
+    const bool silent =
+        lidar_silence_ > silence_timeout_ && state_name != "End" && state_name != "Initial";
+    if (silent) {
+      out.command = {};
+      reason =
+          "lidar silence: no line set for " + std::to_string(lidar_silence_) + " s; wheels stopped";
+      if (!silence_reported_) context_.logger().warn(reason);
+      silence_reported_ = true;
+    } else {
+      silence_reported_ = false;
+    }
+    if (!std::isfinite(out.command.left) || !std::isfinite(out.command.right)) {
+      reason = "non-finite wheel command replaced by a stop";
+      context_.logger().error(reason);
+      out.command = {};
+    }
+    if (out.transitioned) context_.logger().info() << "-> " << state_name << ": " << out.reason;
+
+    engrais_msgs::msg::WheelCommand command;
+    command.header(make_header(now, frame_id_));
+    command.left(out.command.left);
+    command.right(out.command.right);
+    command_publisher_.publish(std::move(command));
+
+    engrais_msgs::msg::NavState state;
+    state.header(make_header(now, frame_id_));
+    state.state(state_name);
+    state.lane_index(static_cast<std::uint32_t>(out.lane));
+    state.ratio(out.inputs ? out.inputs->ratio : std::nan(""));
+    state.angle(out.inputs ? out.inputs->angle : std::nan(""));
+    state.row_spacing(row_spacing_);
+    if (!reason.empty()) last_reason_ = reason;
+    state.reason(last_reason_);
+    for (const auto& slot : selected_) state.selected().push_back(slot.line());
+    state_publisher_.publish(std::move(state));
+  }
+
+  Context& context_;
+  composition::Publisher<engrais_msgs::msg::WheelCommand> command_publisher_;
+  composition::Publisher<engrais_msgs::msg::NavState> state_publisher_;
+  composition::Publisher<engrais_msgs::msg::ControlInputs> inputs_publisher_;
+  composition::Publisher<engrais_msgs::msg::LaneShift> shift_publisher_;
+  std::unique_ptr<navigation::ControlCycle> cycle_;
+  std::int32_t lane_shifts_ = 0;  // sum of the lane shifts published
+  // The period being closed: its stamp pairs the controller's answer with it.
+  builtin_interfaces::msg::Time stamp_;
+  double lidar_silence_ = 0.0;
+  double row_spacing_ = 0.0;
+  std::vector<engrais_msgs::msg::SelectedLine> selected_;
+  std::optional<WheelReading> left_, right_;
+  double status_max_age_ = 0.5;
+  double silence_timeout_ = 0.5;
+  bool silence_reported_ = false;
+  std::string frame_id_;
+  std::string last_reason_;
+};
+
+}  // namespace engrais::components
+
+ENGRAIS_REGISTER_COMPONENT(engrais::components::RowFsmComponent, "engrais::RowFsm",
+                           "row selection + lane controller answer -> wheel command, nav state: "
+                           "lane guidance and the row-end state machine")

@@ -1,0 +1,156 @@
+// engrais::RowSelector: the line sets (and optionally points) of both lidars fused in the robot
+// frame over each control period (seed 5.1), then row selection and prediction (seed 3.1-3.2);
+// publishes the selection at the close of every period for the row FSM.
+#include <cmath>
+
+#include "engrais/components/navigation_conversions.hpp"
+#include "engrais/composition/component.hpp"
+#include "engrais/navigation/row_tracker.hpp"
+
+namespace engrais::components {
+
+using composition::Context;
+using composition::Parameters;
+
+namespace {
+
+geometry::Pose2 read_pose(const Parameters& p, geometry::Pose2 pose) {
+  return {p.get<double>("x", pose.x), p.get<double>("y", pose.y), p.get<double>("yaw", pose.yaw)};
+}
+
+navigation::FusionParams read_fusion(const Parameters& p) {
+  navigation::FusionParams f;
+  const Parameters mounts = p.child("lidars");
+  f.front_pose = read_pose(mounts.child("front"), f.front_pose);
+  f.back_pose = read_pose(mounts.child("back"), f.back_pose);
+  const Parameters fusion = p.child("fusion");
+  f.same_slope_tolerance = fusion.get<double>("same_slope_tolerance", f.same_slope_tolerance);
+  f.same_intercept_tolerance =
+      fusion.get<double>("same_intercept_tolerance", f.same_intercept_tolerance);
+  f.max_abs_slope = fusion.get<double>("max_abs_slope", f.max_abs_slope);
+  return f;
+}
+
+std::size_t read_count(const Parameters& p, std::string_view key, std::size_t fallback) {
+  return static_cast<std::size_t>(p.get<std::uint64_t>(key, fallback));
+}
+
+navigation::SelectorParams read_selector(const Parameters& sel) {
+  navigation::SelectorParams s;
+  s.num_lines = read_count(sel, "num_lines", s.num_lines);
+  sel.check(s.num_lines >= 2 && s.num_lines % 2 == 0, "num_lines", "must be even and >= 2");
+  s.init_samples = read_count(sel, "init_samples", s.init_samples);
+  s.init_max_slope = sel.get<double>("init_max_slope", s.init_max_slope);
+  s.init_opposite_tolerance = sel.get<double>("init_opposite_tolerance", s.init_opposite_tolerance);
+  s.delta_start = sel.get<double>("delta_start", s.delta_start);
+  s.delta_step = sel.get<double>("delta_step", s.delta_step);
+  s.delta_max = sel.get<double>("delta_max", s.delta_max);
+  s.hold_cycles = read_count(sel, "hold_cycles", s.hold_cycles);
+  s.consistency_tolerance = sel.get<double>("consistency_tolerance", s.consistency_tolerance);
+  s.consistency_angle = sel.get<double>("consistency_angle", s.consistency_angle);
+  s.refine_spacing = sel.get<bool>("refine_spacing", s.refine_spacing);
+  s.spacing_prior_weight = sel.get<double>("spacing_prior_weight", s.spacing_prior_weight);
+  s.spacing_gate = sel.get<double>("spacing_gate", s.spacing_gate);
+  s.slip_tolerance = sel.get<double>("slip_tolerance", s.slip_tolerance);
+  s.jump_gate = sel.get<double>("jump_gate", s.jump_gate);
+  s.jump_angle = sel.get<double>("jump_angle", s.jump_angle);
+  s.jump_relock_cycles = read_count(sel, "jump_relock_cycles", s.jump_relock_cycles);
+  return s;
+}
+
+}  // namespace
+
+class RowSelectorComponent final : public composition::Component {
+ public:
+  explicit RowSelectorComponent(Context& context)
+      : context_(context),
+        selection_publisher_(context.publisher<engrais_msgs::msg::RowSelection>("selection")) {
+    const Parameters& p = context.parameters();
+    const double period = p.get<double>("period", 0.25);
+    p.check(period > 0, "period", "must be positive (seconds)");
+    navigation::RowTrackerParams params;
+    params.max_message_age = p.get<double>("max_message_age", params.max_message_age);
+    p.check(params.max_message_age > 0, "max_message_age", "must be positive (seconds)");
+    params.fusion = read_fusion(p);
+    params.selector = read_selector(p.child("selector"));
+    frame_id_ = p.get<std::string>("frame_id", "base_link");
+    last_lines_ = context.now();  // silence counts from start-up until the first line set
+    tracker_ = std::make_unique<navigation::RowTracker>(params);
+
+    context.subscribe<engrais_msgs::msg::LineSet>(
+        "front_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
+          on_lines(navigation::LidarId::Front, *m);
+        });
+    context.subscribe<engrais_msgs::msg::LineSet>(
+        "back_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
+          on_lines(navigation::LidarId::Back, *m);
+        });
+    // The lidar filters' points (lidar frame) feed the FSM's row-end test and the wheel
+    // clearance; optional, so a graph without them keeps the lines-only behaviour.
+    if (p.get<bool>("use_points", false)) {
+      context.subscribe<engrais_msgs::msg::PointSet>(
+          "front_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
+            on_points(navigation::LidarId::Front, *m);
+          });
+      context.subscribe<engrais_msgs::msg::PointSet>(
+          "back_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
+            on_points(navigation::LidarId::Back, *m);
+          });
+    }
+    context.subscribe<engrais_msgs::msg::LaneShift>(
+        "lane_shift", [this](const std::shared_ptr<const engrais_msgs::msg::LaneShift>& m) {
+          on_lane_shift(*m);
+        });
+    context.timer(composition::from_seconds(period), [this] { close_window(); });
+  }
+
+ private:
+  static double stamp_of(const std_msgs::msg::Header& header) {
+    return composition::to_seconds(composition::from_stamp(header.stamp()));
+  }
+
+  void log_rejected(const std::vector<std::string>& rejected) const {
+    for (const auto& why : rejected) context_.logger().debug("rejected " + why);
+  }
+
+  void on_lines(navigation::LidarId lidar, const engrais_msgs::msg::LineSet& message) {
+    last_lines_ = context_.now();
+    log_rejected(tracker_->add(lidar, stamp_of(message.header()), to_lines(message)));
+  }
+
+  void on_points(navigation::LidarId lidar, const engrais_msgs::msg::PointSet& message) {
+    log_rejected(tracker_->add(lidar, stamp_of(message.header()), {}, to_points(message)));
+  }
+
+  void on_lane_shift(const engrais_msgs::msg::LaneShift& message) {
+    try {
+      tracker_->shift_lanes(message.lanes());
+      lane_shifts_ += message.lanes();
+    } catch (const std::invalid_argument& e) {
+      context_.logger().error(std::string("lane shift ignored: ") + e.what());
+    }
+  }
+
+  void close_window() {
+    const composition::Time now = context_.now();
+    const geometry::PointSet points = tracker_->close_window(composition::to_seconds(now));
+    engrais_msgs::msg::RowSelection message = to_message(tracker_->selection(), points);
+    message.header(make_header(now, frame_id_));
+    message.lane_shifts(lane_shifts_);
+    message.lidar_silence(composition::to_seconds(now - last_lines_));
+    selection_publisher_.publish(std::move(message));
+  }
+
+  Context& context_;
+  composition::Publisher<engrais_msgs::msg::RowSelection> selection_publisher_;
+  std::unique_ptr<navigation::RowTracker> tracker_;
+  composition::Time last_lines_{};
+  std::int32_t lane_shifts_ = 0;
+  std::string frame_id_;
+};
+
+}  // namespace engrais::components
+
+ENGRAIS_REGISTER_COMPONENT(engrais::components::RowSelectorComponent, "engrais::RowSelector",
+                           "front/back line sets (and points) -> row selection every period: "
+                           "fusion in the robot frame, row selection and prediction")
