@@ -14,3 +14,15 @@ target_compile_definitions(engrais_navigation_tests PRIVATE
   ENGRAIS_LAUNCH_CFG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_cfg"
   ENGRAIS_NAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(engrais_navigation_tests DISCOVERY_TIMEOUT 60)
+
+# The navigation components (row selector, fuzzy controller, row FSM) on a bus with the virtual
+# executor, built by the registry as a graph would build them.
+add_executable(engrais_navigation_components_tests navigation_components_test.cpp)
+# The drivers' component rig and the composition tests' error_of helper.
+target_include_directories(engrais_navigation_components_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/tests/drivers ${PROJECT_SOURCE_DIR}/tests/composition)
+target_link_libraries(engrais_navigation_components_tests PRIVATE engrais_components
+  engrais::composition yaml-cpp GTest::gtest_main engrais_warnings)
+target_compile_definitions(engrais_navigation_components_tests PRIVATE
+  ENGRAIS_LAUNCH_CFG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_cfg")
+gtest_discover_tests(engrais_navigation_components_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

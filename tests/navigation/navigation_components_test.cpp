@@ -1,0 +1,398 @@
+// The navigation components on a bus with the virtual executor: engrais::RowSelector,
+// engrais::FuzzyController and engrais::RowFsm each alone (messages in -> messages out, bad
+// parameters), and the three wired by topics against the Navigator facade, bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "engrais/components/navigation_conversions.hpp"
+#include "engrais/navigation/fuzzy_controller.hpp"
+#include "engrais/navigation/navigator.hpp"
+#include "error_of.hpp"
+#include "support/component_rig.hpp"
+#include "test_helpers.hpp"
+
+namespace engrais {
+namespace {
+
+namespace nav = navigation;
+using engrais_msgs::msg::ControlInputs;
+using engrais_msgs::msg::LaneShift;
+using engrais_msgs::msg::LineSet;
+using engrais_msgs::msg::NavState;
+using engrais_msgs::msg::RowSelection;
+using engrais_msgs::msg::WheelCommand;
+using std::chrono::milliseconds;
+
+const std::string kFllParam = "fll: '" + navtest::kFll + "'";
+
+const std::map<std::string, std::string> kSelectorRemaps{{"front_lines", "/front/lines"},
+                                                         {"back_lines", "/back/lines"},
+                                                         {"selection", "/nav/selection"},
+                                                         {"lane_shift", "/nav/lane_shift"}};
+const std::map<std::string, std::string> kFuzzyRemaps{{"inputs", "/nav/control_inputs"},
+                                                      {"command", "/nav/lane_command"}};
+const std::map<std::string, std::string> kFsmRemaps{
+    {"selection", "/nav/selection"},       {"control_inputs", "/nav/control_inputs"},
+    {"lane_command", "/nav/lane_command"}, {"lane_shift", "/nav/lane_shift"},
+    {"wheel_command", "/wheels/command"},  {"state", "/nav/state"}};
+
+// Everything the navigation components publish.
+struct Received {
+  std::vector<RowSelection> selections;
+  std::vector<ControlInputs> inputs;
+  std::vector<WheelCommand> lane_commands, wheels;
+  std::vector<NavState> states;
+  std::vector<LaneShift> shifts;
+  void attach(composition::Context& c) {
+    c.subscribe<RowSelection>("/nav/selection",
+                              [this](const auto& m) { selections.push_back(*m); });
+    c.subscribe<ControlInputs>("/nav/control_inputs",
+                               [this](const auto& m) { inputs.push_back(*m); });
+    c.subscribe<WheelCommand>("/nav/lane_command",
+                              [this](const auto& m) { lane_commands.push_back(*m); });
+    c.subscribe<WheelCommand>("/wheels/command", [this](const auto& m) { wheels.push_back(*m); });
+    c.subscribe<NavState>("/nav/state", [this](const auto& m) { states.push_back(*m); });
+    c.subscribe<LaneShift>("/nav/lane_shift", [this](const auto& m) { shifts.push_back(*m); });
+  }
+};
+
+double seconds(const std_msgs::msg::Header& h) {
+  return composition::to_seconds(composition::from_stamp(h.stamp()));
+}
+
+LineSet line_set(composition::Time stamp, const geometry::LineList& lines) {
+  LineSet m;
+  m.header(components::make_header(stamp, "sick_front_link"));
+  for (const auto& l : lines) m.lines().push_back(components::to_message(l));
+  return m;
+}
+
+// Rows at y = +-0.6 and +-1.8 in the front lidar's frame, `lateral` m to the right.
+geometry::LineList front_rows(double lateral = 0.0, double x_min = 0.2, double x_max = 3.0) {
+  geometry::LineList l;
+  for (double b : {1.8, 0.6, -0.6, -1.8})
+    l.push_back(navtest::line(0.0, b - lateral, x_min, x_max, 20));
+  return l;
+}
+
+// A tracking selection of four rows of a 1.2 m lane, as the selector would publish it.
+RowSelection tracking_selection(composition::Time stamp, double lateral = 0.0,
+                                std::int32_t lane_shifts = 0, double x_min = -3.0,
+                                double x_max = 3.0) {
+  RowSelection m = components::to_message(
+      navtest::selection(navtest::rows(1.2, lateral, 0.0, x_min, x_max), 1.2), {});
+  m.header(components::make_header(stamp, "base_link"));
+  m.lane_shifts(lane_shifts);
+  return m;
+}
+
+// Builds a component from `yaml` and expects a GraphError naming every one of `needles`.
+void expect_parameter_error(const std::string& type, const std::string& yaml,
+                            const std::map<std::string, std::string>& remaps,
+                            std::initializer_list<std::string_view> needles) {
+  testing::ComponentRig rig;
+  const std::string what =
+      composition::test_support::error_of([&] { rig.make(type, "component", yaml, remaps); });
+  for (const auto needle : needles) EXPECT_NE(what.find(needle), std::string::npos) << what;
+}
+
+// --- engrais::RowSelector ------------------------------------------------------------------------
+
+TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
+  testing::ComponentRig rig;
+  Received got;
+  got.attach(rig.context("probe"));
+  auto selector = rig.make("engrais::RowSelector", "selector", "{period: 0.25}", kSelectorRemaps);
+  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
+  for (int i = 0; i < 12; ++i) {
+    front.publish(line_set(rig.now(), front_rows()));
+    rig.run_for(milliseconds(250));
+  }
+  ASSERT_EQ(got.selections.size(), 12u);
+  const RowSelection& last = got.selections.back();
+  EXPECT_DOUBLE_EQ(seconds(last.header()), 3.0);
+  EXPECT_EQ(last.header().frame_id(), "base_link");
+  EXPECT_EQ(last.status(), "tracking");
+  EXPECT_NEAR(last.row_spacing(), 1.2, 1e-9);
+  ASSERT_EQ(last.lines().size(), 4u);
+  // Robot frame: the front lidar sits 0.5 m ahead of the robot centre.
+  EXPECT_NEAR(last.lines()[0].line().x_min(), 0.7, 1e-9);
+  EXPECT_NEAR(last.lines()[1].line().intercept(), 0.6, 1e-9);
+  EXPECT_TRUE(last.lines()[1].found());
+  EXPECT_EQ(last.found_count(), 4u);
+  EXPECT_LE(last.lidar_silence(), 0.25);  // lines came at the start of the period
+  EXPECT_EQ(last.lane_shifts(), 0);
+  EXPECT_EQ(got.selections.front().status(), "initialising");
+}
+
+TEST(RowSelectorComponent, AppliesLaneShiftsAndCountsThem) {
+  testing::ComponentRig rig;
+  Received got;
+  got.attach(rig.context("probe"));
+  auto selector = rig.make("engrais::RowSelector", "selector", "{}", kSelectorRemaps);
+  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
+  auto shift = rig.context("fsm").publisher<LaneShift>("/nav/lane_shift");
+  for (int i = 0; i < 12; ++i) {
+    front.publish(line_set(rig.now(), front_rows()));
+    rig.run_for(milliseconds(250));
+  }
+  LaneShift one;
+  one.lanes(1);
+  shift.publish(one);
+  rig.run_for(milliseconds(250));  // no lines this period: the shifted slots are held
+  const RowSelection& last = got.selections.back();
+  EXPECT_EQ(last.lane_shifts(), 1);
+  // The row that was slot 1 (left lane row, +0.6 m) is now slot 2.
+  EXPECT_NEAR(last.lines()[2].line().intercept(), 0.6, 1e-9);
+  // An impossible shift is refused with an error, not a crash.
+  one.lanes(7);
+  shift.publish(one);
+  rig.run_for(milliseconds(250));
+  EXPECT_EQ(got.selections.back().lane_shifts(), 1);
+  EXPECT_TRUE(rig.log->contains("lane shift ignored"));
+}
+
+TEST(RowSelectorComponent, RejectsNonFiniteLinesAndReportsSilence) {
+  testing::ComponentRig rig;
+  Received got;
+  got.attach(rig.context("probe"));
+  auto selector = rig.make("engrais::RowSelector", "selector", "{}", kSelectorRemaps);
+  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
+  auto rows = front_rows();
+  rows[1].slope = NAN;
+  front.publish(line_set(rig.now(), rows));
+  rig.run_for(milliseconds(1000));
+  EXPECT_TRUE(rig.log->contains("non-finite"));
+  ASSERT_EQ(got.selections.size(), 4u);
+  EXPECT_DOUBLE_EQ(got.selections.back().lidar_silence(), 1.0);
+}
+
+TEST(RowSelectorComponent, BadParametersNameTheirKeyAndLine) {
+  const auto& r = kSelectorRemaps;
+  expect_parameter_error("engrais::RowSelector", "{selector: {num_lines: 3}}", r,
+                         {"test.yaml:1:", "'num_lines': must be even"});
+  expect_parameter_error("engrais::RowSelector", "{period: 0}", r, {"'period': must be positive"});
+  expect_parameter_error("engrais::RowSelector", "{perod: 0.25}", r, {"perod"});
+}
+
+// --- engrais::FuzzyController --------------------------------------------------------------------
+
+TEST(FuzzyControllerComponent, AnswersEachRequestWithItsStamp) {
+  testing::ComponentRig rig;
+  Received got;
+  got.attach(rig.context("probe"));
+  auto fuzzy = rig.make("engrais::FuzzyController", "fuzzy", "{" + kFllParam + ", max_speed: 0.22}",
+                        kFuzzyRemaps);
+  auto ask = rig.context("fsm").publisher<ControlInputs>("/nav/control_inputs");
+  ControlInputs in;
+  in.header(components::make_header(composition::from_seconds(1.25), "base_link"));
+  in.ratio(-0.3);
+  in.angle(0.05);
+  ask.publish(in);
+  rig.executor.drain();
+  ASSERT_EQ(got.lane_commands.size(), 1u);
+  const auto& answer = got.lane_commands[0];
+  EXPECT_DOUBLE_EQ(seconds(answer.header()), 1.25);
+  const auto expected = nav::FuzzyController::from_file(navtest::kFll).command(-0.3, 0.05);
+  ASSERT_TRUE(expected);
+  EXPECT_EQ(answer.left(), expected->left);
+  EXPECT_EQ(answer.right(), expected->right);
+  // No output (a NaN input) is still an answer, with NaN speeds, so the FSM does not wait.
+  in.ratio(NAN);
+  ask.publish(in);
+  rig.executor.drain();
+  ASSERT_EQ(got.lane_commands.size(), 2u);
+  EXPECT_TRUE(std::isnan(got.lane_commands[1].left()));
+}
+
+TEST(FuzzyControllerComponent, BadParametersNameTheirKey) {
+  expect_parameter_error("engrais::FuzzyController", "{fll: /nowhere.fll}", kFuzzyRemaps,
+                         {"'fll'", "/nowhere.fll"});
+  expect_parameter_error("engrais::FuzzyController", "{" + kFllParam + ", max_speed: -1}",
+                         kFuzzyRemaps, {"'max_speed': must be positive"});
+}
+
+// --- engrais::RowFsm -----------------------------------------------------------------------------
+
+struct FsmRig {
+  testing::ComponentRig rig;
+  Received got;
+  std::unique_ptr<composition::Component> fsm;
+  composition::Publisher<RowSelection> selection;
+  composition::Publisher<WheelCommand> answer;
+  explicit FsmRig(const std::string& params = "{}",
+                  std::map<std::string, std::string> remaps = kFsmRemaps) {
+    got.attach(rig.context("probe"));
+    fsm = rig.make("engrais::RowFsm", "fsm", params, std::move(remaps));
+    selection = rig.context("selector").publisher<RowSelection>("/nav/selection");
+    answer = rig.context("fuzzy").publisher<WheelCommand>("/nav/lane_command");
+  }
+  void select(const RowSelection& s) {
+    selection.publish(s);
+    rig.executor.drain();
+  }
+  // One period; a request from the FSM is answered with a straight drive.
+  void period(const RowSelection& s) {
+    const std::size_t asked = got.inputs.size();
+    select(s);
+    if (got.inputs.size() > asked) reply(got.inputs.back(), 0.2, 0.2);
+  }
+  void reply(const ControlInputs& to, double left, double right) {
+    WheelCommand c;
+    c.header(to.header());
+    c.left(left);
+    c.right(right);
+    answer.publish(c);
+    rig.executor.drain();
+  }
+};
+
+TEST(RowFsmComponent, AsksTheControllerWhileFollowingAndDrivesOnItsAnswer) {
+  FsmRig f;
+  // Initial -> Forward needs no controller: the command comes at once.
+  f.select(tracking_selection(composition::from_seconds(0.25)));
+  ASSERT_EQ(f.got.wheels.size(), 1u);
+  EXPECT_EQ(f.got.states.back().state(), "Forward");
+  EXPECT_TRUE(f.got.inputs.empty());
+  // Following the lane: a request with the selection's stamp, and no command until the answer.
+  f.select(tracking_selection(composition::from_seconds(0.5), 0.1));
+  ASSERT_EQ(f.got.inputs.size(), 1u);
+  EXPECT_DOUBLE_EQ(seconds(f.got.inputs[0].header()), 0.5);
+  EXPECT_LT(f.got.inputs[0].ratio(), 0.0);  // nearer the left row
+  EXPECT_EQ(f.got.wheels.size(), 1u);
+  // An answer to another period is dropped.
+  ControlInputs stale = f.got.inputs[0];
+  stale.header().stamp(composition::to_stamp(composition::from_seconds(0.25)));
+  f.reply(stale, 0.3, 0.3);
+  EXPECT_EQ(f.got.wheels.size(), 1u);
+  f.reply(f.got.inputs[0], 0.21, 0.17);
+  ASSERT_EQ(f.got.wheels.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.got.wheels.back().left(), 0.21);
+  EXPECT_DOUBLE_EQ(f.got.wheels.back().right(), 0.17);
+  EXPECT_EQ(f.got.states.back().state(), "Forward");
+  EXPECT_EQ(f.got.states.back().selected().size(), 4u);
+}
+
+TEST(RowFsmComponent, NoAnswerByTheNextPeriodHoldsTheRobotStill) {
+  FsmRig f;
+  f.select(tracking_selection(composition::from_seconds(0.25)));
+  f.select(tracking_selection(composition::from_seconds(0.5)));
+  ASSERT_EQ(f.got.inputs.size(), 1u);
+  f.select(tracking_selection(composition::from_seconds(0.75)));  // the answer never came
+  ASSERT_EQ(f.got.wheels.size(), 2u);
+  EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+  EXPECT_EQ(f.got.wheels.back().right(), 0.0);
+  EXPECT_NE(f.got.states.back().reason().find("gave no output"), std::string::npos);
+  EXPECT_TRUE(f.rig.log->contains("no answer from the lane controller"));
+  EXPECT_EQ(f.got.inputs.size(), 2u);  // and the new period asks again
+  // A NaN answer (the controller had no output) stops too.
+  f.reply(f.got.inputs.back(), NAN, NAN);
+  EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+}
+
+TEST(RowFsmComponent, HoldsASelectionThatPredatesItsLaneShift) {
+  FsmRig f;
+  f.select(tracking_selection(composition::from_seconds(0.25), 0.0, 1));
+  ASSERT_EQ(f.got.wheels.size(), 1u);
+  EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+  EXPECT_EQ(f.got.states.back().state(), "Initial");
+  EXPECT_NE(f.got.states.back().reason().find("lane shift"), std::string::npos);
+}
+
+TEST(RowFsmComponent, LidarSilenceStopsTheWheels) {
+  FsmRig f;
+  f.select(tracking_selection(composition::from_seconds(0.25)));
+  auto silent = tracking_selection(composition::from_seconds(0.5));
+  silent.lidar_silence(0.75);
+  f.select(silent);
+  f.reply(f.got.inputs.back(), 0.2, 0.2);
+  EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+  EXPECT_NE(f.got.states.back().reason().find("lidar silence"), std::string::npos);
+  EXPECT_TRUE(f.rig.log->contains("lidar silence"));
+}
+
+TEST(RowFsmComponent, StopStatesEndOnTheWheelStatusWhenAsked) {
+  auto remaps = kFsmRemaps;
+  remaps["left_status"] = "/wheels/left/status";
+  remaps["right_status"] = "/wheels/right/status";
+  FsmRig f("{use_wheel_status: true, wheel_status_max_age: 0.5}", remaps);
+  auto& wheels = f.rig.context("wheels");
+  auto left = wheels.publisher<engrais_msgs::msg::WheelStatus>("/wheels/left/status");
+  auto right = wheels.publisher<engrais_msgs::msg::WheelStatus>("/wheels/right/status");
+  double t = 0.25;
+  f.period(tracking_selection(composition::from_seconds(t)));
+  for (int i = 0; i < 3; ++i)  // every row ends 2.5 m behind: end of row
+    f.period(tracking_selection(composition::from_seconds(t += 0.25), 0.0, 0, -6.0, -2.5));
+  ASSERT_EQ(f.got.states.back().state(), "LinearStop");
+  engrais_msgs::msg::WheelStatus still;
+  still.speed(0.0);
+  for (int i = 0; i < 4 && f.got.states.back().state() == "LinearStop"; ++i) {
+    f.rig.run_for(milliseconds(250));
+    left.publish(still);
+    right.publish(still);
+    f.period(tracking_selection(composition::from_seconds(t += 0.25), 0.0, 0, -6.0, -2.5));
+  }
+  EXPECT_EQ(f.got.states.back().state(), "LeftTurnBegin");
+  EXPECT_NE(f.got.states.back().reason().find("wheels <="), std::string::npos)
+      << f.got.states.back().reason();
+}
+
+TEST(RowFsmComponent, BadParametersNameTheirKeyAndLine) {
+  const auto& r = kFsmRemaps;
+  expect_parameter_error("engrais::RowFsm", "{fsm: {lane_shift_side: 0}}", r,
+                         {"test.yaml:1:", "'lane_shift_side': must be +1 or -1"});
+  expect_parameter_error("engrais::RowFsm", "{fsm: {turn_merge_angle: 1.0}}", r,
+                         {"'fsm'", "turn_merge_angle"});
+  expect_parameter_error("engrais::RowFsm", "{clearance: {gain: 2}}", r,
+                         {"'gain': must be in (0, 1]"});
+  expect_parameter_error("engrais::RowFsm", "{ratio_gain: 0}", r, {"'ratio_gain'"});
+}
+
+// --- the three together --------------------------------------------------------------------------
+
+// The graph's navigation and the one-object facade, fed the same line sets: the same wheel
+// commands and states, bit for bit, through a lane, its row end and the stop that follows.
+TEST(NavigationComponents, WiredByTopicsTheyDriveExactlyAsTheNavigatorFacade) {
+  testing::ComponentRig rig;
+  Received got;
+  got.attach(rig.context("probe"));
+  auto selector = rig.make("engrais::RowSelector", "selector", "{}", kSelectorRemaps);
+  auto fuzzy = rig.make("engrais::FuzzyController", "fuzzy", "{" + kFllParam + "}", kFuzzyRemaps);
+  auto fsm = rig.make("engrais::RowFsm", "fsm", "{}", kFsmRemaps);
+  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
+
+  nav::NavigatorParams params;
+  params.fuzzy.fll_path = navtest::kFll;
+  nav::Navigator facade(params);
+  std::vector<nav::NavOutput> expected;
+
+  rig.run_for(milliseconds(100));
+  for (int k = 0; k < 60; ++k) {
+    // The rows slide back as if the robot drove on, and sway a little.
+    const double along = k < 12 ? 0.0 : 0.15 * (k - 12);
+    const auto lines = front_rows(0.05 * std::sin(0.4 * k), 0.2 - along, 3.0 - along);
+    const double t = composition::to_seconds(rig.now());
+    front.publish(line_set(rig.now(), lines));
+    facade.add_lines(nav::LidarId::Front, t, lines);
+    rig.run_for(milliseconds(250));
+    expected.push_back(facade.step(0.25 * (k + 1)));
+  }
+  ASSERT_EQ(got.wheels.size(), expected.size());
+  std::set<std::string> states;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    SCOPED_TRACE("period " + std::to_string(i));
+    EXPECT_EQ(got.wheels[i].left(), expected[i].command.left);
+    EXPECT_EQ(got.wheels[i].right(), expected[i].command.right);
+    EXPECT_EQ(got.states[i].state(), expected[i].nav.state);
+    states.insert(expected[i].nav.state);
+  }
+  EXPECT_TRUE(states.count("Forward"));
+  EXPECT_TRUE(states.count("LinearStop"));
+  EXPECT_FALSE(got.inputs.empty());
+}
+
+}  // namespace
+}  // namespace engrais
