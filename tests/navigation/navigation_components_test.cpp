@@ -101,18 +101,31 @@ void expect_parameter_error(const std::string& type, const std::string& yaml,
 
 // --- engrais::RowSelector ------------------------------------------------------------------------
 
-TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
+// A row selector fed by a stand-in for the front findlines.
+struct SelectorRig {
   testing::ComponentRig rig;
   Received got;
-  got.attach(rig.context("probe"));
-  auto selector = rig.make("engrais::RowSelector", "selector", "{period: 0.25}", kSelectorRemaps);
-  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
-  for (int i = 0; i < 12; ++i) {
-    front.publish(line_set(rig.now(), front_rows()));
-    rig.run_for(milliseconds(250));
+  std::unique_ptr<composition::Component> selector;
+  composition::Publisher<LineSet> front;
+  explicit SelectorRig(const std::string& params = "{}") {
+    got.attach(rig.context("probe"));
+    selector = rig.make("engrais::RowSelector", "selector", params, kSelectorRemaps);
+    front = rig.context("findlines").publisher<LineSet>("/front/lines");
   }
-  ASSERT_EQ(got.selections.size(), 12u);
-  const RowSelection& last = got.selections.back();
+  // `periods` periods, each with one line set at its start: enough to initialise (10).
+  void see(const geometry::LineList& rows, int periods = 12) {
+    for (int i = 0; i < periods; ++i) {
+      front.publish(line_set(rig.now(), rows));
+      rig.run_for(milliseconds(250));
+    }
+  }
+};
+
+TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
+  SelectorRig s("{period: 0.25}");
+  s.see(front_rows());
+  ASSERT_EQ(s.got.selections.size(), 12u);
+  const RowSelection& last = s.got.selections.back();
   EXPECT_DOUBLE_EQ(seconds(last.header()), 3.0);
   EXPECT_EQ(last.header().frame_id(), "base_link");
   EXPECT_EQ(last.status(), "tracking");
@@ -125,49 +138,37 @@ TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
   EXPECT_EQ(last.found_count(), 4u);
   EXPECT_LE(last.lidar_silence(), 0.25);  // lines came at the start of the period
   EXPECT_EQ(last.lane_shifts(), 0);
-  EXPECT_EQ(got.selections.front().status(), "initialising");
+  EXPECT_EQ(s.got.selections.front().status(), "initialising");
 }
 
 TEST(RowSelectorComponent, AppliesLaneShiftsAndCountsThem) {
-  testing::ComponentRig rig;
-  Received got;
-  got.attach(rig.context("probe"));
-  auto selector = rig.make("engrais::RowSelector", "selector", "{}", kSelectorRemaps);
-  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
-  auto shift = rig.context("fsm").publisher<LaneShift>("/nav/lane_shift");
-  for (int i = 0; i < 12; ++i) {
-    front.publish(line_set(rig.now(), front_rows()));
-    rig.run_for(milliseconds(250));
-  }
+  SelectorRig s;
+  auto shift = s.rig.context("fsm").publisher<LaneShift>("/nav/lane_shift");
+  s.see(front_rows());
   LaneShift one;
   one.lanes(1);
   shift.publish(one);
-  rig.run_for(milliseconds(250));  // no lines this period: the shifted slots are held
-  const RowSelection& last = got.selections.back();
-  EXPECT_EQ(last.lane_shifts(), 1);
+  s.rig.run_for(milliseconds(250));  // no lines this period: the shifted slots are held
+  EXPECT_EQ(s.got.selections.back().lane_shifts(), 1);
   // The row that was slot 1 (left lane row, +0.6 m) is now slot 2.
-  EXPECT_NEAR(last.lines()[2].line().intercept(), 0.6, 1e-9);
+  EXPECT_NEAR(s.got.selections.back().lines()[2].line().intercept(), 0.6, 1e-9);
   // An impossible shift is refused with an error, not a crash.
   one.lanes(7);
   shift.publish(one);
-  rig.run_for(milliseconds(250));
-  EXPECT_EQ(got.selections.back().lane_shifts(), 1);
-  EXPECT_TRUE(rig.log->contains("lane shift ignored"));
+  s.rig.run_for(milliseconds(250));
+  EXPECT_EQ(s.got.selections.back().lane_shifts(), 1);
+  EXPECT_TRUE(s.rig.log->contains("lane shift ignored"));
 }
 
 TEST(RowSelectorComponent, RejectsNonFiniteLinesAndReportsSilence) {
-  testing::ComponentRig rig;
-  Received got;
-  got.attach(rig.context("probe"));
-  auto selector = rig.make("engrais::RowSelector", "selector", "{}", kSelectorRemaps);
-  auto front = rig.context("findlines").publisher<LineSet>("/front/lines");
+  SelectorRig s;
   auto rows = front_rows();
   rows[1].slope = NAN;
-  front.publish(line_set(rig.now(), rows));
-  rig.run_for(milliseconds(1000));
-  EXPECT_TRUE(rig.log->contains("non-finite"));
-  ASSERT_EQ(got.selections.size(), 4u);
-  EXPECT_DOUBLE_EQ(got.selections.back().lidar_silence(), 1.0);
+  s.see(rows, 1);
+  s.rig.run_for(milliseconds(750));
+  EXPECT_TRUE(s.rig.log->contains("non-finite"));
+  ASSERT_EQ(s.got.selections.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.got.selections.back().lidar_silence(), 1.0);
 }
 
 TEST(RowSelectorComponent, BadParametersNameTheirKeyAndLine) {
