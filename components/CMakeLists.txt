@@ -16,5 +16,3 @@ add_library(engrais_components OBJECT
 target_link_libraries(engrais_components
   PUBLIC engrais_components_support engrais::lidar_filter engrais::findlines engrais::navigation
   PRIVATE engrais_warnings)
-target_compile_definitions(engrais_components PRIVATE
-  ENGRAIS_DEFAULT_FLL="${PROJECT_SOURCE_DIR}/launch_cfg/fuzzy/engrais_controller.fll")

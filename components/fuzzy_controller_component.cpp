@@ -6,6 +6,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/data_path.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
 
 namespace engrais::components {
@@ -19,7 +20,8 @@ class FuzzyControllerComponent final : public composition::Component {
       : command_publisher_(context.publisher<engrais_msgs::msg::WheelCommand>("command")) {
     const Parameters& p = context.parameters();
     navigation::FuzzyParams params;
-    params.fll_path = p.get<std::string>("fll", ENGRAIS_DEFAULT_FLL);
+    params.fll_path = p.get<std::string>(
+        "fll", composition::data_path("launch_cfg/fuzzy/engrais_controller.fll").string());
     params.max_speed = p.get<double>("max_speed", params.max_speed);
     p.check(params.max_speed > 0, "max_speed", "must be positive (m/s)");
     try {

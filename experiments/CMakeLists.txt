@@ -6,8 +6,6 @@ target_include_directories(engrais_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(engrais_experiments
   PUBLIC engrais::composition engrais::sim engrais_components_support engrais_driver_simulated_field
   PRIVATE engrais_warnings)
-target_compile_definitions(engrais_experiments PRIVATE
-  ENGRAIS_DEFAULT_SIM_GRAPH="${PROJECT_SOURCE_DIR}/launch_cfg/sim.yaml")
 
 find_package(CLI11 REQUIRED)
 add_executable(engrais-sim app/engrais_sim.cpp)

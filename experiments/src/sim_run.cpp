@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engrais/composition/data_path.hpp"
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
 #include "engrais/drivers/simulated_field.hpp"
@@ -12,7 +13,7 @@
 namespace engrais::experiments {
 
 std::filesystem::path default_sim_graph() {
-  return ENGRAIS_DEFAULT_SIM_GRAPH;
+  return composition::data_path("launch_cfg/sim.yaml");
 }
 
 geometry::Pose2 parse_pose(const std::string& text) {
