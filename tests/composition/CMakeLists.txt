@@ -28,7 +28,7 @@ set(integration_env "")
 if(ENGRAIS_SANITIZE MATCHES "thread")
   # The engrais-host children inherit this; see tsan.supp for why Fast DDS needs suppressions.
   set(integration_env
-      "TSAN_OPTIONS=halt_on_error=1 suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tsan.supp")
+      "TSAN_OPTIONS=halt_on_error=1 suppressions=${ENGRAIS_SOURCE_DIR}/tests/tsan.supp")
 elseif(ENGRAIS_SANITIZE MATCHES "address")
   # libfastrtps 2.9.1 itself frees an object with the wrong size when a DataReader is deleted
   # (RTPSReader::~RTPSReader, 64 bytes allocated, 56 freed); that one check is off for the

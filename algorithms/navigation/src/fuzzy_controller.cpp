@@ -3,6 +3,7 @@
 #include <fl/Headers.h>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace engrais::navigation {
@@ -22,6 +23,11 @@ const char* to_string(TrackStatus s) {
 namespace {
 
 std::unique_ptr<fl::Engine> import_fll(const std::string& text_or_path, bool is_file) {
+  // fuzzylite builds its process-wide factories (fl::FactoryManager) on first use, and every
+  // importer reads them: one import at a time keeps engines built on parallel threads
+  // (engrais-bench runs) from racing on that first use.
+  static std::mutex import_mutex;
+  const std::lock_guard lock(import_mutex);
   try {
     fl::FllImporter importer;
     return std::unique_ptr<fl::Engine>(is_file ? importer.fromFile(text_or_path)
