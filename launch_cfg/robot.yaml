@@ -137,6 +137,8 @@ components:
   # --- central: navigation, heartbeat, mode mixer ------------------------------------------------
   # Lidar mountings as in the URDF (+-0.50 m; the back one faces backward). The TiM's 0.25 s
   # windows carry about 4 scans x repeats per lidar.
+  # Navigation: the parameters validated in simulation (launch_cfg/sim.yaml), which
+  # tests/graphs keeps equal to these.
   - name: selector
     type: engrais::RowSelector
     host: central
@@ -145,9 +147,13 @@ components:
       lidars:
         front: {x: 0.50, y: 0.0, yaw: 0.0}
         back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
-      selector: {num_lines: 4, init_samples: 10}
-    remap: {front_lines: /front/lines, back_lines: /back/lines, selection: /nav/selection,
-            lane_shift: /nav/lane_shift}
+      use_points: true   # the filters' points: the FSM's row-end test and wheel clearance
+      selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
+                 consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,
+                 spacing_gate: 0.15, slip_tolerance: 0.25, jump_gate: 0.2, jump_angle: 0.2,
+                 jump_relock_cycles: 3}
+    remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
+            back_points: /back/points, selection: /nav/selection, lane_shift: /nav/lane_shift}
   - name: fuzzy
     type: engrais::FuzzyController
     host: central
@@ -161,7 +167,12 @@ components:
     # tried on the robot.
     parameters:
       lidar_silence_timeout: 0.5
-      fsm: {lanes: 5}
+      ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
+      lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
+                    angle_gate: 0.12, max_rejects: 4}
+      clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
+                  max_shift: 0.03, gain: 0.3}
+      fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
             lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
             wheel_command: /nav/wheel_command, state: /nav/state}

@@ -64,6 +64,7 @@ components:
 
   # Navigation, one period every 250 ms: the selector closes the period and publishes the rows,
   # the FSM asks the fuzzy controller for the wheels while it follows a lane and commands them.
+  # Navigation: launch_cfg/robot.yaml carries the same parameters (tests/graphs checks it).
   - name: selector
     type: engrais::RowSelector
     parameters:
@@ -87,6 +88,7 @@ components:
   - name: fsm
     type: engrais::RowFsm
     parameters:
+      lidar_silence_timeout: 0.5
       ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
       lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
                     angle_gate: 0.12, max_rejects: 4}

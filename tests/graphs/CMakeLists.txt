@@ -21,3 +21,10 @@ add_test(NAME installed_layout
                  ${CMAKE_CURRENT_BINARY_DIR}/installed)
 set_tests_properties(installed_layout PROPERTIES PASS_REGULAR_EXPRESSION "installed layout OK"
                      LABELS graphs TIMEOUT 120)
+
+add_executable(engrais_graph_tests navigation_parameters_test.cpp)
+target_link_libraries(engrais_graph_tests PRIVATE engrais::composition GTest::gtest_main
+                      engrais_warnings)
+target_compile_definitions(engrais_graph_tests PRIVATE
+  ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg")
+gtest_discover_tests(engrais_graph_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS graphs)
