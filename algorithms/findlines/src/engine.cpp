@@ -490,7 +490,10 @@ Result Engine::run(std::span<const geometry::Point2> raw) {
       best_label_ = label_;
       best_mask_ = mask_;
     } else {
-      if (variant_.stop_when_no_decrease && ++stalled >= params_.stall_iterations) break;
+      if (variant_.stop_when_no_decrease && params_.stall_iterations > 0 &&
+          ++stalled >= params_.stall_iterations) {
+        break;
+      }
       models_ = best_models_;
       label_ = best_label_;
       mask_ = best_mask_;

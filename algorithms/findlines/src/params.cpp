@@ -23,7 +23,6 @@ bool non_negative(double v) {
 void Params::validate() const {
   require(samples_per_model >= 2, "samples_per_model", "must be >= 2");
   require(max_iterations >= 1, "max_iterations", "must be >= 1");
-  require(stall_iterations >= 1, "stall_iterations", "must be >= 1");
   require(divide_factor >= 1, "divide_factor", "must be >= 1");
   require(non_negative(outlier_penalty), "outlier_penalty", "must be finite and >= 0");
   require(positive(outlier_distance), "outlier_distance", "must be finite and > 0");

@@ -15,11 +15,13 @@ struct Params {
   // --- common to all six ---
   std::size_t samples_per_model = 3;  // points drawn to seed one candidate line
   std::size_t max_iterations = 10;
-  // pearl/ruby: the call ends after this many consecutive iterations that do not lower the
-  // energy; the genetic variants always run max_iterations (seed algorithm 1). Seed 2.1.2 step 3
-  // ends at the first (1), but from fresh models that misses a near row on some clean scans
-  // (tests/findlines FindsTheTwoNearestRowsOnCleanScans fails with 1 and 2).
-  std::size_t stall_iterations = 3;
+  // pearl/ruby: when > 0, the call ends after this many consecutive iterations that do not
+  // lower the energy (seed 2.1.2 step 3 ends at the first; the genetic variants always run
+  // max_iterations, seed algorithm 1). Off by default: 1 and 2 miss a near row on some clean
+  // test scans, and with 3 (and warm_start) Pearl failed 3 of its first 60 closed-loop runs
+  // (engrais2 seeds 9 and 14, engrais4 seed 16) that succeed with both off, although
+  // bench_findlines' per-scan accuracy is the same; it saves ~20 % of Pearl's time.
+  std::size_t stall_iterations = 0;
   std::size_t divide_factor = 6;  // pearl/ruby: floor(outliers / 6) new candidates
   double outlier_penalty = 3.0;   // energy of one point labelled L_empty
   double outlier_distance = 0.2;  // m; a point may join a line only closer than this
@@ -65,8 +67,10 @@ struct Params {
   std::size_t alpha_max_cycles = 4;  // sweeps over all labels; stops earlier when none changes
   // After a call's first iteration the expansion starts from the labels the previous iteration
   // left (PEARL "uses the last iteration when computing the new one", seed 2.1) instead of
-  // from the greedy labelling: the same accuracy on bench_findlines' scans for ~25 % less time.
-  bool warm_start = true;
+  // from the greedy labelling: the same per-scan accuracy on bench_findlines' scans for ~25 %
+  // less time, but off by default (see stall_iterations: the closed-loop failures were with
+  // both on).
+  bool warm_start = false;
 
   // --- line fits ---
   bool orthogonal_fit = true;  // total least squares (eq. 2.3 is perpendicular); false = OLS y(x)
