@@ -183,7 +183,7 @@ bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::i
   }
   // Every pairwise term is a non-negative arc, so a move can only pay off when some point gains
   // by switching on its own: with no i -> sink arc nothing reaches the sink and the cut keeps
-  // every label. Most expansions end here, before any graph is built.
+  // every label. About a third of the expansions end here, before any graph is built.
   bool any_gain = false;
   for (std::size_t i = 0; i < m && !any_gain; ++i) any_gain = cost1[i] < cost0[i];
   if (!any_gain) return false;

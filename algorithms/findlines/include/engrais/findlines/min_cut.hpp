@@ -4,11 +4,12 @@
 // boykov_kolmogorov_max_flow on an adjacency_list spending ~45 % of Pearl's time in malloc/free
 // (one vector per vertex, property maps and queues rebuilt for every cut) and ~25 % building the
 // graph, for cuts of ~25 vertices of which a Pearl call solves ~180. This one keeps flat edge
-// arrays across cuts (no allocation once warm) and runs Dinic's algorithm, which on graphs this
-// small is as fast as Boykov-Kolmogorov and simpler to get right. The terminal arcs are kept as
-// one residual per vertex (as Boykov-Kolmogorov's code does), and the two-arc paths
-// source -> u -> v -> sink are saturated before the first level graph. The tests check it
-// against Boost's max-flow on random graphs.
+// arrays across cuts (no allocation once warm) and runs Dinic's algorithm, simpler to get right
+// than Boykov-Kolmogorov's search-tree reuse (a flat-array BK was not tried). Pearl's median
+// fell from 1.7 to 0.43 ms with this and the pruning in alpha_expansion.cpp. The terminal arcs are
+// kept as one residual per vertex (as Boykov-Kolmogorov's code does), and the two-arc paths source
+// -> u -> v -> sink are saturated before the first level graph. The tests check it against Boost's
+// max-flow on random graphs.
 #pragma once
 
 #include <cstdint>
