@@ -3,11 +3,14 @@
 // points (input after clustering), top10_median_us / top10_points (the tenth of the scans with
 // the most points), max_points, recall (lane_recall: of the nearest visible row on each side) /
 // precision of the true rows (intercept within 5 cm, angle within 2 deg), icpt_err_cm (mean
-// |intercept error| of the found rows).
+// |intercept error| of the found rows), digest (a 32-bit hash of every line found: an
+// optimisation that must not change results keeps it).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <functional>
@@ -63,7 +66,26 @@ struct Accuracy {
   }
 };
 
+// FNV-1a over the bits of each line's slope, intercept and support, scan after scan.
+struct Digest {
+  std::uint32_t hash = 2166136261U;
+  void mix(std::uint64_t v) {
+    for (int byte = 0; byte < 8; ++byte) {
+      hash = (hash ^ static_cast<std::uint32_t>((v >> (8 * byte)) & 0xFFU)) * 16777619U;
+    }
+  }
+  void add(const Result& r) {
+    mix(r.lines.size());
+    for (const auto& l : r.lines) {
+      mix(std::bit_cast<std::uint64_t>(l.slope));
+      mix(std::bit_cast<std::uint64_t>(l.intercept));
+      mix(l.support);
+    }
+  }
+};
+
 using Runner = std::function<Result(const ScanCase&)>;
+using ScanSet = const std::vector<ScanCase>& (*)();
 
 // Per-scan time as this thread's CPU time, so that other work on the machine does not inflate it.
 double thread_us() {
@@ -73,8 +95,9 @@ double thread_us() {
 }
 
 void run(benchmark::State& state, const std::function<Runner()>& make,
-         const std::vector<ScanCase>& scans = engrais::findlines::bench::all_scans()) {
+         const std::vector<ScanCase>& scans) {
   Runner runner = make();
+  Digest digest;
   std::vector<double> us;
   std::vector<std::pair<std::size_t, double>> by_points;  // (input points, us) per scan
   us.reserve(scans.size());
@@ -90,6 +113,7 @@ void run(benchmark::State& state, const std::function<Runner()>& make,
     us.push_back(t1 - t0);
     by_points.emplace_back(r.input_points, t1 - t0);
     acc.add(r, c);
+    digest.add(r);
     points += static_cast<double>(r.input_points);
   }
   std::sort(us.begin(), us.end());
@@ -115,6 +139,7 @@ void run(benchmark::State& state, const std::function<Runner()>& make,
   state.counters["precision"] = acc.good / std::max(acc.lines, 1.0);
   state.counters["icpt_err_cm"] = 100.0 * acc.error / std::max(acc.found, 1.0);
   state.counters["lines"] = acc.lines / static_cast<double>(us.size());
+  state.counters["digest"] = static_cast<double>(digest.hash);
 }
 
 // The algorithms push returns by pi/4 r_stem to the stem centre; PCL gets the same points so
@@ -129,12 +154,13 @@ engrais::geometry::PointSet corrected(const engrais::geometry::PointSet& in, boo
   return cluster ? engrais::findlines::cluster_center_of_mass(out, 0.10) : out;
 }
 
-// One benchmark over a scan set; every scan is one timed call.
-void register_bench(const std::string& label, std::function<Runner()> make,
-                    const std::vector<ScanCase>& scans) {
-  benchmark::RegisterBenchmark(
-      label.c_str(), [make = std::move(make), &scans](benchmark::State& s) { run(s, make, scans); })
-      ->Iterations(static_cast<benchmark::IterationCount>(scans.size()))
+// One benchmark over a scan set; every scan is one timed call. The set is rendered on first use,
+// so a filter that leaves out the dense field does not pay for it.
+void register_bench(const std::string& label, std::function<Runner()> make, ScanSet scans,
+                    std::size_t count) {
+  benchmark::RegisterBenchmark(label.c_str(), [make = std::move(make), scans](
+                                                  benchmark::State& s) { run(s, make, scans()); })
+      ->Iterations(static_cast<benchmark::IterationCount>(count))
       ->Unit(benchmark::kMicrosecond);
 }
 
@@ -162,27 +188,29 @@ std::function<Runner()> pcl_ransac(bool cluster) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto& scans = engrais::findlines::bench::all_scans();
-  const auto& dense = engrais::findlines::bench::dense_scans();
-  std::printf("%zu scans rendered by the %s, %zu dense-field scans\n", scans.size(),
-              engrais::findlines::bench::renderer_name(), dense.size());
+  const ScanSet scans = engrais::findlines::bench::all_scans;
+  const ScanSet dense = engrais::findlines::bench::dense_scans;
+  const std::size_t scan_count = scans().size();
+  const std::size_t dense_count = engrais::findlines::bench::dense_scan_count();
+  std::printf("%zu scans rendered by the %s, %zu dense-field scans\n", scan_count,
+              engrais::findlines::bench::renderer_name(), dense_count);
   for (const auto name : engrais::findlines::algorithm_names()) {
-    register_bench(std::string(name), extractor(name, {}), scans);
+    register_bench(std::string(name), extractor(name, {}), scans, scan_count);
   }
   // The raw-point algorithms with the original's greedy labelling instead of the expansion, so
   // that the two labellings can be compared on the same scans.
   engrais::findlines::Params greedy;
   greedy.raw_labelling = engrais::findlines::Labelling::kGreedy;
   for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
-    register_bench(std::string(name) + "+greedy", extractor(name, greedy), scans);
+    register_bench(std::string(name) + "+greedy", extractor(name, greedy), scans, scan_count);
   }
-  register_bench("pcl-ransac", pcl_ransac(false), scans);
-  register_bench("pcl-ransac-clustered", pcl_ransac(true), scans);
+  register_bench("pcl-ransac", pcl_ransac(false), scans, scan_count);
+  register_bench("pcl-ransac-clustered", pcl_ransac(true), scans, scan_count);
   // The 360-point inputs for the raw-point algorithms, PCL beside them.
   for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
-    register_bench(std::string(name) + "@dense", extractor(name, {}), dense);
+    register_bench(std::string(name) + "@dense", extractor(name, {}), dense, dense_count);
   }
-  register_bench("pcl-ransac@dense", pcl_ransac(false), dense);
+  register_bench("pcl-ransac@dense", pcl_ransac(false), dense, dense_count);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -140,16 +140,17 @@ std::vector<ScanCase> build_dense() {
   }
   std::vector<ScanCase> out;
   std::mt19937_64 rng(360);
-  for (int k = 0; k < 200; ++k) {
+  for (std::size_t k = 0; k < dense_scan_count(); ++k) {
     // Between two rows, up to 8 cm off the lane centre and 10 degrees off the rows.
-    const double lateral = kDenseSpacing / 2 + 0.08 * std::sin(0.7 * k);
-    const double yaw = 10.0 * std::numbers::pi / 180 * std::sin(0.31 * k);
-    const geometry::Pose2 sensor{0.05 * k - 5.0, lateral,
+    const auto step = static_cast<double>(k);
+    const double lateral = kDenseSpacing / 2 + 0.08 * std::sin(0.7 * step);
+    const double yaw = 10.0 * std::numbers::pi / 180 * std::sin(0.31 * step);
+    const geometry::Pose2 sensor{0.05 * step - 5.0, lateral,
                                  yaw + (k % 2 == 0 ? 0.0 : std::numbers::pi)};
     const auto scan = testing::cast_scan(stems, sensor, testing::ScanSpec{}, rng);
     ScanCase c;
     c.field = "dense";
-    c.lidar = k % 2;
+    c.lidar = static_cast<int>(k % 2);
     c.points = lidar_filter::scan_to_points(
         {scan.ranges, scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max});
     for (int row = -3; row <= 3; ++row) {
@@ -165,6 +166,10 @@ std::vector<ScanCase> build_dense() {
 const std::vector<ScanCase>& dense_scans() {
   static const std::vector<ScanCase> scans = build_dense();
   return scans;
+}
+
+std::size_t dense_scan_count() {
+  return 200;
 }
 
 const std::vector<ScanCase>& all_scans() {

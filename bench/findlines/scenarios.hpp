@@ -1,6 +1,7 @@
 // Scans along the lanes of the four paper fields, with the true rows in each sensor frame.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,9 @@ struct ScanCase {
 const std::vector<ScanCase>& all_scans();
 // Scans of a dense synthetic field (rows 0.6 m apart, a stem every 5 cm) in which nearly every
 // beam returns: the ~360-point inputs of the Pearl target, beyond the paper fields.
+// Rendered on first use.
 const std::vector<ScanCase>& dense_scans();
+std::size_t dense_scan_count();
 const char* renderer_name();
 
 }  // namespace engrais::findlines::bench
