@@ -82,17 +82,12 @@ void greedy_labelling(const LabellingProblem& problem, std::span<std::int32_t> l
 }
 
 struct AlphaExpansion::Impl {
-  struct Pair {
-    std::uint32_t i, j;        // band indices
-    double capacity, reverse;  // arcs i -> j and j -> i
-  };
   std::vector<Normal> normals;
-  std::vector<double> current_cost;   // D_p(L(p))
-  std::vector<std::int32_t> node_of;  // graph vertex of point p, -1 when not in the band
-  std::vector<std::uint32_t> band;    // points in the graph
-  std::vector<double> alpha_cost;     // D_p(alpha) for band points
-  std::vector<double> cost0, cost1;   // unary cost of keeping / switching, per band point
-  std::vector<Pair> pairs;
+  std::vector<double> current_cost;     // D_p(L(p))
+  std::vector<std::int32_t> node_of;    // graph vertex of point p, -1 when not in the band
+  std::vector<std::uint32_t> band;      // points in the graph
+  std::vector<double> alpha_cost;       // D_p(alpha) for band points
+  std::vector<double> cost0, cost1;     // unary cost of keeping / switching, per band point
   std::vector<std::size_t> settled_at;  // per label + 1: move count when it last changed nothing
   MinCut cut;
 
@@ -148,7 +143,8 @@ bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::i
   const std::size_t m = band.size();
   cost0.assign(m, 0.0);
   cost1.assign(m, 0.0);
-  pairs.clear();
+  // The pair arcs go straight into the graph; when no point gains (below) it is dropped unused.
+  cut.reset(static_cast<std::uint32_t>(m));
   const Neighbourhood* nb = pr.neighbourhood;
   for (std::size_t i = 0; i < m; ++i) {
     const std::uint32_t p = band[i];
@@ -169,10 +165,10 @@ bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::i
         const auto j = static_cast<std::uint32_t>(jq);
         const auto self = static_cast<std::uint32_t>(i);
         if (labels[p] == labels[q]) {
-          pairs.push_back({self, j, w, w});
+          cut.add_edge(self, j, w, w);
         } else {
           cost0[i] += w;
-          pairs.push_back({j, self, w, 0.0});
+          cut.add_edge(j, self, w, 0.0);
         }
       } else {
         // q keeps its label during this move (it is alpha already or may not take alpha).
@@ -188,8 +184,6 @@ bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::i
   for (std::size_t i = 0; i < m && !any_gain; ++i) any_gain = cost1[i] < cost0[i];
   if (!any_gain) return false;
 
-  cut.reset(static_cast<std::uint32_t>(m));
-  for (const auto& pair : pairs) cut.add_edge(pair.i, pair.j, pair.capacity, pair.reverse);
   for (std::size_t i = 0; i < m; ++i) {
     // Source side keeps the label; the s->i arc is cut when i switches, the i->t arc when it
     // keeps, so each carries the cost of that choice (minus the common part).

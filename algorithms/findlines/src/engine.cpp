@@ -58,6 +58,12 @@ void Engine::prepare(std::span<const geometry::Point2> raw) {
     points_ = corrected_;
   }
   const std::size_t n = points_.size();
+  px_.resize(n);
+  py_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    px_[p] = points_[p].x;
+    py_[p] = points_[p].y;
+  }
   build_knn_neighbourhood(points_, params_.neighbourhood_k, params_.zeta, params_.lambda,
                           neighbourhood_, params_.neighbourhood_scan_order);
   label_.assign(n, kOutlierLabel);
@@ -69,6 +75,8 @@ void Engine::prepare(std::span<const geometry::Point2> raw) {
       point_side_[p] = points_[p].y - s * points_[p].x >= 0.0 ? 1 : -1;
     }
   }
+  side_column_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) side_column_[p] = static_cast<double>(point_side_[p]);
   models_.clear();
   if (variant_.persistent) {
     for (Model m : carried_) {
@@ -199,17 +207,29 @@ void Engine::fuse() {
   flags_.assign(m, 1);
   std::vector<std::int32_t>& into = into_;
   into.assign(m, -1);
+  // The lines do not move inside the pair loop: compare them as columns, not 100-byte models.
+  slope_.resize(m);
+  intercept_.resize(m);
+  remap_.resize(m);  // the side, as scratch
+  for (std::size_t j = 0; j < m; ++j) {
+    slope_[j] = models_[j].a;
+    intercept_[j] = models_[j].b;
+    remap_[j] = models_[j].side;
+  }
+  const double max_slope = params_.same_slope_threshold;
+  const double max_intercept = params_.same_intercept_threshold;
   bool any = false;
   for (std::size_t i = 0; i < m; ++i) {
     if (!flags_[i]) continue;
+    const double ai = slope_[i], bi = intercept_[i];
+    const std::int32_t si = remap_[i];
     for (std::size_t j = i + 1; j < m; ++j) {
-      if (!flags_[j]) continue;
-      const Model& mi = models_[i];
-      const Model& mj = models_[j];
-      if (mi.side != mj.side || std::abs(mi.a - mj.a) > params_.same_slope_threshold ||
-          std::abs(mi.b - mj.b) > params_.same_intercept_threshold) {
+      if (!flags_[j] || remap_[j] != si || std::abs(ai - slope_[j]) > max_slope ||
+          std::abs(bi - intercept_[j]) > max_intercept) {
         continue;
       }
+      const Model& mi = models_[i];
+      const Model& mj = models_[j];
       any = true;
       // The smaller joins the larger; on a tie the earlier one absorbs.
       const std::size_t winner = mj.support > mi.support ? j : i;
@@ -253,31 +273,59 @@ void Engine::assign() {
   const std::size_t n = points_.size();
   const std::size_t m = models_.size();
   const double limit = params_.outlier_distance;
+  // Line by line over all points (not point by point over all lines): the inner loop is then
+  // branch-free over columns and vectorises; each point still sees the lines in index order and
+  // keeps the first strictly nearest, so the labels are those of the point-major loop.
+  const double* px = px_.data();
+  const double* py = py_.data();
+  const int* side = point_side_.data();
   if (variant_.shared_points) {
-    for (std::size_t p = 0; p < n; ++p) {
-      std::uint64_t mask = 0;
-      for (std::size_t j = 0; j < m; ++j) {
-        if (may_take(models_[j], p) && models_[j].distance(points_[p]) < limit) {
-          mask |= std::uint64_t{1} << j;
-        }
+    std::uint64_t* mask = mask_.data();
+    for (std::size_t p = 0; p < n; ++p) mask[p] = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const Model& model = models_[j];
+      const double nx = model.nx, ny = model.ny, c = model.c;
+      const int model_side = model.side;
+      const std::uint64_t bit = std::uint64_t{1} << j;
+      for (std::size_t p = 0; p < n; ++p) {
+        // Bitwise, not short-circuit: no branch in the loop.
+        const bool take = ((model_side == 0) | (model_side == side[p])) &
+                          (std::abs(nx * px[p] + ny * py[p] + c) < limit);
+        mask[p] |= bit & (std::uint64_t{0} - static_cast<std::uint64_t>(take));
       }
-      mask_[p] = mask;
     }
   } else if (!(warm_ && labelling_ == Labelling::kAlphaExpansion)) {
     // The greedy labelling: the whole of it, or the expansion's starting point on a cold start.
-    for (std::size_t p = 0; p < n; ++p) {
-      double best = limit;
-      std::int32_t label = kOutlierLabel;
-      for (std::size_t j = 0; j < m; ++j) {
-        if (!may_take(models_[j], p)) continue;
-        const double d = models_[j].distance(points_[p]);
-        if (d < best) {
-          best = d;
-          label = static_cast<std::int32_t>(j);
+    // The running label is kept as a double beside the distance so that the loop stays in one
+    // register type (the labels are small integers, exact in a double).
+    nearest_.assign(n, limit);
+    nearest_label_.assign(n, static_cast<double>(kOutlierLabel));
+    double* nearest = nearest_.data();
+    double* best = nearest_label_.data();
+    for (std::size_t j = 0; j < m; ++j) {
+      const Model& model = models_[j];
+      const double nx = model.nx, ny = model.ny, c = model.c;
+      const auto index = static_cast<double>(j);
+      if (model.side == 0) {
+        for (std::size_t p = 0; p < n; ++p) {
+          const double d = std::abs(nx * px[p] + ny * py[p] + c);
+          const double before = nearest[p];
+          best[p] = d < before ? index : best[p];
+          nearest[p] = d < before ? d : before;
+        }
+      } else {
+        const auto model_side = static_cast<double>(model.side);
+        const double* sides = side_column_.data();
+        for (std::size_t p = 0; p < n; ++p) {
+          const double d = std::abs(nx * px[p] + ny * py[p] + c);
+          const double before = nearest[p];
+          const bool take = (sides[p] == model_side) & (d < before);
+          best[p] = take ? index : best[p];
+          nearest[p] = take ? d : before;
         }
       }
-      label_[p] = label;
     }
+    for (std::size_t p = 0; p < n; ++p) label_[p] = static_cast<std::int32_t>(best[p]);
   }
   if (!variant_.shared_points) {
     if (labelling_ == Labelling::kAlphaExpansion && m > 0) {
@@ -323,6 +371,7 @@ void Engine::refit(const std::vector<char>* only) {
   for (std::size_t pass = 0; pass <= params_.l1_refit_passes; ++pass) {
     acc_.assign(m, LineAccumulator{});
     const auto add = [&](std::size_t j, const geometry::Point2& pt, double w) {
+      if (only != nullptr && !(*only)[j]) return;
       if (pass > 0) w /= std::max(models_[j].distance(pt), kL1Floor);
       acc_[j].add(pt, w);
     };

@@ -89,6 +89,8 @@ class Engine {
 
   geometry::PointSet corrected_;  // finite input points, stem-radius corrected
   geometry::PointSet points_;     // what the algorithm works on (clustered or not)
+  // points_ as columns: the distance loops over all points of one line then vectorise.
+  std::vector<double> px_, py_;
   Neighbourhood neighbourhood_;
   std::vector<Model> models_;
   std::vector<std::int32_t> label_;  // single-label variants; kOutlierLabel = -1
@@ -102,6 +104,10 @@ class Engine {
   std::vector<std::uint32_t> pool_, pos_pool_, neg_pool_;
   std::vector<int> point_side_;  // +1 / -1 for the split variants, 0 otherwise
   std::vector<std::int32_t> remap_, into_;
+  std::vector<double> nearest_;            // assign: distance to the best line so far, per point
+  std::vector<double> nearest_label_;      // assign: and its index
+  std::vector<double> side_column_;        // point_side_ as doubles
+  std::vector<double> slope_, intercept_;  // fuse: the models' lines as columns
   std::vector<char> absorbed_;
   std::vector<char> flags_;
   std::vector<LineAccumulator> acc_;

@@ -13,22 +13,6 @@ constexpr double kMaxSlope = 1e6;
 
 }  // namespace
 
-void LineAccumulator::add(const geometry::Point2& p, double weight) {
-  if (!(weight > 0.0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return;
-  if (n_ == 0) {
-    ox_ = p.x;
-    oy_ = p.y;
-  }
-  const double x = p.x - ox_, y = p.y - oy_;
-  ++n_;
-  w_ += weight;
-  sx_ += weight * x;
-  sy_ += weight * y;
-  sxx_ += weight * x * x;
-  sxy_ += weight * x * y;
-  syy_ += weight * y * y;
-}
-
 std::optional<LineCoefficients> LineAccumulator::solve(bool orthogonal) const {
   if (n_ < 2 || !(w_ > 0.0)) return std::nullopt;
   const double mx = sx_ / w_, my = sy_ / w_;

@@ -1,6 +1,7 @@
 #include "engrais/findlines/min_cut.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace engrais::findlines {
 
@@ -21,104 +22,188 @@ void MinCut::add_terminal(std::uint32_t node, double source_capacity, double sin
   terminal_[node] += source_capacity - sink_capacity;
 }
 
-void MinCut::add_edge(std::uint32_t from, std::uint32_t to, double capacity,
-                      double reverse_capacity) {
-  capacity = std::max(capacity, 0.0);
-  reverse_capacity = std::max(reverse_capacity, 0.0);
-  if (!(capacity > 0.0 || reverse_capacity > 0.0)) return;
-  const auto e = static_cast<std::int32_t>(arcs_.size());
-  arcs_.push_back({capacity, to, head_[from]});
-  head_[from] = e;
-  arcs_.push_back({reverse_capacity, from, head_[to]});
-  head_[to] = e + 1;
+void MinCut::set_active(std::uint32_t node) {
+  if (active_[node]) return;
+  active_[node] = 1;
+  active_queue_.push_back(node);
 }
 
-double MinCut::push_direct() {
-  // Most paths of an expansion move are source -> loser -> gainer -> sink; saturating those
-  // first leaves little for the level graphs.
-  double flow = 0.0;
-  for (std::uint32_t u = 0; u < nodes_; ++u) {
-    for (std::int32_t e = head_[u]; e >= 0 && terminal_[u] > 0.0;
-         e = arcs_[static_cast<std::size_t>(e)].next) {
-      Arc& arc = arcs_[static_cast<std::size_t>(e)];
-      if (!(arc.residual > 0.0) || !(terminal_[arc.to] < 0.0)) continue;
-      const double f = std::min({terminal_[u], arc.residual, -terminal_[arc.to]});
-      terminal_[u] -= f;
-      terminal_[arc.to] += f;
-      arc.residual -= f;
-      arcs_[static_cast<std::size_t>(e) ^ 1U].residual += f;
-      flow += f;
-    }
+std::int32_t MinCut::next_active() {
+  while (active_head_ < active_queue_.size()) {
+    const std::uint32_t node = active_queue_[active_head_++];
+    active_[node] = 0;
+    if (parent_[node] != kFree) return static_cast<std::int32_t>(node);
   }
-  return flow;
+  active_queue_.clear();
+  active_head_ = 0;
+  return -1;
 }
 
-bool MinCut::build_levels() {
-  level_.assign(nodes_, -1);
-  queue_.clear();
-  for (std::uint32_t u = 0; u < nodes_; ++u) {
-    if (terminal_[u] > 0.0 && reaches_sink_[u]) {
-      level_[u] = 0;
-      queue_.push_back(u);
+std::int32_t MinCut::grow(std::uint32_t i) {
+  const bool sink_tree = in_sink_tree_[i] != 0;
+  for (std::int32_t e = head_[i]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
+    const auto a = static_cast<std::size_t>(e);
+    // The source tree grows along i -> j, the sink tree along j -> i (flow runs towards it).
+    if (!(arcs_[sink_tree ? a ^ 1U : a].residual > 0.0)) continue;
+    const std::uint32_t j = arcs_[a].to;
+    if (parent_[j] == kFree) {
+      in_sink_tree_[j] = sink_tree ? 1 : 0;
+      parent_[j] = static_cast<std::int32_t>(a ^ 1U);
+      stamp_[j] = stamp_[i];
+      depth_[j] = depth_[i] + 1;
+      set_active(j);
+    } else if ((in_sink_tree_[j] != 0) != sink_tree) {
+      return static_cast<std::int32_t>(sink_tree ? a ^ 1U : a);
+    } else if (stamp_[j] <= stamp_[i] && depth_[j] > depth_[i]) {
+      // A shorter way to the terminal (the heuristic of the paper keeps the trees shallow).
+      parent_[j] = static_cast<std::int32_t>(a ^ 1U);
+      stamp_[j] = stamp_[i];
+      depth_[j] = depth_[i] + 1;
     }
   }
-  sink_level_ = -1;
-  for (std::size_t i = 0; i < queue_.size(); ++i) {
-    const std::uint32_t u = queue_[i];
-    if (sink_level_ >= 0 && level_[u] >= sink_level_) break;  // beyond the shortest paths
-    if (terminal_[u] < 0.0) {
-      sink_level_ = level_[u];
-      continue;
+  return -1;
+}
+
+double MinCut::augment(std::int32_t middle) {
+  const auto m = static_cast<std::size_t>(middle);
+  // Bottleneck: the middle arc, the source tree's arcs parent -> child, the sink tree's arcs
+  // child -> parent, and the two terminal residuals.
+  double bottleneck = arcs_[m].residual;
+  std::uint32_t i = arcs_[m ^ 1U].to;
+  for (std::int32_t a = parent_[i]; a != kTerminal; a = parent_[i]) {
+    bottleneck = std::min(bottleneck, arcs_[static_cast<std::size_t>(a) ^ 1U].residual);
+    i = arcs_[static_cast<std::size_t>(a)].to;
+  }
+  bottleneck = std::min(bottleneck, terminal_[i]);
+  i = arcs_[m].to;
+  for (std::int32_t a = parent_[i]; a != kTerminal; a = parent_[i]) {
+    bottleneck = std::min(bottleneck, arcs_[static_cast<std::size_t>(a)].residual);
+    i = arcs_[static_cast<std::size_t>(a)].to;
+  }
+  bottleneck = std::min(bottleneck, -terminal_[i]);
+
+  arcs_[m].residual -= bottleneck;
+  arcs_[m ^ 1U].residual += bottleneck;
+  i = arcs_[m ^ 1U].to;
+  for (std::int32_t a = parent_[i]; a != kTerminal; a = parent_[i]) {
+    const auto arc = static_cast<std::size_t>(a);
+    arcs_[arc].residual += bottleneck;
+    arcs_[arc ^ 1U].residual -= bottleneck;
+    const std::uint32_t up = arcs_[arc].to;
+    if (!(arcs_[arc ^ 1U].residual > 0.0)) {
+      parent_[i] = kOrphan;
+      orphans_.push_back(i);
     }
-    for (std::int32_t e = head_[u]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
-      const Arc& arc = arcs_[static_cast<std::size_t>(e)];
-      if (level_[arc.to] < 0 && arc.residual > 0.0 && reaches_sink_[arc.to]) {
-        level_[arc.to] = level_[u] + 1;
-        queue_.push_back(arc.to);
+    i = up;
+  }
+  terminal_[i] -= bottleneck;
+  if (!(terminal_[i] > 0.0)) {
+    terminal_[i] = 0.0;
+    parent_[i] = kOrphan;
+    orphans_.push_back(i);
+  }
+  i = arcs_[m].to;
+  for (std::int32_t a = parent_[i]; a != kTerminal; a = parent_[i]) {
+    const auto arc = static_cast<std::size_t>(a);
+    arcs_[arc ^ 1U].residual += bottleneck;
+    arcs_[arc].residual -= bottleneck;
+    const std::uint32_t up = arcs_[arc].to;
+    if (!(arcs_[arc].residual > 0.0)) {
+      parent_[i] = kOrphan;
+      orphans_.push_back(i);
+    }
+    i = up;
+  }
+  terminal_[i] += bottleneck;
+  if (!(terminal_[i] < 0.0)) {
+    terminal_[i] = 0.0;
+    parent_[i] = kOrphan;
+    orphans_.push_back(i);
+  }
+  return bottleneck;
+}
+
+void MinCut::adopt(std::uint32_t i) {
+  const bool sink_tree = in_sink_tree_[i] != 0;
+  constexpr std::int32_t kUnreachable = std::numeric_limits<std::int32_t>::max();
+  std::int32_t best_arc = kFree;
+  std::int32_t best_depth = kUnreachable;
+  for (std::int32_t e = head_[i]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
+    const auto a = static_cast<std::size_t>(e);
+    // A new parent j must be able to take i's flow: j -> i in the source tree, i -> j in the
+    // sink tree.
+    if (!(arcs_[sink_tree ? a : a ^ 1U].residual > 0.0)) continue;
+    std::uint32_t j = arcs_[a].to;
+    if ((in_sink_tree_[j] != 0) != sink_tree || parent_[j] == kFree) continue;
+    // Is j still rooted at a terminal? Walk up until a vertex checked in this round.
+    std::int32_t d = 0;
+    for (;;) {
+      if (stamp_[j] == time_) {
+        d += depth_[j];
+        break;
       }
+      const std::int32_t up = parent_[j];
+      ++d;
+      if (up == kTerminal) {
+        stamp_[j] = time_;
+        depth_[j] = 1;
+        break;
+      }
+      if (up == kOrphan) {
+        d = kUnreachable;
+        break;
+      }
+      j = arcs_[static_cast<std::size_t>(up)].to;
+    }
+    if (d == kUnreachable) continue;
+    if (d < best_depth) {
+      best_arc = e;
+      best_depth = d;
+    }
+    // Remember the depths along the path for the next orphans.
+    for (j = arcs_[a].to; stamp_[j] != time_; j = arcs_[static_cast<std::size_t>(parent_[j])].to) {
+      stamp_[j] = time_;
+      depth_[j] = d--;
     }
   }
-  return sink_level_ >= 0;
-}
-
-double MinCut::push(std::uint32_t node, double limit) {
-  if (level_[node] == sink_level_) {
-    const double f = std::min(limit, -terminal_[node]);
-    if (f > 0.0) terminal_[node] += f;
-    return std::max(f, 0.0);
+  if (best_arc != kFree) {
+    parent_[i] = best_arc;
+    stamp_[i] = time_;
+    depth_[i] = best_depth + 1;
+    return;
   }
-  double pushed = 0.0;
-  for (std::int32_t& e = current_[node]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
-    const auto index = static_cast<std::size_t>(e);
-    const std::uint32_t v = arcs_[index].to;
-    if (!(arcs_[index].residual > 0.0) || level_[v] != level_[node] + 1) continue;
-    const double f = push(v, std::min(limit - pushed, arcs_[index].residual));
-    if (f > 0.0) {
-      arcs_[index].residual -= f;
-      arcs_[index ^ 1U].residual += f;
-      pushed += f;
-      if (!(pushed < limit)) break;  // keep this arc current: it may have capacity left
+  // No way back to the terminal: i leaves the tree, its children become orphans, and the
+  // neighbours that could regrow into it become active.
+  parent_[i] = kFree;
+  for (std::int32_t e = head_[i]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
+    const auto a = static_cast<std::size_t>(e);
+    const std::uint32_t j = arcs_[a].to;
+    const std::int32_t up = parent_[j];
+    if ((in_sink_tree_[j] != 0) != sink_tree || up == kFree) continue;
+    if (arcs_[sink_tree ? a : a ^ 1U].residual > 0.0) set_active(j);
+    if (up != kTerminal && up != kOrphan && arcs_[static_cast<std::size_t>(up)].to == i) {
+      parent_[j] = kOrphan;
+      orphans_.push_back(j);
     }
   }
-  return pushed;
 }
 
-void MinCut::mark_sink_side(std::vector<char>& out) {
-  out.assign(nodes_, 0);
+void MinCut::mark_sink_side() {
+  sink_side_.assign(nodes_, 0);
   queue_.clear();
   for (std::uint32_t u = 0; u < nodes_; ++u) {
     if (terminal_[u] < 0.0) {
-      out[u] = 1;
+      sink_side_[u] = 1;
       queue_.push_back(u);
     }
   }
-  for (std::size_t i = 0; i < queue_.size(); ++i) {
-    const std::uint32_t v = queue_[i];
+  for (std::size_t k = 0; k < queue_.size(); ++k) {
+    const std::uint32_t v = queue_[k];
     for (std::int32_t e = head_[v]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
       const std::uint32_t u = arcs_[static_cast<std::size_t>(e)].to;
       // Arc e is v -> u; its reverse u -> v has residual capacity when u can push into v.
-      if (!out[u] && arcs_[static_cast<std::size_t>(e) ^ 1U].residual > 0.0) {
-        out[u] = 1;
+      if (!sink_side_[u] && arcs_[static_cast<std::size_t>(e) ^ 1U].residual > 0.0) {
+        sink_side_[u] = 1;
         queue_.push_back(u);
       }
     }
@@ -126,28 +211,45 @@ void MinCut::mark_sink_side(std::vector<char>& out) {
 }
 
 double MinCut::solve() {
-  // Only the vertices that can reach the sink at all can carry flow or end on its side: the
-  // level graphs are built on them alone, and without a source arc among them there is no flow.
-  mark_sink_side(reaches_sink_);
-  bool any_source = false;
-  for (std::uint32_t u = 0; u < nodes_ && !any_source; ++u) {
-    any_source = reaches_sink_[u] && terminal_[u] > 0.0;
+  parent_.assign(nodes_, kFree);
+  in_sink_tree_.assign(nodes_, 0);
+  stamp_.assign(nodes_, 0);
+  depth_.assign(nodes_, 0);
+  active_.assign(nodes_, 0);
+  active_queue_.clear();
+  active_head_ = 0;
+  orphans_.clear();
+  time_ = 0;
+  double flow = through_flow_;
+  for (std::uint32_t u = 0; u < nodes_; ++u) {
+    if (terminal_[u] == 0.0) continue;
+    parent_[u] = kTerminal;
+    in_sink_tree_[u] = terminal_[u] < 0.0 ? 1 : 0;
+    depth_[u] = 1;
+    set_active(u);
   }
-  if (!any_source) {
-    sink_side_ = reaches_sink_;
-    return through_flow_;
-  }
-  double flow = through_flow_ + push_direct();
-  while (build_levels()) {
-    current_.assign(head_.begin(), head_.end());
-    for (std::uint32_t u = 0; u < nodes_; ++u) {
-      if (level_[u] != 0 || !(terminal_[u] > 0.0)) continue;
-      const double f = push(u, terminal_[u]);
-      terminal_[u] -= f;
-      flow += f;
+  std::int32_t current = -1;  // the vertex that found the last path is grown again first
+  for (;;) {
+    std::int32_t node = -1;
+    if (current >= 0) {
+      active_[static_cast<std::size_t>(current)] = 0;
+      if (parent_[static_cast<std::size_t>(current)] != kFree) node = current;
+      current = -1;
     }
+    if (node < 0) node = next_active();
+    if (node < 0) break;
+    const auto i = static_cast<std::uint32_t>(node);
+    const std::int32_t middle = grow(i);
+    ++time_;
+    if (middle < 0) continue;
+    // i keeps its active mark so that set_active does not queue it twice.
+    active_[i] = 1;
+    current = node;
+    flow += augment(middle);
+    for (std::size_t k = 0; k < orphans_.size(); ++k) adopt(orphans_[k]);
+    orphans_.clear();
   }
-  mark_sink_side(sink_side_);
+  mark_sink_side();
   return flow;
 }
 

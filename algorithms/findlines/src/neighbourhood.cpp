@@ -28,20 +28,20 @@ void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size
   const bool along_x = (max_x - min_x) >= (max_y - min_y);
   const auto key = [&](std::uint32_t i) { return along_x ? points[i].x : points[i].y; };
 
-  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t>& order = out.scratch.order;
+  order.resize(n);
   std::iota(order.begin(), order.end(), 0U);
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
 
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  pairs.reserve(n * (k + scan_order));
+  auto& pairs = out.scratch.pairs;
+  pairs.clear();
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::size_t d = 1; d <= scan_order && i + d < n; ++d) {
       pairs.emplace_back(i, static_cast<std::uint32_t>(i + d));
     }
   }
-  std::vector<std::pair<double, std::uint32_t>> best;  // max-heap on squared distance
-  best.reserve(k + 1);
+  auto& best = out.scratch.best;  // max-heap on squared distance
   for (std::size_t r = 0; r < n && k > 0; ++r) {
     const std::uint32_t i = order[r];
     best.clear();
@@ -98,7 +98,8 @@ void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.adjacent.resize(out.offsets[n]);
   out.adjacent_weight.resize(out.offsets[n]);
-  std::vector<std::uint32_t> fill(out.offsets.begin(), out.offsets.end() - 1);
+  std::vector<std::uint32_t>& fill = out.scratch.fill;
+  fill.assign(out.offsets.begin(), out.offsets.end() - 1);
   for (const auto& e : out.edges) {
     out.adjacent[fill[e.p]] = e.q;
     out.adjacent_weight[fill[e.p]++] = e.weight;

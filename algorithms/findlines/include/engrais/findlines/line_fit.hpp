@@ -2,6 +2,7 @@
 // (fewer than two points, coincident points, a vertical set) yield no line at all.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <span>
 
@@ -23,7 +24,22 @@ struct FitOptions {
 // that distant points do not lose precision.
 class LineAccumulator {
  public:
-  void add(const geometry::Point2& p, double weight = 1.0);
+  // Inline: the engine adds every point to a line several times per iteration.
+  void add(const geometry::Point2& p, double weight = 1.0) {
+    if (!(weight > 0.0) || !std::isfinite(p.x) || !std::isfinite(p.y)) return;
+    if (n_ == 0) {
+      ox_ = p.x;
+      oy_ = p.y;
+    }
+    const double x = p.x - ox_, y = p.y - oy_;
+    ++n_;
+    w_ += weight;
+    sx_ += weight * x;
+    sy_ += weight * y;
+    sxx_ += weight * x * x;
+    sxy_ += weight * x * y;
+    syy_ += weight * y * y;
+  }
   void clear() { *this = LineAccumulator{}; }
   double total_weight() const { return w_; }
   std::size_t count() const { return n_; }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "engrais/geometry/types.hpp"
@@ -25,6 +26,14 @@ struct Neighbourhood {
   std::vector<double> adjacent_weight;
 
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+
+  // Buffers of the construction, kept so that one call per scan allocates nothing.
+  struct Scratch {
+    std::vector<std::uint32_t> order;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<std::pair<double, std::uint32_t>> best;
+    std::vector<std::uint32_t> fill;
+  } scratch;
 };
 
 // q is in N(p) when q is among the k nearest points of p or p among those of q, or when the two
