@@ -238,6 +238,14 @@ TEST(Factory, ValidatesParamsNamingTheField) {
   p = {};
   p.population_size = 100;  // rgoppni keeps one bit per line
   EXPECT_THROW(make_line_extractor("rgoppni", p), std::invalid_argument);
+  p = {};
+  p.neighbourhood_k = 17;  // the neighbourhood keeps at most 16 per point
+  try {
+    make_line_extractor("pearl", p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("neighbourhood_k"), std::string::npos);
+  }
 }
 
 TEST(Ruby, RemembersTheLastCallsLinesUntilReset) {

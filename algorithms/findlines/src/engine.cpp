@@ -75,8 +75,6 @@ void Engine::prepare(std::span<const geometry::Point2> raw) {
       point_side_[p] = points_[p].y - s * points_[p].x >= 0.0 ? 1 : -1;
     }
   }
-  side_column_.resize(n);
-  for (std::size_t p = 0; p < n; ++p) side_column_[p] = static_cast<double>(point_side_[p]);
   models_.clear();
   if (variant_.persistent) {
     for (Model m : carried_) {
@@ -273,9 +271,10 @@ void Engine::assign() {
   const std::size_t n = points_.size();
   const std::size_t m = models_.size();
   const double limit = params_.outlier_distance;
-  // Line by line over all points (not point by point over all lines): the inner loop is then
-  // branch-free over columns and vectorises; each point still sees the lines in index order and
-  // keeps the first strictly nearest, so the labels are those of the point-major loop.
+  // Line by line over all points (not point by point over all lines): the inner loop runs over
+  // the point columns with the line in registers (rgoppni's, branch-free, vectorises); each point
+  // still sees the lines in index order and keeps the first strictly nearest, so the labels are
+  // those of the point-major loop.
   const double* px = px_.data();
   const double* py = py_.data();
   const int* side = point_side_.data();
@@ -296,36 +295,23 @@ void Engine::assign() {
     }
   } else if (!(warm_ && labelling_ == Labelling::kAlphaExpansion)) {
     // The greedy labelling: the whole of it, or the expansion's starting point on a cold start.
-    // The running label is kept as a double beside the distance so that the loop stays in one
-    // register type (the labels are small integers, exact in a double).
     nearest_.assign(n, limit);
-    nearest_label_.assign(n, static_cast<double>(kOutlierLabel));
     double* nearest = nearest_.data();
-    double* best = nearest_label_.data();
+    std::int32_t* label = label_.data();
+    for (std::size_t p = 0; p < n; ++p) label[p] = kOutlierLabel;
     for (std::size_t j = 0; j < m; ++j) {
       const Model& model = models_[j];
       const double nx = model.nx, ny = model.ny, c = model.c;
-      const auto index = static_cast<double>(j);
-      if (model.side == 0) {
-        for (std::size_t p = 0; p < n; ++p) {
-          const double d = std::abs(nx * px[p] + ny * py[p] + c);
-          const double before = nearest[p];
-          best[p] = d < before ? index : best[p];
-          nearest[p] = d < before ? d : before;
-        }
-      } else {
-        const auto model_side = static_cast<double>(model.side);
-        const double* sides = side_column_.data();
-        for (std::size_t p = 0; p < n; ++p) {
-          const double d = std::abs(nx * px[p] + ny * py[p] + c);
-          const double before = nearest[p];
-          const bool take = (sides[p] == model_side) & (d < before);
-          best[p] = take ? index : best[p];
-          nearest[p] = take ? d : before;
+      const int model_side = model.side;
+      const auto index = static_cast<std::int32_t>(j);
+      for (std::size_t p = 0; p < n; ++p) {
+        const double d = std::abs(nx * px[p] + ny * py[p] + c);
+        if (d < nearest[p] && (model_side == 0 || model_side == side[p])) {
+          nearest[p] = d;
+          label[p] = index;
         }
       }
     }
-    for (std::size_t p = 0; p < n; ++p) label_[p] = static_cast<std::int32_t>(best[p]);
   }
   if (!variant_.shared_points) {
     if (labelling_ == Labelling::kAlphaExpansion && m > 0) {

@@ -2,6 +2,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engrais/findlines/neighbourhood.hpp"
 #include "engrais/findlines/params.hpp"
 
 namespace engrais::findlines {
@@ -41,6 +42,7 @@ void Params::validate() const {
   require(non_negative(stem_radius), "stem_radius", "must be finite and >= 0");
   require(non_negative(cluster_epsilon), "cluster_epsilon", "must be finite and >= 0");
   require(neighbourhood_k >= 1, "neighbourhood_k", "must be >= 1");
+  require(neighbourhood_k <= kMaxNeighbourhoodK, "neighbourhood_k", "must be <= 16");
   require(alpha_max_cycles >= 1, "alpha_max_cycles", "must be >= 1");
 }
 

@@ -5,12 +5,14 @@
 
 #include <cstdint>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "engrais/geometry/types.hpp"
 
 namespace engrais::findlines {
+
+// The most neighbours per point build_knn_neighbourhood keeps (it holds them in a fixed array).
+inline constexpr std::size_t kMaxNeighbourhoodK = 16;
 
 struct NeighbourEdge {
   std::uint32_t p = 0;  // p < q
@@ -30,8 +32,7 @@ struct Neighbourhood {
   // Buffers of the construction, kept so that one call per scan allocates nothing.
   struct Scratch {
     std::vector<std::uint32_t> order;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    std::vector<std::pair<double, std::uint32_t>> best;
+    std::vector<std::uint64_t> rows;  // pair bits, ceil(n / 64) words per point
     std::vector<std::uint32_t> fill;
   } scratch;
 };
