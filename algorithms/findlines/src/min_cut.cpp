@@ -221,12 +221,16 @@ double MinCut::solve() {
   orphans_.clear();
   time_ = 0;
   double flow = through_flow_;
+  // Only the sink tree is grown at first: the source roots wait for it. In an expansion move
+  // most vertices keep their label (a source arc) and few gain (a sink arc); growing the source
+  // tree too would fill it with vertices that cannot reach the sink, for nothing. Every augmenting
+  // path still reaches the sink tree, which grows over all the vertices that can reach the sink.
   for (std::uint32_t u = 0; u < nodes_; ++u) {
     if (terminal_[u] == 0.0) continue;
     parent_[u] = kTerminal;
     in_sink_tree_[u] = terminal_[u] < 0.0 ? 1 : 0;
     depth_[u] = 1;
-    set_active(u);
+    if (terminal_[u] < 0.0) set_active(u);
   }
   std::int32_t current = -1;  // the vertex that found the last path is grown again first
   for (;;) {
@@ -249,7 +253,13 @@ double MinCut::solve() {
     for (std::size_t k = 0; k < orphans_.size(); ++k) adopt(orphans_[k]);
     orphans_.clear();
   }
-  mark_sink_side();
+  // With no active vertex left, the sink tree holds every vertex that can reach the sink: a
+  // vertex with a residual arc into the tree was added to it when the tree grew, or re-activated
+  // its neighbour when it was freed as an orphan.
+  sink_side_.resize(nodes_);
+  for (std::uint32_t u = 0; u < nodes_; ++u) {
+    sink_side_[u] = parent_[u] != kFree && in_sink_tree_[u] != 0 ? 1 : 0;
+  }
   return flow;
 }
 

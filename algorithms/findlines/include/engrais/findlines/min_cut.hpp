@@ -4,9 +4,10 @@
 // boykov_kolmogorov_max_flow on an adjacency_list spending ~45 % of Pearl's time in malloc/free
 // (one vector per vertex, property maps and queues rebuilt for every cut) and ~25 % building the
 // graph, for cuts of ~25 vertices of which a Pearl call solves ~180. This one keeps flat arrays
-// across cuts (no allocation once warm) and runs the same Boykov-Kolmogorov algorithm (two search
+// across cuts (no allocation once warm) and runs the same Boykov-Kolmogorov algorithm (search
 // trees grown from the terminals and repaired after each augmentation, terminal arcs as one
-// residual per vertex). It replaced a Dinic version on the same arrays: on the dense field's
+// residual per vertex), growing the sink tree only until an orphan re-activates the source side
+// (see solve()). It replaced a Dinic version on the same arrays: on the dense field's
 // ~340-point Pearl calls (~107 cuts each) Dinic spent ~125,000 instructions per cut, mostly in
 // its depth-first pushes over ~3 level graphs per cut (callgrind). The tests check it against
 // Boost's max-flow on random graphs.
