@@ -83,11 +83,13 @@ void greedy_labelling(const LabellingProblem& problem, std::span<std::int32_t> l
 
 struct AlphaExpansion::Impl {
   std::vector<Normal> normals;
-  std::vector<double> current_cost;     // D_p(L(p))
-  std::vector<std::int32_t> node_of;    // graph vertex of point p, -1 when not in the band
-  std::vector<std::uint32_t> band;      // points in the graph
-  std::vector<double> alpha_cost;       // D_p(alpha) for band points
-  std::vector<double> cost0, cost1;     // unary cost of keeping / switching, per band point
+  std::vector<double> current_cost;   // D_p(L(p))
+  std::vector<std::int32_t> node_of;  // graph vertex of point p, -1 when not in the band
+  std::vector<std::uint32_t> band;    // points in the graph
+  std::vector<double> alpha_cost;     // D_p(alpha) for band points
+  // Unary cost of keeping / switching, per band point; sized once per run to every point, so
+  // that no move pays for resizing (zero-filling) them.
+  std::vector<double> cost0, cost1;
   std::vector<std::size_t> settled_at;  // per label + 1: move count when it last changed nothing
   MinCut cut;
 
@@ -108,13 +110,20 @@ void AlphaExpansion::Impl::find_admissible(const LabellingProblem& pr) {
   admissible_offsets.assign(1, 0);
   admissible_point.clear();
   admissible_cost.clear();
-  for (std::int32_t label = kOutlierLabel; label < static_cast<std::int32_t>(normals.size());
-       ++label) {
+  // L_empty takes every point (data_cost's first case).
+  for (std::size_t p = 0; p < n; ++p) {
+    admissible_point.push_back(static_cast<std::uint32_t>(p));
+    admissible_cost.push_back(pr.outlier_penalty);
+  }
+  admissible_offsets.push_back(static_cast<std::uint32_t>(admissible_point.size()));
+  // A line takes the points closer than outlier_distance (data_cost's last case, inlined: this
+  // loop runs over every label and point once per run).
+  for (const Normal& line : normals) {
     for (std::size_t p = 0; p < n; ++p) {
-      const double c = data_cost(pr, normals, p, label);
-      if (!std::isfinite(c)) continue;
+      const double d = line.distance(pr.points[p]);
+      if (!(d < pr.outlier_distance)) continue;
       admissible_point.push_back(static_cast<std::uint32_t>(p));
-      admissible_cost.push_back(c);
+      admissible_cost.push_back(d);
     }
     admissible_offsets.push_back(static_cast<std::uint32_t>(admissible_point.size()));
   }
@@ -141,41 +150,44 @@ bool AlphaExpansion::Impl::expand(const LabellingProblem& pr, std::span<std::int
 bool AlphaExpansion::Impl::cut_band(const LabellingProblem& pr, std::span<std::int32_t> labels,
                                     std::int32_t alpha) {
   const std::size_t m = band.size();
-  cost0.assign(m, 0.0);
-  cost1.assign(m, 0.0);
   // The pair arcs go straight into the graph; when no point gains (below) it is dropped unused.
   cut.reset(static_cast<std::uint32_t>(m));
   const Neighbourhood* nb = pr.neighbourhood;
   for (std::size_t i = 0; i < m; ++i) {
     const std::uint32_t p = band[i];
-    cost0[i] += current_cost[p];
-    cost1[i] += alpha_cost[i];
-    if (nb == nullptr) continue;
-    for (std::uint32_t a = nb->offsets[p]; a < nb->offsets[p + 1]; ++a) {
-      const std::uint32_t q = nb->adjacent[a];
-      const double w = nb->adjacent_weight[a];
-      const std::int32_t jq = node_of[q];
-      if (jq >= 0) {
-        if (q < p) continue;  // each pair once
-        // The Potts term on the move variables (x = 1: switch to alpha), with no unary part
-        // for neighbours that agree, so that only real gains reach the sink:
-        //   same label:      w |x_p - x_q|          -> arcs p -> q and q -> p of w
-        //   different labels: w (1 - x_p x_q) = w (1 - x_p) + w x_p (1 - x_q)
-        //                                          -> w on keeping p, arc q -> p of w
-        const auto j = static_cast<std::uint32_t>(jq);
-        const auto self = static_cast<std::uint32_t>(i);
-        if (labels[p] == labels[q]) {
-          cut.add_edge(self, j, w, w);
+    const std::int32_t label_p = labels[p];
+    double keep = current_cost[p];
+    double take = alpha_cost[i];
+    if (nb != nullptr) {
+      const auto self = static_cast<std::uint32_t>(i);
+      for (std::uint32_t a = nb->offsets[p]; a < nb->offsets[p + 1]; ++a) {
+        const std::uint32_t q = nb->adjacent[a];
+        const double w = nb->adjacent_weight[a];
+        const std::int32_t label_q = labels[q];
+        const std::int32_t jq = node_of[q];
+        if (jq >= 0) {
+          if (q < p) continue;  // each pair once
+          // The Potts term on the move variables (x = 1: switch to alpha), with no unary part
+          // for neighbours that agree, so that only real gains reach the sink:
+          //   same label:      w |x_p - x_q|          -> arcs p -> q and q -> p of w
+          //   different labels: w (1 - x_p x_q) = w (1 - x_p) + w x_p (1 - x_q)
+          //                                          -> w on keeping p, arc q -> p of w
+          const auto j = static_cast<std::uint32_t>(jq);
+          if (label_p == label_q) {
+            cut.add_edge(self, j, w, w);
+          } else {
+            keep += w;
+            cut.add_edge(j, self, w, 0.0);
+          }
         } else {
-          cost0[i] += w;
-          cut.add_edge(j, self, w, 0.0);
+          // q keeps its label during this move (it is alpha already or may not take alpha).
+          if (label_p != label_q) keep += w;
+          if (alpha != label_q) take += w;
         }
-      } else {
-        // q keeps its label during this move (it is alpha already or may not take alpha).
-        if (labels[p] != labels[q]) cost0[i] += w;
-        if (alpha != labels[q]) cost1[i] += w;
       }
     }
+    cost0[i] = keep;
+    cost1[i] = take;
   }
   // Every pairwise term is a non-negative arc, so a move can only pay off when some point gains
   // by switching on its own: with no i -> sink arc nothing reaches the sink and the cut keeps
@@ -224,6 +236,8 @@ ExpansionStats AlphaExpansion::run(const LabellingProblem& problem, std::span<st
   const std::size_t n = labels.size();
   s.current_cost.resize(n);
   s.node_of.assign(n, -1);
+  s.cost0.resize(n);
+  s.cost1.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
     double c = data_cost(problem, s.normals, p, labels[p]);
     if (!std::isfinite(c)) {
