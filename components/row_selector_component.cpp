@@ -42,6 +42,9 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
   s.init_samples = read_count(sel, "init_samples", s.init_samples);
   s.init_max_slope = sel.get<double>("init_max_slope", s.init_max_slope);
   s.init_opposite_tolerance = sel.get<double>("init_opposite_tolerance", s.init_opposite_tolerance);
+  s.init_min_support = sel.get<double>("init_min_support", s.init_min_support);
+  sel.check(s.init_min_support >= 0 && s.init_min_support <= 1, "init_min_support",
+            "must be in [0, 1]");
   s.delta_start = sel.get<double>("delta_start", s.delta_start);
   s.delta_step = sel.get<double>("delta_step", s.delta_step);
   s.delta_max = sel.get<double>("delta_max", s.delta_max);

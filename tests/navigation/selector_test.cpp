@@ -38,6 +38,27 @@ TEST(Selector, InitialisesOverTenSamples) {
   EXPECT_NEAR(sel.lines[0].line.intercept - sel.lines[1].line.intercept, sel.row_spacing, 1e-9);
 }
 
+TEST(Selector, InitialisationIgnoresSparseLinesNearTheRobot) {
+  // rgoppni on engrais2 seed 14: besides the two lane rows (~250 points each, +0.47 and
+  // -0.50 m) the finder returned a 4-6 point line 0.2 m right of the robot. As the closest pair
+  // it made the spacing 0.67 m instead of 0.97 m, which tracking could never correct.
+  nav::Selector s;
+  for (int i = 0; i < 10; ++i)
+    s.update({navtest::line(0.0, 0.47, 0.5, 4.0, 220), navtest::line(0.0, -0.5, 0.5, 4.0, 250),
+              navtest::line(0.0, 1.5, 0.5, 4.0, 130), navtest::line(-0.07, -0.2, 2.7, 4.0, 6)});
+  const auto& sel = s.selection();
+  ASSERT_EQ(sel.status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(sel.row_spacing, 0.97, 1e-9);
+  EXPECT_NEAR(sel.lines[2].line.intercept, -0.5, 1e-12);
+  // Support is compared per side: a row with a quarter of the other side's points still counts
+  // (weeds thin rows of engrais4, a row seen by both lidars has twice the points).
+  nav::Selector t;
+  for (int i = 0; i < 10; ++i)
+    t.update({navtest::line(0.0, 0.5, 0.5, 4.0, 100), navtest::line(0.0, -0.5, 0.5, 4.0, 430)});
+  EXPECT_EQ(t.selection().status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(t.selection().row_spacing, 1.0, 1e-9);
+}
+
 TEST(Selector, SelectsLeftToRightAndFollowsMotion) {
   auto s = initialised();
   const auto& sel = s.update(rows(1.2, 0.1, 0.05));

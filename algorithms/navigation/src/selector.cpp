@@ -69,6 +69,17 @@ void Selector::initialise(const geometry::LineList& c) {
   const geometry::Line* best_left = nullptr;
   const geometry::Line* best_right = nullptr;
   double best = std::numeric_limits<double>::infinity();
+  // Best support on each side of the robot (left: intercept > 0), among near-horizontal lines.
+  std::size_t max_left = 0, max_right = 0;
+  for (const auto& l : c) {
+    if (!(std::abs(l.slope) < params_.init_max_slope)) continue;
+    auto& m = l.intercept > 0.0 ? max_left : max_right;
+    m = std::max(m, l.support);
+  }
+  const auto weak = [&](const geometry::Line& l) {
+    const std::size_t m = l.intercept > 0.0 ? max_left : max_right;
+    return static_cast<double>(l.support) < params_.init_min_support * static_cast<double>(m);
+  };
   for (std::size_t i = 0; i < c.size(); ++i)
     for (std::size_t j = i + 1; j < c.size(); ++j) {
       const auto& p = c[i];
@@ -77,6 +88,7 @@ void Selector::initialise(const geometry::LineList& c) {
           std::abs(q.slope) >= params_.init_max_slope ||
           std::abs(p.slope - q.slope) > params_.init_same_slope)
         continue;
+      if (weak(p) || weak(q)) continue;
       if (p.intercept * q.intercept >= 0.0) continue;  // must straddle the robot
       if (std::abs(p.intercept + q.intercept) > params_.init_opposite_tolerance) continue;
       const double spacing = std::abs(p.intercept - q.intercept);

@@ -18,7 +18,17 @@ struct SelectorParams {
   double init_max_slope = 0.15;          // |a|
   double init_same_slope = 0.1;          // |a1 - a2|
   double init_opposite_tolerance = 0.4;  // m, |b1 + b2|, absolute
-  double min_row_spacing = 0.3;          // m, plausibility of an initialisation pair
+  // Each line of the pair must also be a row, not a few scattered plants that happen to
+  // align: its support must be at least init_min_support times that of the best-supported
+  // near-horizontal candidate on the same side of the robot (per side, because a row seen by
+  // both lidars has twice the points of one seen by one, and weeds thin some rows of engrais4).
+  // Without it the closest pair wins whatever its support, and on
+  // engrais2 (rows scattered by +-0.10 m) a 4-6 point line 0.2 m right of the robot beat the
+  // 250-point row at 0.5 m in most of the samples: the spacing came out 0.76 m instead of
+  // 1.0 m, beyond what refine_spacing's gate can correct, and the robot followed a lane centre
+  // 0.12 m off (rgoppni engrais2 seeds 14 and 17). 0 disables.
+  double init_min_support = 0.25;
+  double min_row_spacing = 0.3;  // m, plausibility of an initialisation pair
   double max_row_spacing = 4.0;
   double delta_start = 0.05;  // Algorithm 5's expanding tolerance
   double delta_step = 0.05;
