@@ -33,6 +33,8 @@ navigation::LaneGuidanceParams read_guidance(const Parameters& p) {
   f.offset_gate = lf.get<double>("offset_gate", f.offset_gate);
   f.angle_gate = lf.get<double>("angle_gate", f.angle_gate);
   f.max_rejects = lf.get<int>("max_rejects", f.max_rejects);
+  f.restart_min_information = lf.get<double>("restart_min_information", f.restart_min_information);
+  lf.check(f.restart_min_information >= 0, "restart_min_information", "must be >= 0");
   lf.check(f.offset_gain > 0 && f.offset_gain <= 1 && f.angle_gain > 0 && f.angle_gain <= 1,
            "offset_gain", "gains must be in (0, 1]");
   lf.check(f.offset_gate > 0 && f.angle_gate > 0, "offset_gate", "gates must be positive");

@@ -46,6 +46,31 @@ TEST(LaneFilter, GatesOutliersAndRestartsWhenTheyPersist) {
   EXPECT_EQ(f.rejects(), 0);
 }
 
+TEST(LaneFilter, WeakMeasurementsDoNotRestartIt) {
+  // ruby on engrais4 seed 4, lane 2 near x = 24 m: the row ends ahead, a short segment behind the
+  // robot joined to a weed gave a lane 0.07 m right and 0.15 rad off, with a few percent of the
+  // usual information, for more than max_rejects periods; restarting on it crushed a crop.
+  nav::LaneFilterParams p;
+  p.max_rejects = 2;
+  nav::LaneFilter f(p);
+  for (int i = 0; i < 5; ++i) f.update(0.0, 0.0, 250.0);
+  for (int i = 0; i < 10; ++i) {
+    const auto e = f.update(-0.11, -0.15, 10.0);
+    EXPECT_DOUBLE_EQ(e->centre, 0.0);
+    EXPECT_DOUBLE_EQ(e->angle, 0.0);
+  }
+  // Measurements as informative as the accepted ones still restart it.
+  f.update(-0.11, -0.15, 200.0);
+  f.update(-0.11, -0.15, 200.0);
+  EXPECT_DOUBLE_EQ(f.update(-0.11, -0.15, 200.0)->centre, -0.11);
+  // With the rule disabled the weak ones restart it too.
+  p.restart_min_information = 0.0;
+  nav::LaneFilter g(p);
+  for (int i = 0; i < 5; ++i) g.update(0.0, 0.0, 250.0);
+  for (int i = 0; i < 3; ++i) g.update(-0.11, -0.15, 10.0);
+  EXPECT_DOUBLE_EQ(g.estimate()->centre, -0.11);
+}
+
 TEST(LaneFilter, DisabledPassesMeasurementsThrough) {
   nav::LaneFilterParams p;
   p.enabled = false;

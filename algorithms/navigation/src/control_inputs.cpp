@@ -64,6 +64,13 @@ std::optional<double> lane_centre(const Selection& sel) {
   return sum / weight;
 }
 
+double lane_information(const Selection& sel) {
+  double weight = 0.0;
+  for (const auto& s : sel.lines)
+    if (s.found) weight += offset_weight(s.line);
+  return weight;
+}
+
 std::optional<double> field_angle(const Selection& sel) {
   double sum = 0.0, weight = 0.0;
   for (const auto& s : sel.lines) {

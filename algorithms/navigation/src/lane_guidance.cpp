@@ -49,7 +49,7 @@ std::optional<ControlInputs> LaneGuidance::update(double time, int motion, const
   std::optional<ControlInputs> lane;
   if (motion != 0) {
     if (last_time_) filter_.predict(last_command, time - *last_time_);
-    const auto est = filter_.update(lane_centre(sel), field_angle(sel));
+    const auto est = filter_.update(lane_centre(sel), field_angle(sel), lane_information(sel));
     const double half_d = 0.5 * sel.row_spacing;
     if (est && sel.row_spacing > 0.0) {
       if (const auto s = clearance_shift(sel, est->centre, est->angle, motion, points))

@@ -34,6 +34,9 @@ double implied_lane_centre(const Selection& sel, std::size_t slot);
 // none is found or the row spacing is unknown.
 std::optional<double> lane_centre(const Selection& sel);
 
+// Sum of offset_weight() over the found slots (the weight behind lane_centre()); 0 when none.
+double lane_information(const Selection& sel);
+
 // slope_weight()-weighted mean of atan(slope) over the lines found this cycle; nullopt when
 // none.
 std::optional<double> field_angle(const Selection& sel);
