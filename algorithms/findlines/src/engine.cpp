@@ -208,11 +208,11 @@ void Engine::fuse() {
   // The lines do not move inside the pair loop: compare them as columns, not 100-byte models.
   slope_.resize(m);
   intercept_.resize(m);
-  remap_.resize(m);  // the side, as scratch
+  side_.resize(m);
   for (std::size_t j = 0; j < m; ++j) {
     slope_[j] = models_[j].a;
     intercept_[j] = models_[j].b;
-    remap_[j] = models_[j].side;
+    side_[j] = models_[j].side;
   }
   const double max_slope = params_.same_slope_threshold;
   const double max_intercept = params_.same_intercept_threshold;
@@ -220,9 +220,9 @@ void Engine::fuse() {
   for (std::size_t i = 0; i < m; ++i) {
     if (!flags_[i]) continue;
     const double ai = slope_[i], bi = intercept_[i];
-    const std::int32_t si = remap_[i];
+    const int si = side_[i];
     for (std::size_t j = i + 1; j < m; ++j) {
-      if (!flags_[j] || remap_[j] != si || std::abs(ai - slope_[j]) > max_slope ||
+      if (!flags_[j] || side_[j] != si || std::abs(ai - slope_[j]) > max_slope ||
           std::abs(bi - intercept_[j]) > max_intercept) {
         continue;
       }

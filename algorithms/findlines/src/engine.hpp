@@ -62,9 +62,6 @@ class Engine {
   void build_pools();
   void populate();
   void sample_from(const std::vector<std::uint32_t>& pool, std::size_t count, int side);
-  bool may_take(const Model& m, std::size_t p) const {
-    return m.side == 0 || m.side == point_side_[p];
-  }
   void fuse();
   void assign();
   void update_stats();
@@ -108,6 +105,7 @@ class Engine {
   std::vector<double> nearest_label_;      // assign: and its index
   std::vector<double> side_column_;        // point_side_ as doubles
   std::vector<double> slope_, intercept_;  // fuse: the models' lines as columns
+  std::vector<int> side_;
   std::vector<char> absorbed_;
   std::vector<char> flags_;
   std::vector<LineAccumulator> acc_;

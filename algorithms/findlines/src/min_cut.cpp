@@ -188,28 +188,6 @@ void MinCut::adopt(std::uint32_t i) {
   }
 }
 
-void MinCut::mark_sink_side() {
-  sink_side_.assign(nodes_, 0);
-  queue_.clear();
-  for (std::uint32_t u = 0; u < nodes_; ++u) {
-    if (terminal_[u] < 0.0) {
-      sink_side_[u] = 1;
-      queue_.push_back(u);
-    }
-  }
-  for (std::size_t k = 0; k < queue_.size(); ++k) {
-    const std::uint32_t v = queue_[k];
-    for (std::int32_t e = head_[v]; e >= 0; e = arcs_[static_cast<std::size_t>(e)].next) {
-      const std::uint32_t u = arcs_[static_cast<std::size_t>(e)].to;
-      // Arc e is v -> u; its reverse u -> v has residual capacity when u can push into v.
-      if (!sink_side_[u] && arcs_[static_cast<std::size_t>(e) ^ 1U].residual > 0.0) {
-        sink_side_[u] = 1;
-        queue_.push_back(u);
-      }
-    }
-  }
-}
-
 double MinCut::solve() {
   parent_.assign(nodes_, kFree);
   in_sink_tree_.assign(nodes_, 0);

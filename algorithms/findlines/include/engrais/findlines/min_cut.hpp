@@ -63,7 +63,6 @@ class MinCut {
   std::int32_t grow(std::uint32_t node);
   double augment(std::int32_t middle);  // returns the flow pushed
   void adopt(std::uint32_t orphan);
-  void mark_sink_side();
 
   struct Arc {
     double residual;
@@ -84,7 +83,6 @@ class MinCut {
   std::vector<std::uint32_t> active_queue_;
   std::size_t active_head_ = 0;
   std::vector<std::uint32_t> orphans_;
-  std::vector<std::uint32_t> queue_;
   std::vector<char> sink_side_;
 };
 
