@@ -175,4 +175,12 @@ TEST(Selector, RejectsOddLineCount) {
   EXPECT_THROW(nav::Selector{p}, std::invalid_argument);
 }
 
+TEST(Selector, RejectsAnInitMinSupportOutsideZeroToOne) {
+  nav::SelectorParams p;
+  p.init_min_support = 1.5;
+  EXPECT_THROW(nav::Selector{p}, std::invalid_argument);
+  p.init_min_support = -0.1;
+  EXPECT_THROW(nav::Selector{p}, std::invalid_argument);
+}
+
 }  // namespace

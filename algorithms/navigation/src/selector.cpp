@@ -38,6 +38,8 @@ Selector::Selector(SelectorParams params) : params_(params) {
     throw std::invalid_argument("selector: num_lines must be even and >= 2, got " +
                                 std::to_string(params_.num_lines));
   if (params_.init_samples == 0) throw std::invalid_argument("selector: init_samples must be > 0");
+  if (!(params_.init_min_support >= 0.0 && params_.init_min_support <= 1.0))
+    throw std::invalid_argument("selector: init_min_support must be in [0, 1]");
   if (!(params_.delta_start > 0.0) || !(params_.delta_step > 0.0) ||
       params_.delta_max < params_.delta_start)
     throw std::invalid_argument("selector: delta_start/delta_step/delta_max inconsistent");
