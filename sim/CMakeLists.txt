@@ -2,6 +2,7 @@
 add_library(engrais_sim
   src/field.cpp
   src/field_generator.cpp
+  src/field_spec.cpp
   src/plant_index.cpp
   src/lidar.cpp
   src/robot.cpp

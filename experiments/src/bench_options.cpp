@@ -87,7 +87,8 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
                  "comma-separated list (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni)");
   app.add_option(
       "--fields", fields,
-      "comma-separated engrais1..engrais4 or CSV paths (default: engrais1,...,engrais4)");
+      "comma-separated engrais1..engrais4, CSV paths or generated:engraisN[:SEED] (a new field "
+      "drawn with paper field N's rule; default: engrais1,...,engrais4)");
   app.add_option("--seeds", seeds, "runs per algorithm and field")->capture_default_str();
   app.add_option("--first-seed", first_seed, "seed of the first run; then +1, +2, ...")
       ->capture_default_str();

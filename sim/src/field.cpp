@@ -200,6 +200,7 @@ std::filesystem::path resolve_field_path(std::string_view name_or_path,
 }
 
 Field load_field(std::string_view name_or_path, const std::filesystem::path& fields_dir) {
+  if (is_generated_field_spec(name_or_path)) return generated_field(name_or_path);
   const auto path = resolve_field_path(name_or_path, fields_dir);
   return load_field_csv(path, paper_field_layout(path.stem().string()));
 }

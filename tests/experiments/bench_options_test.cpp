@@ -73,6 +73,15 @@ TEST(BenchOptions, AcceptsFieldCsv) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(BenchOptions, AcceptsGeneratedFields) {
+  const auto o = parse({"--out", "d", "--fields", "engrais4,generated:engrais4:3"});
+  ASSERT_EQ(o.fields.size(), 2U);
+  EXPECT_EQ(o.fields[1].spec, "generated:engrais4:3");
+  EXPECT_EQ(o.fields[1].field.name, "engrais4-gen3");
+  EXPECT_NE(error_of({"--out", "d", "--fields", "generated:engrais9"}).find("'generated:engrais9'"),
+            std::string::npos);
+}
+
 TEST(BenchOptions, RejectsBadArguments) {
   EXPECT_NE(error_of({}).find("--out"), std::string::npos);
   EXPECT_NE(

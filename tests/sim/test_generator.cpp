@@ -214,3 +214,39 @@ TEST(Generator, CustomParametersAndErrors) {
   p.row_spacing = -1;
   EXPECT_THROW(es::generate_field(p, rng), std::invalid_argument);
 }
+
+TEST(GeneratedFieldSpec, DrawsWithThePaperRuleAndSeed) {
+  std::mt19937_64 rng(7);
+  const es::Field direct = es::generate_field(es::paper_generator_params(3), rng);
+  const es::Field f = es::load_field("generated:engrais3:7", kFields);
+  EXPECT_EQ(f.name, "engrais3-gen7");
+  EXPECT_EQ(f.source, "generated");
+  ASSERT_EQ(f.plants.size(), direct.plants.size());
+  for (std::size_t i = 0; i < f.plants.size(); ++i) {
+    EXPECT_EQ(f.plants[i].x, direct.plants[i].x);
+    EXPECT_EQ(f.plants[i].y, direct.plants[i].y);
+  }
+  expect_rule(f, 3, "generated:engrais3:7");
+  EXPECT_EQ(es::load_field("generated:engrais2", kFields).name, "engrais2-gen1");
+  EXPECT_NE(es::load_field("generated:engrais2:2", kFields).plants[0].x,
+            es::load_field("generated:engrais2:3", kFields).plants[0].x);
+}
+
+TEST(GeneratedFieldSpec, MalformedSpecsAreNamed) {
+  const auto error_of = [](const std::string& spec) -> std::string {
+    try {
+      es::load_field(spec, kFields);
+    } catch (const es::FieldError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error_of("generated:engrais5:1").find("unknown generation rule 'engrais5'"),
+            std::string::npos);
+  EXPECT_NE(error_of("generated:").find("unknown generation rule ''"), std::string::npos);
+  EXPECT_NE(error_of("generated:engrais2:x7").find("seed 'x7'"), std::string::npos);
+  EXPECT_NE(error_of("generated:engrais2:-1").find("seed '-1'"), std::string::npos);
+  EXPECT_NE(error_of("generated:engrais2:").find("seed ''"), std::string::npos);
+  EXPECT_NE(error_of("generated:engrais2:3:4").find("generated:engrais2:3:4:0:"),
+            std::string::npos);
+}

@@ -75,8 +75,14 @@ std::optional<FieldLayout> paper_field_layout(std::string_view name);
 std::filesystem::path resolve_field_path(std::string_view name_or_path,
                                          const std::filesystem::path& fields_dir);
 
-// Resolves and loads. A paper field (by name, or by a file named engrais1..4.csv) gets its
-// nominal layout; any other file gets the derived one.
+// `generated:RULE[:SEED]` (RULE engrais1..engrais4, SEED 1 when omitted): a new field drawn with
+// that paper field's generation rule (field_generator.hpp) from std::mt19937_64(SEED), named
+// RULE-genSEED (e.g. engrais3-gen7). Throws FieldError naming the spec when it is malformed.
+bool is_generated_field_spec(std::string_view spec);
+Field generated_field(std::string_view spec);
+
+// Resolves and loads, or generates (above) for a `generated:` spec. A paper field (by name, or by
+// a file named engrais1..4.csv) gets its nominal layout; any other file gets the derived one.
 Field load_field(std::string_view name_or_path, const std::filesystem::path& fields_dir);
 
 // Writes the plant list in the same CSV format (round-trips through parse_field_csv).
