@@ -102,8 +102,6 @@ class Engine {
   std::vector<int> point_side_;  // +1 / -1 for the split variants, 0 otherwise
   std::vector<std::int32_t> remap_, into_;
   std::vector<double> nearest_;            // assign: distance to the best line so far, per point
-  std::vector<double> nearest_label_;      // assign: and its index
-  std::vector<double> side_column_;        // point_side_ as doubles
   std::vector<double> slope_, intercept_;  // fuse: the models' lines as columns
   std::vector<int> side_;
   std::vector<char> absorbed_;
