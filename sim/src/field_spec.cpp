@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cstdint>
 #include <random>
 #include <string>
 

@@ -123,3 +123,18 @@ TEST(BenchGrid, TinyRealGridIsReproducible) {
   EXPECT_NE(report.find("| lanes per run | 1 ("), std::string::npos);
   std::filesystem::remove_all(base);
 }
+
+// A generated field goes through the whole grid like a paper field, under its own name, with
+// no paper figure to compare with.
+TEST(BenchGrid, RunsAGeneratedField) {
+  const auto base = std::filesystem::temp_directory_path() / "engrais_bench_grid_generated";
+  std::filesystem::remove_all(base);
+  ASSERT_EQ(run_bench("--out " + base.string() +
+                      " --algorithms rgop --fields generated:engrais3:5 --seeds 1 --lanes 1"),
+            0);
+  const std::string runs = slurp(base / "runs.csv");
+  EXPECT_NE(runs.find("rgop,engrais3-gen5,1,1,0,1,"), std::string::npos) << runs;
+  EXPECT_TRUE(std::filesystem::exists(base / "trajectories_engrais3-gen5.svg"));
+  EXPECT_EQ(slurp(base / "report.md").find("(paper"), std::string::npos);
+  std::filesystem::remove_all(base);
+}
