@@ -1,8 +1,8 @@
-// engrais::RowFsm: the row-end state machine (seed 3.6) and its lane guidance (lane filter,
-// wheel clearance, ratio gain). Each row selection opens a control period; while following a
-// lane the FSM asks the lane controller (engrais::FuzzyController) for the wheels and finishes
-// the period on its answer, otherwise at once. Publishes the wheel command, the navigation state
-// and, after a lane change, the lane shift the row selector must apply.
+// engrais::RowFsm: the row-end state machine and its lane guidance (the selection's lane
+// estimate, wheel clearance, ratio gain). Each row selection opens a control period; while
+// following a lane the FSM asks the lane controller (engrais::FuzzyController) for the wheels and
+// finishes the period on its answer, otherwise at once. Publishes the wheel command and the
+// navigation state.
 //
 // On one host the request and the answer are delivered at the period's own time, so the loop
 // closes within the period; across hosts the wheel command leaves one round trip later. An
@@ -24,21 +24,6 @@ navigation::LaneGuidanceParams read_guidance(const Parameters& p) {
   navigation::LaneGuidanceParams g;
   g.ratio_gain = p.get<double>("ratio_gain", g.ratio_gain);
   p.check(g.ratio_gain > 0, "ratio_gain", "must be positive");
-
-  const Parameters lf = p.child("lane_filter");
-  auto& f = g.lane_filter;
-  f.enabled = lf.get<bool>("enabled", f.enabled);
-  f.offset_gain = lf.get<double>("offset_gain", f.offset_gain);
-  f.angle_gain = lf.get<double>("angle_gain", f.angle_gain);
-  f.offset_gate = lf.get<double>("offset_gate", f.offset_gate);
-  f.angle_gate = lf.get<double>("angle_gate", f.angle_gate);
-  f.max_rejects = lf.get<int>("max_rejects", f.max_rejects);
-  f.restart_min_information = lf.get<double>("restart_min_information", f.restart_min_information);
-  lf.check(f.restart_min_information >= 0, "restart_min_information", "must be >= 0");
-  lf.check(f.offset_gain > 0 && f.offset_gain <= 1 && f.angle_gain > 0 && f.angle_gain <= 1,
-           "offset_gain", "gains must be in (0, 1]");
-  lf.check(f.offset_gate > 0 && f.angle_gate > 0, "offset_gate", "gates must be positive");
-  lf.check(f.max_rejects >= 0, "max_rejects", "must be >= 0");
 
   const Parameters cl = p.child("clearance");
   auto& c = g.clearance;
@@ -68,7 +53,6 @@ navigation::FsmParams read_fsm(const Parameters& fsm) {
   f.turn_clearance = fsm.get<double>("turn_clearance", f.turn_clearance);
   f.turn_begin_angle = fsm.get<double>("turn_begin_angle", f.turn_begin_angle);
   f.turn_merge_angle = fsm.get<double>("turn_merge_angle", f.turn_merge_angle);
-  f.mid_centre_tolerance = fsm.get<double>("mid_centre_tolerance", f.mid_centre_tolerance);
   f.mid_centre_precision = fsm.get<double>("mid_centre_precision", f.mid_centre_precision);
   f.spin_speed = fsm.get<double>("spin_speed", f.spin_speed);
   f.mid_speed = fsm.get<double>("mid_speed", f.mid_speed);
@@ -76,7 +60,25 @@ navigation::FsmParams read_fsm(const Parameters& fsm) {
   f.stop_dwell = fsm.get<double>("stop_dwell", f.stop_dwell);
   f.stop_timeout = fsm.get<double>("stop_timeout", f.stop_timeout);
   f.lost_timeout = fsm.get<double>("lost_timeout", f.lost_timeout);
+  f.acquire_timeout = fsm.get<double>("acquire_timeout", f.acquire_timeout);
+  fsm.check(f.lost_timeout > 0 && f.acquire_timeout > 0, "lost_timeout",
+            "lost_timeout and acquire_timeout must be positive (s)");
+  f.slow_sigma = fsm.get<double>("slow_sigma", f.slow_sigma);
+  f.stop_sigma = fsm.get<double>("stop_sigma", f.stop_sigma);
+  fsm.check(f.slow_sigma > 0 && f.stop_sigma > f.slow_sigma, "stop_sigma",
+            "must exceed slow_sigma, both positive (m)");
+  f.min_speed_factor = fsm.get<double>("min_speed_factor", f.min_speed_factor);
+  fsm.check(f.min_speed_factor > 0 && f.min_speed_factor <= 1, "min_speed_factor",
+            "must be in (0, 1]");
   f.lane_shift_side = fsm.get<int>("lane_shift_side", f.lane_shift_side);
+  const std::string pattern = fsm.get<std::string>("pattern", "");
+  if (!pattern.empty()) {
+    try {
+      f.pattern = navigation::parse_lane_pattern(pattern);
+    } catch (const std::invalid_argument& e) {
+      fsm.fail("pattern", e.what());
+    }
+  }
   fsm.check(f.lane_shift_side == 1 || f.lane_shift_side == -1, "lane_shift_side",
             "must be +1 or -1");
   return f;
@@ -90,14 +92,11 @@ class RowFsmComponent final : public composition::Component {
       : context_(context),
         command_publisher_(context.publisher<engrais_msgs::msg::WheelCommand>("wheel_command")),
         state_publisher_(context.publisher<engrais_msgs::msg::NavState>("state")),
-        inputs_publisher_(context.publisher<engrais_msgs::msg::ControlInputs>("control_inputs")),
-        shift_publisher_(context.publisher<engrais_msgs::msg::LaneShift>("lane_shift")) {
+        inputs_publisher_(context.publisher<engrais_msgs::msg::ControlInputs>("control_inputs")) {
     const Parameters& p = context.parameters();
     navigation::ControlCycleParams params;
     params.guidance = read_guidance(p);
     params.fsm = read_fsm(p.child("fsm"));
-    // The lane filter predicts the robot's turn from the commanded wheels on the same track.
-    params.guidance.lane_filter.wheel_separation = params.fsm.wheel_separation;
     silence_timeout_ = p.get<double>("lidar_silence_timeout", 0.5);
     p.check(silence_timeout_ > 0, "lidar_silence_timeout", "must be positive (seconds)");
     frame_id_ = p.get<std::string>("frame_id", "base_link");
@@ -146,11 +145,6 @@ class RowFsmComponent final : public composition::Component {
       hold("row selection with unknown status '" + message.status() + "'");
       return;
     }
-    // After a lane change the selector must have re-indexed its slots before the FSM uses them.
-    if (message.lane_shifts() != lane_shifts_) {
-      hold("waiting for the selector to apply the lane shift");
-      return;
-    }
     stamp_ = message.header().stamp();
     lidar_silence_ = message.lidar_silence();
     const auto ask = cycle_->begin(composition::to_seconds(composition::from_stamp(stamp_)),
@@ -187,13 +181,6 @@ class RowFsmComponent final : public composition::Component {
 
   void finish(const std::optional<navigation::WheelCommand>& answer) {
     navigation::FsmOutput out = cycle_->finish(answer, measured());
-    if (out.lane_shift != 0) {
-      lane_shifts_ += out.lane_shift;
-      engrais_msgs::msg::LaneShift shift;
-      shift.header(make_header(context_.now(), frame_id_));
-      shift.lanes(out.lane_shift);
-      shift_publisher_.publish(std::move(shift));
-    }
     publish(out);
   }
 
@@ -228,6 +215,7 @@ class RowFsmComponent final : public composition::Component {
       out.command = {};
     }
     if (out.transitioned) context_.logger().info() << "-> " << state_name << ": " << out.reason;
+    if (!out.warning.empty()) context_.logger().warn(out.warning);
 
     engrais_msgs::msg::WheelCommand command;
     command.header(make_header(now, frame_id_));
@@ -252,9 +240,7 @@ class RowFsmComponent final : public composition::Component {
   composition::Publisher<engrais_msgs::msg::WheelCommand> command_publisher_;
   composition::Publisher<engrais_msgs::msg::NavState> state_publisher_;
   composition::Publisher<engrais_msgs::msg::ControlInputs> inputs_publisher_;
-  composition::Publisher<engrais_msgs::msg::LaneShift> shift_publisher_;
   std::unique_ptr<navigation::ControlCycle> cycle_;
-  std::int32_t lane_shifts_ = 0;  // sum of the lane shifts published
   // The period being closed: its stamp pairs the controller's answer with it.
   builtin_interfaces::msg::Time stamp_;
   double lidar_silence_ = 0.0;

@@ -40,8 +40,13 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
   s.num_lines = read_count(sel, "num_lines", s.num_lines);
   sel.check(s.num_lines >= 2 && s.num_lines % 2 == 0, "num_lines", "must be even and >= 2");
   s.init_samples = read_count(sel, "init_samples", s.init_samples);
-  s.init_max_slope = sel.get<double>("init_max_slope", s.init_max_slope);
-  s.init_opposite_tolerance = sel.get<double>("init_opposite_tolerance", s.init_opposite_tolerance);
+  s.init_max_angle = sel.get<double>("init_max_angle", s.init_max_angle);
+  s.init_same_angle = sel.get<double>("init_same_angle", s.init_same_angle);
+  s.init_wheel_clearance = sel.get<double>("init_wheel_clearance", s.init_wheel_clearance);
+  sel.check(s.init_max_angle > 0 && s.init_max_angle < 1.5 && s.init_same_angle > 0 &&
+                s.init_wheel_clearance >= 0,
+            "init_max_angle", "initialisation gates: 0 < init_max_angle < 1.5 rad, "
+            "init_same_angle > 0, init_wheel_clearance >= 0");
   s.init_min_support = sel.get<double>("init_min_support", s.init_min_support);
   sel.check(s.init_min_support >= 0 && s.init_min_support <= 1, "init_min_support",
             "must be in [0, 1]");
@@ -49,6 +54,10 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
   s.delta_step = sel.get<double>("delta_step", s.delta_step);
   s.delta_max = sel.get<double>("delta_max", s.delta_max);
   s.hold_cycles = read_count(sel, "hold_cycles", s.hold_cycles);
+  s.hold_distance = sel.get<double>("hold_distance", s.hold_distance);
+  sel.check(s.hold_distance > 0, "hold_distance", "must be positive (m)");
+  s.hold_turn = sel.get<double>("hold_turn", s.hold_turn);
+  sel.check(s.hold_turn > 0, "hold_turn", "must be positive (rad)");
   s.consistency_tolerance = sel.get<double>("consistency_tolerance", s.consistency_tolerance);
   s.consistency_angle = sel.get<double>("consistency_angle", s.consistency_angle);
   s.refine_spacing = sel.get<bool>("refine_spacing", s.refine_spacing);
@@ -59,6 +68,31 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
   s.jump_angle = sel.get<double>("jump_angle", s.jump_angle);
   s.jump_relock_cycles = read_count(sel, "jump_relock_cycles", s.jump_relock_cycles);
   return s;
+}
+
+navigation::LaneEstimatorParams read_estimator(const Parameters& p) {
+  navigation::LaneEstimatorParams e;
+  const auto non_negative = [&](std::string_view key, double& v) {
+    v = p.get<double>(key, v);
+    p.check(v >= 0 && std::isfinite(v), key, "must be finite and >= 0");
+  };
+  const auto positive = [&](std::string_view key, double& v) {
+    v = p.get<double>(key, v);
+    p.check(v > 0 && std::isfinite(v), key, "must be finite and positive");
+  };
+  non_negative("offset_noise", e.offset_noise);
+  non_negative("angle_noise", e.angle_noise);
+  non_negative("spin_noise", e.spin_noise);
+  non_negative("unknown_motion_offset", e.unknown_motion_offset);
+  non_negative("unknown_motion_angle", e.unknown_motion_angle);
+  positive("row_scatter", e.row_scatter);
+  positive("min_offset_sigma", e.min_offset_sigma);
+  positive("min_angle_sigma", e.min_angle_sigma);
+  positive("gate", e.gate);
+  e.max_rejects = p.get<int>("max_rejects", e.max_rejects);
+  p.check(e.max_rejects >= 0, "max_rejects", "must be >= 0");
+  non_negative("restart_min_information", e.restart_min_information);
+  return e;
 }
 
 }  // namespace
@@ -76,6 +110,20 @@ class RowSelectorComponent final : public composition::Component {
     p.check(params.max_message_age > 0, "max_message_age", "must be positive (seconds)");
     params.fusion = read_fusion(p);
     params.selector = read_selector(p.child("selector"));
+    params.estimator = read_estimator(p.child("estimator"));
+    params.odometry.wheel_separation =
+        p.get<double>("wheel_separation", params.odometry.wheel_separation);
+    p.check(params.odometry.wheel_separation > 0, "wheel_separation", "must be positive (m)");
+    params.odometry.max_reading_age =
+        p.get<double>("wheel_status_max_age", params.odometry.max_reading_age);
+    p.check(params.odometry.max_reading_age > 0, "wheel_status_max_age",
+            "must be positive (seconds)");
+    // Where the robot's own motion comes from: the wheels' measured speeds (the motor bridges'
+    // status, as on the robot), the wheel command this graph sends (a graph without wheel
+    // status; the wheels' lag and slip are then unknown), or nowhere (rows only).
+    const std::string odometry = p.get<std::string>("odometry", "command");
+    p.check(odometry == "wheel_status" || odometry == "command" || odometry == "none", "odometry",
+            "must be wheel_status, command or none, got '" + odometry + "'");
     frame_id_ = p.get<std::string>("frame_id", "base_link");
     last_lines_ = context.now();  // silence counts from start-up until the first line set
     tracker_ = std::make_unique<navigation::RowTracker>(params);
@@ -100,10 +148,23 @@ class RowSelectorComponent final : public composition::Component {
             on_points(navigation::LidarId::Back, *m);
           });
     }
-    context.subscribe<engrais_msgs::msg::LaneShift>(
-        "lane_shift", [this](const std::shared_ptr<const engrais_msgs::msg::LaneShift>& m) {
-          on_lane_shift(*m);
-        });
+    if (odometry == "wheel_status") {
+      context.subscribe<engrais_msgs::msg::WheelStatus>(
+          "left_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
+            on_wheel(navigation::Wheel::Left, stamp_of(m->header()), m->speed());
+          });
+      context.subscribe<engrais_msgs::msg::WheelStatus>(
+          "right_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
+            on_wheel(navigation::Wheel::Right, stamp_of(m->header()), m->speed());
+          });
+    } else if (odometry == "command") {
+      context.subscribe<engrais_msgs::msg::WheelCommand>(
+          "wheel_command", [this](const std::shared_ptr<const engrais_msgs::msg::WheelCommand>& m) {
+            const double at = stamp_of(m->header());
+            on_wheel(navigation::Wheel::Left, at, m->left());
+            on_wheel(navigation::Wheel::Right, at, m->right());
+          });
+    }
     context.timer(composition::from_seconds(period), [this] { close_window(); });
   }
 
@@ -121,17 +182,13 @@ class RowSelectorComponent final : public composition::Component {
     log_rejected(tracker_->add(lidar, stamp_of(message.header()), to_lines(message)));
   }
 
-  void on_points(navigation::LidarId lidar, const engrais_msgs::msg::PointSet& message) {
-    log_rejected(tracker_->add(lidar, stamp_of(message.header()), {}, to_points(message)));
+  void on_wheel(navigation::Wheel wheel, double stamp, double speed) {
+    if (!tracker_->add_wheel_speed(wheel, stamp, speed))
+      context_.logger().debug("rejected a non-finite wheel speed or stamp");
   }
 
-  void on_lane_shift(const engrais_msgs::msg::LaneShift& message) {
-    try {
-      tracker_->shift_lanes(message.lanes());
-      lane_shifts_ += message.lanes();
-    } catch (const std::invalid_argument& e) {
-      context_.logger().error(std::string("lane shift ignored: ") + e.what());
-    }
+  void on_points(navigation::LidarId lidar, const engrais_msgs::msg::PointSet& message) {
+    log_rejected(tracker_->add(lidar, stamp_of(message.header()), {}, to_points(message)));
   }
 
   void close_window() {
@@ -139,7 +196,6 @@ class RowSelectorComponent final : public composition::Component {
     const geometry::PointSet points = tracker_->close_window(composition::to_seconds(now));
     engrais_msgs::msg::RowSelection message = to_message(tracker_->selection(), points);
     message.header(make_header(now, frame_id_));
-    message.lane_shifts(lane_shifts_);
     message.lidar_silence(composition::to_seconds(now - last_lines_));
     selection_publisher_.publish(std::move(message));
   }
@@ -148,7 +204,6 @@ class RowSelectorComponent final : public composition::Component {
   composition::Publisher<engrais_msgs::msg::RowSelection> selection_publisher_;
   std::unique_ptr<navigation::RowTracker> tracker_;
   composition::Time last_lines_{};
-  std::int32_t lane_shifts_ = 0;
   std::string frame_id_;
 };
 

@@ -151,9 +151,16 @@ components:
       selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
                  consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,
                  spacing_gate: 0.15, slip_tolerance: 0.25, jump_gate: 0.2, jump_angle: 0.2,
-                 jump_relock_cycles: 3}
+                 jump_relock_cycles: 3, hold_distance: 8.0}
+      # The robot's own motion between periods (see the component's description): the lane
+      # estimate crosses stretches without rows on it.
+      odometry: wheel_status
+      estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
+                  min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
-            back_points: /back/points, selection: /nav/selection, lane_shift: /nav/lane_shift}
+            back_points: /back/points, selection: /nav/selection, lane_shift: /nav/lane_shift,
+            left_status: /wheels/left/status,
+            right_status: /wheels/right/status}
   - name: fuzzy
     type: engrais::FuzzyController
     host: central
@@ -168,11 +175,10 @@ components:
     parameters:
       lidar_silence_timeout: 0.5
       ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
-      lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
-                    angle_gate: 0.12, max_rejects: 4}
       clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
                   max_shift: 0.03, gain: 0.3}
-      fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
+      fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
+            stop_sigma: 0.08, lost_timeout: 30.0}
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
             lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
             wheel_command: /nav/wheel_command, state: /nav/state}

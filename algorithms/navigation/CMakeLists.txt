@@ -4,9 +4,10 @@ add_library(engrais_navigation
   src/fsm.cpp
   src/fusion.cpp
   src/fuzzy_controller.cpp
-  src/lane_filter.cpp
+  src/lane_estimator.cpp
   src/lane_guidance.cpp
   src/navigator.cpp
+  src/odometry.cpp
   src/row_tracker.cpp
   src/selector.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)

@@ -4,7 +4,8 @@ add_executable(engrais_navigation_tests
   control_inputs_test.cpp
   fsm_test.cpp
   fusion_test.cpp
-  lane_filter_test.cpp
+  lane_estimator_test.cpp
+  odometry_test.cpp
   fuzzy_controller_test.cpp
   navigator_test.cpp
   selector_test.cpp)

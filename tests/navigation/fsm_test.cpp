@@ -71,8 +71,8 @@ void drive(Driver& d, S stop_at) {
   EXPECT_DOUBLE_EQ(out.command.left, out.command.right);
   out = d.step(lane(-6, -2.5, 1.19, 0.71));
   ASSERT_EQ(out.state, S::LinearStop) << out.reason;
-  EXPECT_EQ(out.lane_shift, +1);
-  // From here on the selection is re-indexed on the new lane.
+  EXPECT_NE(out.reason.find("centred in the target lane"), std::string::npos) << out.reason;
+  // From here on the selection describes the new lane (as the tracker re-indexes it).
   ASSERT_EQ(d.until_change(lane(-6, -1, -0.01, 0.71)).state, S::LeftTurnMerge);
   out = d.step(lane(-6, -1, 0.0, 0.5));
   EXPECT_LT(out.command.left, 0.0);  // counter-clockwise back
@@ -98,7 +98,7 @@ void drive(Driver& d, S stop_at) {
   EXPECT_GT(out.command.left, 0.0);  // forward toward +y
   out = d.step(lane(2.5, 6, 1.2, -0.71));
   ASSERT_EQ(out.state, S::LinearStop) << out.reason;
-  EXPECT_EQ(out.lane_shift, +1);
+  EXPECT_NE(out.reason.find("centred in the target lane"), std::string::npos) << out.reason;
   ASSERT_EQ(d.until_change(lane(1, 6, 0.0, -0.71)).state, S::RightTurnMerge);
   out = d.step(lane(1, 6, 0.0, -0.5));
   EXPECT_GT(out.command.left, 0.0);  // clockwise back
@@ -159,10 +159,16 @@ TEST(Fsm, PredictedLinesDoNotBlockBackwardEndOfRowD19) {
 TEST(Fsm, RightTurnLosingLinesNeverJumpsToLeftTurnD23) {
   Driver d;
   drive(d, S::RightTurnBegin);
-  nav::Selection empty = lane(2.5, 6);
+  nav::Selection empty = lane(2.5, 6, 0.0, -0.1);
   for (auto& l : empty.lines) l.found = false;
   empty.found_count = 0;
+  // No line in view, but the estimate is sure: the spin goes on the same way.
   auto out = d.step(empty);
+  EXPECT_EQ(out.state, S::RightTurnBegin);
+  EXPECT_LT(out.command.left, 0.0);
+  // Too uncertain: hold still, still in the right turn.
+  empty.estimate.centre_sigma = 0.2;
+  out = d.step(empty);
   EXPECT_EQ(out.state, S::RightTurnBegin);
   EXPECT_EQ(out.command.left, 0.0);
   EXPECT_NE(out.reason.find("holding still"), std::string::npos);
@@ -208,23 +214,58 @@ TEST(Fsm, StopUsesMeasuredWheelSpeeds) {
   EXPECT_EQ(d.step(lane(-6, -2.5), nav::WheelSpeeds{0.0, 0.0}).state, S::LeftTurnBegin);
 }
 
-TEST(Fsm, LostLinesStopTheRobot) {
-  Driver d;
-  drive(d, S::Forward);
+nav::Selection unseen(double centre_sigma) {
   auto held = lane(-3, 3);
   for (auto& l : held.lines) l.found = false;
   held.found_count = 0;
-  held.status = nav::TrackStatus::Lost;
-  nav::FsmOutput out;
-  double t0 = d.t;
-  do {
-    out = d.step(held);
+  held.estimate.centre_sigma = centre_sigma;
+  return held;
+}
+
+TEST(Fsm, RowsOutOfViewAreCrossedOnTheEstimateAndSlowTheRobot) {
+  Driver d;
+  drive(d, S::Forward);
+  const auto full = d.step(lane(-3, 3));
+  ASSERT_GT(full.command.left, 0.1);
+  // No row found, but the estimate is sure enough: drive on.
+  auto out = d.step(unseen(0.02));
+  EXPECT_EQ(out.state, S::Forward);
+  EXPECT_NEAR(out.command.left, full.command.left, 1e-9);
+  // Less sure: slower, in proportion.
+  out = d.step(unseen(0.06));
+  const double f = 1.0 - (1.0 - d.fsm.params().min_speed_factor) * 0.5;
+  EXPECT_NEAR(out.command.left, f * full.command.left, 1e-9);
+  EXPECT_NEAR(out.command.right, f * full.command.right, 1e-9);
+}
+
+TEST(Fsm, TooUncertainHoldsStillAndResumesWhenRowsReturn) {
+  Driver d;
+  drive(d, S::Forward);
+  for (int i = 0; i < 20; ++i) {
+    const auto out = d.step(unseen(0.10));
+    EXPECT_EQ(out.state, S::Forward);
     EXPECT_EQ(out.command.left, 0.0);
     EXPECT_EQ(out.command.right, 0.0);
-  } while (out.state == S::Forward && d.t - t0 < 10);
+    EXPECT_NE(out.reason.find("rows lost"), std::string::npos) << out.reason;
+  }
+  const auto out = d.step(lane(-3, 3));
+  EXPECT_EQ(out.state, S::Forward);
+  EXPECT_GT(out.command.left, 0.1) << out.reason;
+}
+
+TEST(Fsm, HeldTooLongEndsTheMission) {
+  Driver d;
+  drive(d, S::Forward);
+  nav::FsmOutput out;
+  const double t0 = d.t;
+  do {
+    out = d.step(unseen(0.10));
+    EXPECT_EQ(out.command.left, 0.0);
+    EXPECT_EQ(out.command.right, 0.0);
+  } while (out.state == S::Forward && d.t - t0 < 2 * d.fsm.params().lost_timeout);
   EXPECT_EQ(out.state, S::Lost);
   EXPECT_TRUE(out.transitioned);
-  EXPECT_NE(out.reason.find("no usable line"), std::string::npos);
+  EXPECT_NE(out.reason.find("rows lost"), std::string::npos);
   EXPECT_NEAR(d.t - t0, d.fsm.params().lost_timeout + 0.25, 0.26);
   out = d.step(lane(-3, 3));  // terminal: no driving on
   EXPECT_EQ(out.state, S::Lost);
@@ -320,3 +361,46 @@ TEST(Fsm, NoAnswerFromTheControllerHoldsTheRobotStill) {
 }
 
 }  // namespace
+
+TEST(Fsm, LanePatternParsesTheFieldRobotEventNotation) {
+  EXPECT_EQ(nav::parse_lane_pattern("S-3L-2L-2R-1R-5L-F"), (std::vector<int>{3, 2, -2, -1, 5}));
+  EXPECT_EQ(nav::parse_lane_pattern("S-F"), std::vector<int>{});
+  for (const char* bad : {"3L-F", "S-3L", "S-0L-F", "S-L-F", "S-2X-F", "S-2L--F", "S-1e2L-F"}) {
+    try {
+      nav::parse_lane_pattern(bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Fsm, LanePatternTurnsTowardTheNamedSideOfTravel) {
+  // "S-2R-1R-F": forward, then two lanes to the right of the direction of travel (-y), spinning
+  // counter-clockwise; the MID phase ends two lanes over, as the selection's lane index says.
+  nav::FsmParams p;
+  p.pattern = {-2, -1};
+  Driver d(p);
+  EXPECT_EQ(d.fsm.lanes_to_drive(), 3u);
+  ASSERT_EQ(d.step(lane(-3, 3)).state, S::Forward);
+  // 2 lanes need 0.8 + 2 * 1.2 / tan(40 deg) = 3.66 m past the row ends.
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(d.step(lane(-6, -2.5)).state, S::Forward);
+  nav::FsmOutput out;
+  for (int i = 0; i < 3; ++i) out = d.step(lane(-8, -3.8));
+  ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+  ASSERT_EQ(d.until_change(lane(-8, -3.8)).state, S::RightTurnBegin);
+  out = d.step(lane(-8, -3.8, 0.0, -0.3));
+  EXPECT_LT(out.command.left, 0.0);  // counter-clockwise
+  ASSERT_EQ(d.step(lane(-8, -3.8, 0.0, -0.71)).state, S::AngularStop);
+  ASSERT_EQ(d.until_change(lane(-8, -3.8, 0.0, -0.71)).state, S::RightTurnMid);
+  // One lane over (re-indexed: lane index -1, 0.1 m short of that lane's centre): go on.
+  auto one_over = lane(-8, -3.8, 0.1, -0.71);
+  one_over.lane_index = -1;
+  out = d.step(one_over);
+  EXPECT_EQ(out.state, S::RightTurnMid);
+  EXPECT_LT(out.command.left, 0.0);  // reversing toward -y after a forward lane
+  auto two_over = lane(-8, -3.8, 0.01, -0.71);
+  two_over.lane_index = -2;
+  out = d.step(two_over);
+  ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+}

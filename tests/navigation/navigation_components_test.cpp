@@ -19,7 +19,6 @@ namespace {
 
 namespace nav = navigation;
 using engrais_msgs::msg::ControlInputs;
-using engrais_msgs::msg::LaneShift;
 using engrais_msgs::msg::LineSet;
 using engrais_msgs::msg::NavState;
 using engrais_msgs::msg::RowSelection;
@@ -31,12 +30,12 @@ const std::string kFllParam = "fll: '" + navtest::kFll + "'";
 const std::map<std::string, std::string> kSelectorRemaps{{"front_lines", "/front/lines"},
                                                          {"back_lines", "/back/lines"},
                                                          {"selection", "/nav/selection"},
-                                                         {"lane_shift", "/nav/lane_shift"}};
+                                                         {"wheel_command", "/wheels/command"}};
 const std::map<std::string, std::string> kFuzzyRemaps{{"inputs", "/nav/control_inputs"},
                                                       {"command", "/nav/lane_command"}};
 const std::map<std::string, std::string> kFsmRemaps{
     {"selection", "/nav/selection"},       {"control_inputs", "/nav/control_inputs"},
-    {"lane_command", "/nav/lane_command"}, {"lane_shift", "/nav/lane_shift"},
+    {"lane_command", "/nav/lane_command"},
     {"wheel_command", "/wheels/command"},  {"state", "/nav/state"}};
 
 // Everything the navigation components publish.
@@ -45,7 +44,6 @@ struct Received {
   std::vector<ControlInputs> inputs;
   std::vector<WheelCommand> lane_commands, wheels;
   std::vector<NavState> states;
-  std::vector<LaneShift> shifts;
   void attach(composition::Context& c) {
     c.subscribe<RowSelection>("/nav/selection",
                               [this](const auto& m) { selections.push_back(*m); });
@@ -55,7 +53,6 @@ struct Received {
                               [this](const auto& m) { lane_commands.push_back(*m); });
     c.subscribe<WheelCommand>("/wheels/command", [this](const auto& m) { wheels.push_back(*m); });
     c.subscribe<NavState>("/nav/state", [this](const auto& m) { states.push_back(*m); });
-    c.subscribe<LaneShift>("/nav/lane_shift", [this](const auto& m) { shifts.push_back(*m); });
   }
 };
 
@@ -141,23 +138,21 @@ TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
   EXPECT_EQ(s.got.selections.front().status(), "initialising");
 }
 
-TEST(RowSelectorComponent, AppliesLaneShiftsAndCountsThem) {
+TEST(RowSelectorComponent, ReindexesTheLanesAsTheRobotCrossesIntoTheNext) {
   SelectorRig s;
-  auto shift = s.rig.context("fsm").publisher<LaneShift>("/nav/lane_shift");
   s.see(front_rows());
-  LaneShift one;
-  one.lanes(1);
-  shift.publish(one);
-  s.rig.run_for(milliseconds(250));  // no lines this period: the shifted slots are held
-  EXPECT_EQ(s.got.selections.back().lane_shifts(), 1);
-  // The row that was slot 1 (left lane row, +0.6 m) is now slot 2.
-  EXPECT_NEAR(s.got.selections.back().lines()[2].line().intercept(), 0.6, 1e-9);
-  // An impossible shift is refused with an error, not a crash.
-  one.lanes(7);
-  shift.publish(one);
-  s.rig.run_for(milliseconds(250));
-  EXPECT_EQ(s.got.selections.back().lane_shifts(), 1);
-  EXPECT_TRUE(s.rig.log->contains("lane shift ignored"));
+  ASSERT_EQ(s.got.selections.back().lane_shifts(), 0);
+  // The robot slides left 5 cm a period (no odometry here): past 0.6 of a spacing from its
+  // lane's centre it stands in the next lane toward +y.
+  double lateral = 0.0;
+  while (lateral < 0.9) s.see(front_rows(lateral += 0.05), 1);
+  const RowSelection& now = s.got.selections.back();
+  EXPECT_EQ(now.lane_shifts(), 1);
+  ASSERT_TRUE(now.estimate().valid());
+  EXPECT_NEAR(now.estimate().centre(), 1.2 - 0.9, 0.05);
+  // The row that was slot 1 (the left lane row, +0.6 m at the start) is now slot 2.
+  EXPECT_NEAR(now.lines()[2].line().intercept(), 0.6 - 0.9, 0.02);
+  EXPECT_TRUE(now.lines()[2].found());
 }
 
 TEST(RowSelectorComponent, RejectsNonFiniteLinesAndReportsSilence) {
@@ -292,15 +287,6 @@ TEST(RowFsmComponent, NoAnswerByTheNextPeriodHoldsTheRobotStill) {
   // A NaN answer (the controller had no output) stops too.
   f.reply(f.got.inputs.back(), NAN, NAN);
   EXPECT_EQ(f.got.wheels.back().left(), 0.0);
-}
-
-TEST(RowFsmComponent, HoldsASelectionThatPredatesItsLaneShift) {
-  FsmRig f;
-  f.select(tracking_selection(composition::from_seconds(0.25), 0.0, 1));
-  ASSERT_EQ(f.got.wheels.size(), 1u);
-  EXPECT_EQ(f.got.wheels.back().left(), 0.0);
-  EXPECT_EQ(f.got.states.back().state(), "Initial");
-  EXPECT_NE(f.got.states.back().reason().find("lane shift"), std::string::npos);
 }
 
 TEST(RowFsmComponent, LidarSilenceStopsTheWheels) {

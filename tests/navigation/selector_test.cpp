@@ -22,16 +22,21 @@ nav::Selector initialised(double d = 1.2) {
 TEST(Selector, InitialisesOverTenSamples) {
   nav::Selector s;
   for (int i = 0; i < 9; ++i) {
-    // Spacings 1.1 and 1.3 alternate; a lone line or a same-side pair is no sample.
-    s.update(rows(i % 2 ? 1.3 : 1.1));
+    // Spacing 1.2, except two periods where a weed line 0.35 m right of the robot passes for
+    // the nearest right row (spacing 0.95); a lone line or a same-side pair is no sample.
+    if (i == 2 || i == 5)
+      s.update({line(0.0, 0.6), line(0.0, -0.35, -3.0, 3.0, 8), line(0.0, -0.6, -3.0, 3.0, 10)});
+    else
+      s.update(rows(1.2));
     s.update({line(0.0, 0.6)});
     s.update({line(0.0, 0.6), line(0.0, 1.8)});
     EXPECT_EQ(s.selection().status, nav::TrackStatus::Initialising);
     EXPECT_EQ(s.selection().init_samples, static_cast<std::size_t>(i + 1));
   }
-  const auto& sel = s.update(rows(1.3));
+  const auto& sel = s.update(rows(1.2));
   ASSERT_EQ(sel.status, nav::TrackStatus::Tracking);
-  EXPECT_NEAR(sel.row_spacing, (5 * 1.1 + 5 * 1.3) / 10.0, 1e-9);
+  // The median spacing: the two wrong periods do not bend it (a mean would give 1.15).
+  EXPECT_NEAR(sel.row_spacing, 1.2, 1e-9);
   ASSERT_EQ(sel.lines.size(), 4u);
   EXPECT_GT(sel.lines[1].line.intercept, 0.0);  // closest left
   EXPECT_LT(sel.lines[2].line.intercept, 0.0);  // closest right
@@ -101,6 +106,29 @@ TEST(Selector, EmptyCycleDoesNotLoseTrackD21) {
   for (std::size_t i = 0; i <= s.params().hold_cycles; ++i) s.update({});
   EXPECT_EQ(s.selection().status, nav::TrackStatus::Lost);
   EXPECT_EQ(s.update(rows(1.2, 0.03)).status, nav::TrackStatus::Tracking);
+}
+
+TEST(Selector, OdometryCarriesTheRowsThroughAGap) {
+  auto s = initialised();
+  // 3 m without any line while the robot drives 0.05 m per period and turns 0.002 rad left:
+  // the held rows move with it, and the lines seen afterwards from the new pose match them.
+  const nav::Motion step{0.05, 0.0, 0.002, 0.05, true};
+  double yaw = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    s.update({}, step);
+    yaw += 0.002;
+    EXPECT_NE(s.selection().status, nav::TrackStatus::Lost) << i;
+  }
+  // The rows now run at -0.6 rad in the robot frame; the robot's lateral drift over the arc:
+  const double r = 0.05 / 0.002;  // a 25 m radius
+  const double lateral = r * (1.0 - std::cos(yaw));
+  const auto after = rows(1.2, lateral, -yaw);
+  EXPECT_NEAR(s.selection().lines[1].line.slope, std::tan(-yaw), 1e-3);
+  EXPECT_NEAR(s.selection().lines[1].line.perpendicular_offset(), 0.6 - lateral, 0.01);
+  EXPECT_EQ(s.update(after, {0, 0, 0, 0, true}).found_count, 4u);
+  // Beyond hold_distance without a match it reports lost.
+  for (int i = 0; i * 0.05 <= s.params().hold_distance; ++i) s.update({}, {0.05, 0, 0, 0.05, true});
+  EXPECT_EQ(s.selection().status, nav::TrackStatus::Lost);
 }
 
 TEST(Selector, ShiftLanesReindexes) {

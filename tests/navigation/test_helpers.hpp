@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engrais/geometry/types.hpp"
+#include "engrais/navigation/control_inputs.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace navtest {
@@ -39,13 +40,17 @@ inline geo::LineList rows(double d, double lateral = 0.0, double angle = 0.0, do
   return out;
 }
 
-// A tracking selection holding `lines`, all found.
+// A tracking selection holding `lines`, all found, with the lane estimate they measure (as the
+// row tracker would give after a few periods: a centimetre of uncertainty).
 inline nav::Selection selection(const geo::LineList& lines, double d) {
   nav::Selection s;
   for (const auto& l : lines) s.lines.push_back({l, true});
   s.row_spacing = d;
   s.status = nav::TrackStatus::Tracking;
   s.found_count = lines.size();
+  const auto centre = nav::lane_centre(s);
+  const auto angle = nav::field_angle(s);
+  if (centre && angle) s.estimate = {true, *centre, *angle, 0.01, 0.01, 0.0, 0.0};
   return s;
 }
 

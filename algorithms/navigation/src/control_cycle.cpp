@@ -12,7 +12,7 @@ std::optional<ControlInputs> ControlCycle::begin(double time, Selection sel,
                                                  geometry::PointSet points) {
   if (pending_) throw std::logic_error("control cycle: begin() before the last finish()");
   Period p{time, std::move(sel), std::move(points), std::nullopt};
-  p.lane = guidance_.update(time, fsm_.lane_motion(), p.selection, p.points, last_command_);
+  p.lane = guidance_.update(fsm_.lane_motion(), p.selection, p.points);
   auto request = fsm_.controller_inputs(p.selection, p.lane);
   pending_ = std::move(p);
   return request;
@@ -25,7 +25,6 @@ FsmOutput ControlCycle::finish(const std::optional<WheelCommand>& controller,
   pending_.reset();
   FsmOutput out = fsm_.step(p.time, p.selection, p.selection.row_spacing, controller, measured,
                             p.lane, &p.points);
-  last_command_ = out.command;
   return out;
 }
 

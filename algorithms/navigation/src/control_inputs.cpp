@@ -71,6 +71,13 @@ double lane_information(const Selection& sel) {
   return weight;
 }
 
+double angle_information(const Selection& sel) {
+  double weight = 0.0;
+  for (const auto& s : sel.lines)
+    if (s.found && std::isfinite(s.line.slope)) weight += slope_weight(s.line);
+  return weight;
+}
+
 std::optional<double> field_angle(const Selection& sel) {
   double sum = 0.0, weight = 0.0;
   for (const auto& s : sel.lines) {

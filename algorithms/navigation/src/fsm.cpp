@@ -40,6 +40,42 @@ const char* to_string(FsmState s) {
   return "Unknown";
 }
 
+std::vector<int> parse_lane_pattern(std::string_view pattern) {
+  std::vector<std::string_view> items;
+  std::size_t start = 0;
+  while (start <= pattern.size()) {
+    const std::size_t dash = pattern.find('-', start);
+    const std::size_t end = dash == std::string_view::npos ? pattern.size() : dash;
+    items.push_back(pattern.substr(start, end - start));
+    if (dash == std::string_view::npos) break;
+    start = dash + 1;
+  }
+  const auto bad = [&](std::size_t i, const std::string& why) {
+    throw std::invalid_argument("lane pattern '" + std::string(pattern) + "', item " +
+                                std::to_string(i + 1) + " ('" + std::string(items[i]) +
+                                "'): " + why);
+  };
+  if (items.size() < 2 || items.front() != "S" || items.back() != "F")
+    throw std::invalid_argument("lane pattern '" + std::string(pattern) +
+                                "': must start with S and end with F, items joined by '-'");
+  std::vector<int> turns;
+  for (std::size_t i = 1; i + 1 < items.size(); ++i) {
+    const std::string_view item = items[i];
+    if (item.size() < 2) bad(i, "expected a lane count and L or R, e.g. 2L");
+    const char side = item.back();
+    if (side != 'L' && side != 'R') bad(i, "must end with L or R");
+    int n = 0;
+    for (const char ch : item.substr(0, item.size() - 1)) {
+      if (ch < '0' || ch > '9') bad(i, "the lane count must be a whole number");
+      n = n * 10 + (ch - '0');
+      if (n > 99) bad(i, "more than 99 lanes");
+    }
+    if (n == 0) bad(i, "the lane count must be at least 1");
+    turns.push_back(side == 'L' ? n : -n);
+  }
+  return turns;
+}
+
 namespace {
 
 std::string fmt(const char* f, double a, double b = 0.0) {
@@ -65,19 +101,57 @@ StateMachine::StateMachine(FsmParams params) : params_(std::move(params)) {
       !positive(params_.turn_begin_angle) || !(params_.turn_merge_angle >= 0.0) ||
       params_.turn_merge_angle >= params_.turn_begin_angle || !positive(params_.unit_speed) ||
       !positive(params_.stop_dwell) || params_.stop_timeout < params_.stop_dwell ||
-      !positive(params_.lost_timeout) || params_.end_of_row_hits < 1 || params_.turn_times < 1 ||
-      (params_.lane_shift_side != 1 && params_.lane_shift_side != -1))
+      !positive(params_.lost_timeout) || !positive(params_.acquire_timeout) ||
+      !positive(params_.slow_sigma) ||
+      !(params_.stop_sigma > params_.slow_sigma) || !std::isfinite(params_.stop_sigma) ||
+      !(params_.min_speed_factor > 0.0 && params_.min_speed_factor <= 1.0) ||
+      params_.end_of_row_hits < 1 || params_.turn_times < 1 ||
+      (params_.lane_shift_side != 1 && params_.lane_shift_side != -1) ||
+      std::count(params_.pattern.begin(), params_.pattern.end(), 0) > 0)
     throw std::invalid_argument(
         "fsm: inconsistent FsmParams (positive sizes and speeds, 0 <= turn_merge_angle < "
-        "turn_begin_angle, stop_timeout >= stop_dwell, end_of_row_hits/turn_times >= 1, "
-        "lane_shift_side = +-1)");
+        "turn_begin_angle, stop_timeout >= stop_dwell, 0 < slow_sigma < stop_sigma, "
+        "min_speed_factor in (0, 1], end_of_row_hits/turn_times >= 1, lane_shift_side = +-1, no "
+        "0 in the lane pattern)");
+}
+
+bool StateMachine::usable(const Selection& sel) const {
+  if (sel.status == TrackStatus::Initialising || !sel.estimate.valid ||
+      !(sel.estimate.centre_sigma <= params_.stop_sigma))
+    return false;
+  // A corrupt row makes the whole selection suspect: hold still rather than trust the rest.
+  for (const auto& s : sel.lines)
+    if (s.found && (!std::isfinite(s.line.slope) || !std::isfinite(s.line.intercept)))
+      return false;
+  return true;
+}
+
+double StateMachine::speed_factor(const Selection& sel) const {
+  const double sigma = sel.estimate.centre_sigma;
+  if (!(sigma > params_.slow_sigma)) return 1.0;
+  const double f = 1.0 - (1.0 - params_.min_speed_factor) * (sigma - params_.slow_sigma) /
+                             (params_.stop_sigma - params_.slow_sigma);
+  return std::clamp(f, params_.min_speed_factor, 1.0);
+}
+
+std::size_t StateMachine::lanes_to_drive() const {
+  return params_.pattern.empty() ? static_cast<std::size_t>(params_.turn_times)
+                                 : params_.pattern.size() + 1;
+}
+
+int StateMachine::next_turn() const {
+  if (last_lane()) return 0;
+  if (params_.pattern.empty()) return params_.lane_shift_side;
+  // Left of the direction of travel is +y driving forward, -y driving backward.
+  return params_.pattern[lane_] * last_motion_;
 }
 
 double StateMachine::end_of_row_distance(double d) const {
   const double base = params_.end_of_row_margin + 0.5 * params_.body_length;
-  const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
-  if (last_lane || params_.turn_clearance <= 0.0 || !(d > 0.0)) return base;
-  return std::max(base, params_.turn_clearance + d / std::tan(params_.turn_begin_angle));
+  if (last_lane() || params_.turn_clearance <= 0.0 || !(d > 0.0)) return base;
+  // The diagonal shift covers |lanes| d across the rows, so this much along them.
+  const double shift = std::abs(next_turn()) * d / std::tan(params_.turn_begin_angle);
+  return std::max(base, params_.turn_clearance + shift);
 }
 
 WheelCommand StateMachine::spin(int clockwise) const {
@@ -105,9 +179,10 @@ std::vector<std::size_t> StateMachine::end_of_row_slots(const Selection& sel) co
   const std::size_t n = sel.lines.size();
   const std::size_t half = n / 2;
   std::vector<std::size_t> slots{half - 1, half};
-  // Before a lane change the next lane's far row matters too: the merge spin happens next to it.
-  const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
-  if (!last_lane && n >= 4) slots.push_back(params_.lane_shift_side > 0 ? half - 2 : half + 1);
+  // Before a change to the adjacent lane its far row matters too: the merge spin happens next
+  // to it.
+  const int turn = next_turn();
+  if (turn != 0 && n >= 4) slots.push_back(turn > 0 ? half - 2 : half + 1);
   return slots;
 }
 
@@ -144,9 +219,16 @@ bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) c
 
 std::optional<ControlInputs> StateMachine::inputs_of(
     const Selection& sel, const std::optional<ControlInputs>& lane_inputs) {
-  auto inputs = compute_control_inputs(sel);
-  if (lane_inputs && inputs) inputs = lane_inputs;
-  return inputs;
+  if (lane_inputs) return lane_inputs;
+  // Without lane guidance, the estimate's centre and angle as they are.
+  const LaneState& e = sel.estimate;
+  if (e.valid && sel.row_spacing > 0.0) {
+    const double half_d = 0.5 * sel.row_spacing;
+    if (const auto ratio = lane_ratio(half_d + e.centre, half_d - e.centre))
+      return ControlInputs{*ratio, e.angle};
+    return std::nullopt;
+  }
+  return compute_control_inputs(sel);
 }
 
 std::optional<ControlInputs> StateMachine::controller_inputs(
@@ -186,7 +268,15 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
       go(last_motion_ > 0 ? FsmState::Forward : FsmState::Backward, time,
          fmt("rows ahead end at x = %.2f m", front), out);
     } else {
-      out.reason = std::string("waiting for the selector (") + to_string(sel.status) + ")";
+      if (!waiting_since_) waiting_since_ = time;
+      out.reason = std::string("waiting for a lane (selector ") + to_string(sel.status) +
+                   (sel.note.empty() ? std::string() : ": " + sel.note) + ")";
+      if (!acquire_warned_ && time - *waiting_since_ >= params_.acquire_timeout) {
+        acquire_warned_ = true;
+        out.warning = fmt("no lane acquired after %.0f s: ", time - *waiting_since_) +
+                      (sel.note.empty() ? std::string(to_string(sel.status)) : sel.note) +
+                      "; the robot stays stopped";
+      }
     }
   } else {
     bool ok = false;
@@ -231,10 +321,15 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
       // Never drive blind: zero now, and give up once it has lasted lost_timeout.
       out.command = {};
       if (!unusable_since_) unusable_since_ = time;
-      const std::string why = out.reason.empty() ? std::string("no usable line (selector ") +
-                                                       to_string(sel.status) + ", " +
-                                                       std::to_string(sel.found_count) + " found)"
-                                                 : out.reason;
+      const std::string why =
+          out.reason.empty()
+              ? std::string("rows lost (selector ") + to_string(sel.status) + ", " +
+                    std::to_string(sel.found_count) + " found, " +
+                    (sel.estimate.valid
+                         ? fmt("lane centre uncertain to %.3f m after %.1f m without rows)",
+                               sel.estimate.centre_sigma, sel.estimate.unobserved)
+                         : std::string("no lane estimate)"))
+              : out.reason;
       if (time - *unusable_since_ >= params_.lost_timeout) {
         out.reason.clear();
         go(FsmState::Lost, time, why + fmt(" for %.2f s", time - *unusable_since_), out);
@@ -270,8 +365,9 @@ void StateMachine::lane_state(double time, const Selection& sel, double d,
     end_hits_ = 0;  // consecutive hits only (D20)
   if (end_hits_ >= params_.end_of_row_hits) {
     end_hits_ = 0;
-    const bool last_lane = lane_ + 1 >= static_cast<std::size_t>(params_.turn_times);
-    const FsmState next = last_lane         ? FsmState::End
+    turn_lanes_ = next_turn();
+    target_lane_ = sel.lane_index + turn_lanes_;
+    const FsmState next = last_lane()       ? FsmState::End
                           : turn_sign() > 0 ? FsmState::LeftTurnBegin
                                             : FsmState::RightTurnBegin;
     enter_stop(
@@ -282,7 +378,8 @@ void StateMachine::lane_state(double time, const Selection& sel, double d,
     return;
   }
   if (last_motion_ < 0) *cmd = WheelCommand{-cmd->left, -cmd->right};
-  out.command = *cmd;
+  const double f = speed_factor(sel);
+  out.command = WheelCommand{f * cmd->left, f * cmd->right};
 }
 
 void StateMachine::stop_state(double time, const Selection& sel,
@@ -364,7 +461,7 @@ void StateMachine::stop_state(double time, const Selection& sel,
 
 void StateMachine::begin_state(double time, const Selection& sel, FsmOutput& out) {
   const int g = turn_sign();
-  const double angle = *field_angle(sel);
+  const double angle = sel.estimate.angle;
   if (g * angle >= params_.turn_begin_angle) {
     enter_stop(FsmState::AngularStop, g > 0 ? FsmState::LeftTurnMid : FsmState::RightTurnMid, time,
                fmt("rows at %.1f deg", angle * kDeg), out);
@@ -374,30 +471,25 @@ void StateMachine::begin_state(double time, const Selection& sel, FsmOutput& out
 }
 
 void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) {
-  const std::size_t n = sel.lines.size();
-  if (n < 4) {
-    out.reason = "a lane change needs num_lines >= 4";
+  const LaneState& e = sel.estimate;
+  const double d = sel.row_spacing;
+  if (!(d > 0.0)) {
+    out.reason = "row spacing unknown";
     return;
   }
-  const int side = params_.lane_shift_side;
-  const std::size_t half = n / 2;
-  const auto& a = sel.lines[side > 0 ? half - 2 : half];
-  const auto& b = sel.lines[side > 0 ? half - 1 : half + 1];
-  if (!(a.found || a.line.predicted) || !(b.found || b.line.predicted)) {
-    out.reason = "next lane's rows not available";
-    return;
-  }
-  // Signed perpendicular offset of the next lane's centre, positive while still ahead.
-  const double centre =
-      side * 0.5 * (a.line.perpendicular_offset() + b.line.perpendicular_offset());
-  const double sum = a.line.intercept + b.line.intercept;
-  if (centre <= params_.mid_centre_precision && std::abs(sum) <= params_.mid_centre_tolerance) {
-    out.lane_shift = side;
+  const int side = turn_side();
+  // Perpendicular offset of the target lane's centre, positive while it is still ahead; the
+  // selection re-indexes its lanes as the robot crosses them, so the target is whole lanes away
+  // from the lane it now reports.
+  const double remaining =
+      side * (e.centre + static_cast<double>(target_lane_ - sel.lane_index) * d);
+  if (remaining <= params_.mid_centre_precision) {
     const int g = turn_sign();
-    enter_stop(
-        FsmState::LinearStop, g > 0 ? FsmState::LeftTurnMerge : FsmState::RightTurnMerge, time,
-        fmt("centred in the next lane (offset %.3f m, |b1 + b2| = %.3f m)", centre, std::abs(sum)),
-        out);
+    enter_stop(FsmState::LinearStop, g > 0 ? FsmState::LeftTurnMerge : FsmState::RightTurnMerge,
+               time,
+               fmt("centred in the target lane (offset %.3f m, uncertain to %.3f m)", remaining,
+                   e.centre_sigma),
+               out);
     return;
   }
   // Back toward the rows along the turned heading: reverse after a forward lane and vice versa.
@@ -407,7 +499,7 @@ void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) 
 
 void StateMachine::merge_state(double time, const Selection& sel, FsmOutput& out) {
   const int g = turn_sign();
-  const double angle = *field_angle(sel);
+  const double angle = sel.estimate.angle;
   if (g * angle <= params_.turn_merge_angle) {
     ++lane_;
     enter_stop(FsmState::AngularStop, last_motion_ > 0 ? FsmState::Backward : FsmState::Forward,

@@ -7,7 +7,7 @@
 namespace engrais::navigation {
 
 LaneGuidance::LaneGuidance(LaneGuidanceParams params)
-    : params_(params), filter_(params_.lane_filter) {
+    : params_(params) {
   if (!(params_.ratio_gain > 0.0) || !(params_.clearance.gain > 0.0) ||
       !(params_.clearance.gain <= 1.0))
     throw std::invalid_argument(
@@ -43,27 +43,21 @@ std::optional<double> LaneGuidance::clearance_shift(const Selection& sel, double
   return std::clamp(target, -c.max_shift, c.max_shift);
 }
 
-std::optional<ControlInputs> LaneGuidance::update(double time, int motion, const Selection& sel,
-                                                  const geometry::PointSet& points,
-                                                  const WheelCommand& last_command) {
-  std::optional<ControlInputs> lane;
-  if (motion != 0) {
-    if (last_time_) filter_.predict(last_command, time - *last_time_);
-    const auto est = filter_.update(lane_centre(sel), field_angle(sel), lane_information(sel));
-    const double half_d = 0.5 * sel.row_spacing;
-    if (est && sel.row_spacing > 0.0) {
-      if (const auto s = clearance_shift(sel, est->centre, est->angle, motion, points))
-        shift_ += params_.clearance.gain * (*s - shift_);
-      const double target = est->centre + shift_;
-      if (const auto ratio = lane_ratio(half_d + target, half_d - target))
-        lane = ControlInputs{std::clamp(params_.ratio_gain * *ratio, -1.0, 1.0), est->angle};
-    }
-  } else {
-    filter_.reset();
+std::optional<ControlInputs> LaneGuidance::update(int motion, const Selection& sel,
+                                                  const geometry::PointSet& points) {
+  if (motion == 0) {
     shift_ = 0.0;
+    return std::nullopt;
   }
-  last_time_ = time;
-  return lane;
+  const LaneState& est = sel.estimate;
+  if (!est.valid || !(sel.row_spacing > 0.0)) return std::nullopt;
+  if (const auto s = clearance_shift(sel, est.centre, est.angle, motion, points))
+    shift_ += params_.clearance.gain * (*s - shift_);
+  const double half_d = 0.5 * sel.row_spacing;
+  const double target = est.centre + shift_;
+  const auto ratio = lane_ratio(half_d + target, half_d - target);
+  if (!ratio) return std::nullopt;
+  return ControlInputs{std::clamp(params_.ratio_gain * *ratio, -1.0, 1.0), est.angle};
 }
 
 }  // namespace engrais::navigation

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engrais/navigation/control_inputs.hpp"
+#include "engrais/navigation/fusion.hpp"
 
 namespace engrais::navigation {
 
@@ -38,6 +39,8 @@ Selector::Selector(SelectorParams params) : params_(params) {
     throw std::invalid_argument("selector: num_lines must be even and >= 2, got " +
                                 std::to_string(params_.num_lines));
   if (params_.init_samples == 0) throw std::invalid_argument("selector: init_samples must be > 0");
+  if (!(params_.hold_distance > 0.0) || !(params_.hold_turn > 0.0))
+    throw std::invalid_argument("selector: hold_distance and hold_turn must be positive");
   if (!(params_.init_min_support >= 0.0 && params_.init_min_support <= 1.0))
     throw std::invalid_argument("selector: init_min_support must be in [0, 1]");
   if (!(params_.delta_start > 0.0) || !(params_.delta_step > 0.0) ||
@@ -49,69 +52,141 @@ Selector::Selector(SelectorParams params) : params_(params) {
 void Selector::reset() {
   sel_ = Selection{};
   sel_.lines.assign(params_.num_lines, SelectedLine{});
-  slope_sum_ = 0.0;
-  spacing_sum_ = 0.0;
+  init_slopes_.clear();
+  init_spacings_.clear();
+  init_note_ = "no line yet";
   spacing_info_ = 0.0;
   spacing_weighted_ = 0.0;
   last_centre_.reset();
   last_angle_.reset();
   jump_cycles_ = 0;
+  motion_known_ = false;
+  unmatched_distance_ = 0.0;
+  unmatched_turn_ = 0.0;
 }
 
-const Selection& Selector::update(const geometry::LineList& candidates) {
-  if (sel_.status == TrackStatus::Initialising)
+const Selection& Selector::update(const geometry::LineList& candidates, const Motion& motion) {
+  motion_known_ = motion.valid;
+  if (sel_.status == TrackStatus::Initialising) {
     initialise(candidates);
-  else
+    sel_.note = init_note_;
+  } else {
+    if (motion.valid) apply_motion(motion);
     track(candidates);
+  }
   return sel_;
 }
 
+void Selector::apply_motion(const Motion& m) {
+  // The frame left behind, seen from the one reached: rotate by -dyaw after moving back by
+  // the translation.
+  const double c = std::cos(m.dyaw), s = std::sin(m.dyaw);
+  const geometry::Pose2 back{-(c * m.dx + s * m.dy), -(-s * m.dx + c * m.dy), -m.dyaw};
+  for (auto& slot : sel_.lines) {
+    geometry::Line moved;
+    if (!std::isfinite(slot.line.slope) || !std::isfinite(slot.line.intercept)) continue;
+    if (!LineFusion::transform(back, slot.line, 1e6, moved)) continue;
+    moved.predicted = slot.line.predicted;
+    slot.line = moved;
+  }
+  // The lane centre and field angle the continuity gate compares against move the same way.
+  if (last_angle_ && last_centre_) {
+    const double ca = std::cos(*last_angle_), sa = std::sin(*last_angle_);
+    *last_centre_ += sa * m.dx - ca * m.dy;
+  }
+  if (last_angle_) *last_angle_ -= m.dyaw;
+  unmatched_distance_ += m.distance;
+  unmatched_turn_ += std::abs(m.dyaw);
+}
+
+void Selector::count_miss() {
+  for (auto& s : sel_.lines) s.found = false;
+  sel_.found_count = 0;
+  ++sel_.missed_cycles;
+  const bool too_far = motion_known_ ? unmatched_distance_ > params_.hold_distance ||
+                                           unmatched_turn_ > params_.hold_turn
+                                     : sel_.missed_cycles > params_.hold_cycles;
+  if (too_far) sel_.status = TrackStatus::Lost;
+}
+
 void Selector::initialise(const geometry::LineList& c) {
-  // Closest pair of near-horizontal, parallel lines either side of the robot.
-  const geometry::Line* best_left = nullptr;
-  const geometry::Line* best_right = nullptr;
-  double best = std::numeric_limits<double>::infinity();
-  // Best support on each side of the robot (left: intercept > 0), among near-horizontal lines.
-  std::size_t max_left = 0, max_right = 0;
+  // Best support on each side of the robot (left: offset > 0), among lines running roughly along
+  // the robot.
+  const auto along = [&](const geometry::Line& l) {
+    return std::isfinite(l.slope) && std::isfinite(l.intercept) &&
+           std::abs(std::atan(l.slope)) <= params_.init_max_angle;
+  };
+  std::size_t max_left = 0, max_right = 0, aligned = 0;
   for (const auto& l : c) {
-    if (!(std::abs(l.slope) < params_.init_max_slope)) continue;
-    auto& m = l.intercept > 0.0 ? max_left : max_right;
+    if (!along(l)) continue;
+    ++aligned;
+    auto& m = l.perpendicular_offset() > 0.0 ? max_left : max_right;
     m = std::max(m, l.support);
   }
   const auto weak = [&](const geometry::Line& l) {
-    const std::size_t m = l.intercept > 0.0 ? max_left : max_right;
+    const std::size_t m = l.perpendicular_offset() > 0.0 ? max_left : max_right;
     return static_cast<double>(l.support) < params_.init_min_support * static_cast<double>(m);
   };
+  const geometry::Line* best_left = nullptr;
+  const geometry::Line* best_right = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t straddling = 0, too_close = 0, bad_spacing = 0, not_parallel = 0;
   for (std::size_t i = 0; i < c.size(); ++i)
     for (std::size_t j = i + 1; j < c.size(); ++j) {
       const auto& p = c[i];
       const auto& q = c[j];
-      if (std::abs(p.slope) >= params_.init_max_slope ||
-          std::abs(q.slope) >= params_.init_max_slope ||
-          std::abs(p.slope - q.slope) > params_.init_same_slope)
+      if (!along(p) || !along(q) || weak(p) || weak(q)) continue;
+      const double op = p.perpendicular_offset(), oq = q.perpendicular_offset();
+      if (op * oq >= 0.0) continue;  // must lie either side of the robot
+      ++straddling;
+      if (std::abs(std::atan(p.slope) - std::atan(q.slope)) > params_.init_same_angle) {
+        ++not_parallel;
         continue;
-      if (weak(p) || weak(q)) continue;
-      if (p.intercept * q.intercept >= 0.0) continue;  // must straddle the robot
-      if (std::abs(p.intercept + q.intercept) > params_.init_opposite_tolerance) continue;
-      const double spacing = std::abs(p.intercept - q.intercept);
-      if (spacing < params_.min_row_spacing || spacing > params_.max_row_spacing) continue;
-      const double score = std::max(std::abs(p.intercept), std::abs(q.intercept));
+      }
+      if (std::min(std::abs(op), std::abs(oq)) < params_.init_wheel_clearance) {
+        ++too_close;
+        continue;
+      }
+      const double spacing = std::abs(op - oq);
+      if (spacing < params_.min_row_spacing || spacing > params_.max_row_spacing) {
+        ++bad_spacing;
+        continue;
+      }
+      const double score = std::max(std::abs(op), std::abs(oq));
       if (score < best) {
         best = score;
-        best_left = p.intercept > 0.0 ? &p : &q;
-        best_right = p.intercept > 0.0 ? &q : &p;
+        best_left = op > 0.0 ? &p : &q;
+        best_right = op > 0.0 ? &q : &p;
       }
     }
-  if (!best_left) return;
+  if (!best_left) {
+    init_note_ = std::to_string(c.size()) + " lines, " + std::to_string(aligned) +
+                 " within the heading limit, " + std::to_string(max_left > 0 ? 1 : 0) + "/" +
+                 std::to_string(max_right > 0 ? 1 : 0) + " sides with a row";
+    if (straddling > 0)
+      init_note_ += "; of " + std::to_string(straddling) + " pairs either side of the robot, " +
+                    std::to_string(not_parallel) + " not parallel, " + std::to_string(too_close) +
+                    " with a row under a wheel, " + std::to_string(bad_spacing) +
+                    " with an implausible spacing";
+    else
+      init_note_ += "; no pair of rows lies either side of the robot";
+    return;
+  }
   const double a = 0.5 * (best_left->slope + best_right->slope);
-  const double d = std::abs(best_left->intercept - best_right->intercept) / perpendicular(a);
-  slope_sum_ += a;
-  spacing_sum_ += d;
-  ++sel_.init_samples;
+  init_slopes_.push_back(a);
+  init_spacings_.push_back(best_left->perpendicular_offset() - best_right->perpendicular_offset());
+  sel_.init_samples = init_slopes_.size();
+  init_note_ = "lane found in " + std::to_string(sel_.init_samples) + " of " +
+               std::to_string(params_.init_samples) + " periods";
   if (sel_.init_samples < params_.init_samples) return;
-
-  const double slope = slope_sum_ / static_cast<double>(sel_.init_samples);
-  sel_.row_spacing = spacing_sum_ / static_cast<double>(sel_.init_samples);
+  // Medians: one period that took a weed line for a row does not bend the lane.
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double slope = median(init_slopes_);
+  sel_.row_spacing = median(init_spacings_);
+  init_note_.clear();
   const std::size_t half = params_.num_lines / 2;
   const double step = sel_.row_spacing * perpendicular(slope);
   for (std::size_t i = 0; i < params_.num_lines; ++i) {
@@ -181,11 +256,8 @@ void Selector::track(const geometry::LineList& c) {
     ++found;
   }
   if (found == 0) {
-    // Keep the last selection so that tracking can resume (D21); flag it as not seen.
-    for (auto& s : sel_.lines) s.found = false;
-    sel_.found_count = 0;
-    ++sel_.missed_cycles;
-    if (sel_.missed_cycles > params_.hold_cycles) sel_.status = TrackStatus::Lost;
+    // Keep the last selection so that tracking can resume; flag it as not seen.
+    count_miss();
     return;
   }
   std::vector<SelectedLine> held = std::move(sel_.lines);
@@ -197,12 +269,12 @@ void Selector::track(const geometry::LineList& c) {
   if (sel_.found_count == 0) {
     // Everything found was implausible: as a cycle without any match.
     sel_.lines = std::move(held);
-    for (auto& s : sel_.lines) s.found = false;
-    ++sel_.missed_cycles;
-    if (sel_.missed_cycles > params_.hold_cycles) sel_.status = TrackStatus::Lost;
+    count_miss();
     return;
   }
   sel_.missed_cycles = 0;
+  unmatched_distance_ = 0.0;
+  unmatched_turn_ = 0.0;
   sel_.status = TrackStatus::Tracking;
   refine_spacing();
   double slope_sum = 0.0, weight_sum = 0.0;

@@ -2,6 +2,7 @@
 // navigation library's types, shared by the row selector and the FSM components.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,17 @@ inline engrais_msgs::msg::RowSelection to_message(const navigation::Selection& s
   m.init_samples(static_cast<std::uint32_t>(sel.init_samples));
   m.missed_cycles(static_cast<std::uint32_t>(sel.missed_cycles));
   to_message(points, m.points());
+  const navigation::LaneState& e = sel.estimate;
+  auto& out = m.estimate();
+  out.valid(e.valid);
+  out.centre(e.centre);
+  out.angle(e.angle);
+  out.centre_sigma(e.centre_sigma);
+  out.angle_sigma(e.angle_sigma);
+  out.along(e.along);
+  out.unobserved(e.unobserved);
+  m.note(sel.note);
+  m.lane_shifts(static_cast<std::int32_t>(sel.lane_index));
   return m;
 }
 
@@ -50,6 +62,14 @@ inline std::optional<navigation::Selection> to_selection(const engrais_msgs::msg
   sel.found_count = m.found_count();
   sel.init_samples = m.init_samples();
   sel.missed_cycles = m.missed_cycles();
+  const auto& e = m.estimate();
+  sel.estimate = {e.valid(),       e.centre(), e.angle(),     e.centre_sigma(),
+                  e.angle_sigma(), e.along(),  e.unobserved()};
+  // An estimate that does not hold numbers is no estimate (a corrupt or hand-made message).
+  if (!std::isfinite(e.centre()) || !std::isfinite(e.angle()) || !std::isfinite(e.centre_sigma()))
+    sel.estimate.valid = false;
+  sel.note = m.note();
+  sel.lane_index = m.lane_shifts();
   return sel;
 }
 

@@ -48,7 +48,6 @@ class ControlCycle {
 
   LaneGuidance guidance_;
   StateMachine fsm_;
-  WheelCommand last_command_;  // the FSM's last command, for the lane filter's prediction
   std::optional<Period> pending_;
 };
 

@@ -37,6 +37,9 @@ std::optional<double> lane_centre(const Selection& sel);
 // Sum of offset_weight() over the found slots (the weight behind lane_centre()); 0 when none.
 double lane_information(const Selection& sel);
 
+// Sum of slope_weight() over the found slots (the weight behind field_angle()); 0 when none.
+double angle_information(const Selection& sel);
+
 // slope_weight()-weighted mean of atan(slope) over the lines found this cycle; nullopt when
 // none.
 std::optional<double> field_angle(const Selection& sel);

@@ -1,16 +1,21 @@
 // Lane-following and lane-change state machine (seed 3.6, reference section 5).
 //
-// Pattern (lane_shift_side = +1): lane 0 FORWARD; at its far end LEFT turn = spin clockwise
-// until the rows read +turn_begin_angle, reverse diagonally toward +y until centred in the next
-// lane, spin back to turn_merge_angle; drive that lane BACKWARD; at the near end RIGHT turn =
-// spin counter-clockwise to -turn_begin_angle, drive forward diagonally, spin back; and so on,
-// one lane toward +y each time, until END after `turn_times` lanes. Every motion ends in
-// LinearStop or AngularStop, left only once the robot has really stopped.
+// The robot never turns around: lanes alternate forward and backward. Default (lane_shift_side =
+// +1): lane 0 FORWARD; at its far end LEFT turn = spin clockwise until the rows read
+// +turn_begin_angle, reverse diagonally toward +y until the lane estimate says the robot is
+// centred in the next lane, spin back to turn_merge_angle; drive that lane BACKWARD; at the near
+// end RIGHT turn = spin counter-clockwise, drive forward diagonally, spin back; and so on, one
+// lane toward +y each time, until END after `turn_times` lanes. A lane pattern (see
+// parse_lane_pattern) instead says how many lanes to the left or right of the direction of
+// travel each turn goes. Every motion ends in LinearStop or AngularStop, left only once the
+// robot has really stopped. The turns are driven on the lane estimate (odometry corrected by
+// whatever rows are in view), so the rows may leave the lidars' view during them.
 #pragma once
 
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engrais/navigation/control_inputs.hpp"
@@ -36,6 +41,12 @@ enum class FsmState {
 
 const char* to_string(FsmState s);
 
+// A lane pattern as the Field Robot Event writes it: "S-3L-2L-2R-1R-5L-F" (start, then after
+// each row end enter the N-th lane to the left or right of the direction of travel, then
+// finish). Returns the signed lane counts, + for left; throws std::invalid_argument naming the
+// offending item.
+std::vector<int> parse_lane_pattern(std::string_view pattern);
+
 struct FsmParams {
   double body_length = 1.1;        // m
   double wheel_separation = 0.55;  // m, for the yaw rate of measured wheel speeds
@@ -56,10 +67,8 @@ struct FsmParams {
   double turn_clearance = 0.8;                  // m
   double turn_begin_angle = 0.698131700797732;  // rad, 40 deg (pi / 4.5)
   double turn_merge_angle = 0.314159265358979;  // rad, 18 deg (pi / 10)
-  // MID ends when the watched pair's intercepts satisfy |b1 + b2| <= mid_centre_tolerance and
-  // the lane centre is reached (perpendicular offset <= mid_centre_precision), not merely when
-  // it comes within the reference's 0.6 m gate.
-  double mid_centre_tolerance = 0.6;   // m
+  // MID ends when the lane estimate puts the target lane's centre within mid_centre_precision
+  // (perpendicular) of the robot.
   double mid_centre_precision = 0.03;  // m
   // Commands in the original's units (1 = 1 rad/s of a 0.22 m wheel), scaled by unit_speed.
   double spin_speed = 0.2;
@@ -73,9 +82,27 @@ struct FsmParams {
   double stop_angular_speed = 0.05;  // rad/s
   double stop_dwell = 0.5;           // s
   double stop_timeout = 3.0;         // s
-  // No usable line for this long stops the robot for good (state Lost).
-  double lost_timeout = 1.5;  // s
+  // The lane estimate's uncertainty decides how the robot drives on it: above slow_sigma (one
+  // standard deviation of the lane centre) the speed falls linearly, to min_speed_factor at
+  // stop_sigma; above stop_sigma the robot holds still until rows are seen again and agree with
+  // the estimate (it resumes by itself). With odometry, 0.08 m is reached after about 5 m
+  // without rows (lane_estimator.hpp's process noise), so 3 m holes in both rows are crossed;
+  // without odometry after a few periods. A wheel then still has a few centimetres to the
+  // plants of the narrowest lanes (0.9 m rows leave 0.10 m between a wheel and a row line).
+  double slow_sigma = 0.04;  // m
+  double stop_sigma = 0.08;  // m
+  double min_speed_factor = 0.3;
+  // Held still for this long without a usable estimate, the mission ends (state Lost): long
+  // enough for a person or an animal to leave the rows' view, short enough that a robot that
+  // really lost its field does not wait there for hours.
+  double lost_timeout = 30.0;  // s
+  // Waiting in Initial this long without a lane, the robot says so (once, as a warning with what
+  // it sees) and keeps waiting: a person may still move it or the rows may come into view.
+  double acquire_timeout = 20.0;  // s
   int lane_shift_side = +1;   // +1: next lane toward +y (left); -1: toward -y
+  // When not empty, replaces turn_times and lane_shift_side: one turn per entry, entering the
+  // |n|-th lane to the left (n > 0) or right (n < 0) of the direction of travel at the row end.
+  std::vector<int> pattern;
 };
 
 struct FsmOutput {
@@ -83,7 +110,7 @@ struct FsmOutput {
   FsmState state = FsmState::Initial;
   bool transitioned = false;
   std::string reason;    // why the state changed, or why the robot is held still
-  int lane_shift = 0;    // +-1 when the selector must re-index its slots (MID done)
+  std::string warning;   // something a person should hear about, said once
   std::size_t lane = 0;  // lanes completed so far (0-based index of the current lane)
   std::optional<ControlInputs> inputs;
 };
@@ -125,6 +152,10 @@ class StateMachine {
 
   // Distance past the row ends (m) at which the current lane counts as finished.
   double end_of_row_distance(double row_spacing) const;
+  // Lanes to drive in all.
+  std::size_t lanes_to_drive() const;
+  // The coming turn at the end of the current lane, in lanes toward +y (0 after the last lane).
+  int next_turn() const;
 
  private:
   struct StopSample {
@@ -137,9 +168,8 @@ class StateMachine {
   void go(FsmState next, double time, const std::string& why, FsmOutput& out);
   void enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
                   FsmOutput& out);
-  static bool usable(const Selection& sel) {
-    return sel.status == TrackStatus::Tracking && sel.has_found();
-  }
+  bool usable(const Selection& sel) const;
+  double speed_factor(const Selection& sel) const;
   static std::optional<ControlInputs> inputs_of(const Selection& sel,
                                                 const std::optional<ControlInputs>& lane_inputs);
   void lane_state(double time, const Selection& sel, double d,
@@ -151,7 +181,9 @@ class StateMachine {
   void merge_state(double time, const Selection& sel, FsmOutput& out);
   bool end_of_row(const Selection& sel, double d, double& extreme) const;
   std::vector<std::size_t> end_of_row_slots(const Selection& sel) const;
-  int turn_sign() const { return last_motion_ * params_.lane_shift_side; }
+  int turn_side() const { return turn_lanes_ > 0 ? +1 : -1; }  // toward +y or -y
+  int turn_sign() const { return last_motion_ * turn_side(); }
+  bool last_lane() const { return lane_ + 1 >= lanes_to_drive(); }
   WheelCommand spin(int clockwise) const;
 
   FsmParams params_;
@@ -160,7 +192,11 @@ class StateMachine {
   int last_motion_ = +1;  // +1 forward, -1 backward
   std::size_t lane_ = 0;
   int end_hits_ = 0;
+  int turn_lanes_ = 0;    // the turn under way, lanes toward +y
+  long target_lane_ = 0;  // the selection's lane index the turn ends in
   std::optional<double> unusable_since_;
+  std::optional<double> waiting_since_;  // first step in Initial
+  bool acquire_warned_ = false;
   double entered_at_ = 0.0;
   std::vector<StopSample> stop_samples_;
   std::optional<double> below_since_;

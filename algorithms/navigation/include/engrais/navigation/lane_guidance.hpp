@@ -1,5 +1,6 @@
-// Lane-following inputs of the fuzzy controller: the lane filter's estimate of the lane centre
-// and field angle, the target moved for wheel clearance, and the ratio gain. Kept apart from the
+// Lane-following inputs of the fuzzy controller: the lane estimate's lane centre and field
+// angle (lane_estimator.hpp, carried by the selection), the target moved for wheel clearance,
+// and the ratio gain. Kept apart from the
 // state machine so that the FSM only decides *when* to follow a lane, and from the controller so
 // that the controller stays the original's (ratio, angle) -> wheels map.
 #pragma once
@@ -8,7 +9,6 @@
 
 #include "engrais/geometry/types.hpp"
 #include "engrais/navigation/control_inputs.hpp"
-#include "engrais/navigation/lane_filter.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
@@ -32,7 +32,6 @@ struct ClearanceParams {
 };
 
 struct LaneGuidanceParams {
-  LaneFilterParams lane_filter;
   ClearanceParams clearance;
   // Gain on the lane ratio fed to the fuzzy controller (saturated to [-1, 1]; the FLL's terms
   // and rules are unchanged). The rules' ratio response is sized for the original's wide lanes;
@@ -45,14 +44,12 @@ class LaneGuidance {
  public:
   explicit LaneGuidance(LaneGuidanceParams params = {});
 
-  // One control period at `time` (s). `motion`: +1 while the FSM follows a lane forward, -1
-  // backward, 0 otherwise; 0 restarts the filter, so a lane is always entered from a fresh
-  // measurement. `last_command`: what the wheels were told since the previous call, for the
-  // filter's prediction. `points`: the window's plants, robot frame, for the clearance.
-  // nullopt when not following or when the lane gives no ratio.
-  std::optional<ControlInputs> update(double time, int motion, const Selection& sel,
-                                      const geometry::PointSet& points,
-                                      const WheelCommand& last_command);
+  // One control period. `motion`: +1 while the FSM follows a lane forward, -1 backward, 0
+  // otherwise (the clearance shift then restarts). `points`: the window's plants, robot frame,
+  // for the clearance. nullopt when not following, without a lane estimate or when the lane
+  // gives no ratio.
+  std::optional<ControlInputs> update(int motion, const Selection& sel,
+                                      const geometry::PointSet& points);
 
   const LaneGuidanceParams& params() const { return params_; }
 
@@ -61,9 +58,7 @@ class LaneGuidance {
                                         int motion, const geometry::PointSet& points) const;
 
   LaneGuidanceParams params_;
-  LaneFilter filter_;
   double shift_ = 0.0;  // low-passed clearance shift of the target, m
-  std::optional<double> last_time_;
 };
 
 }  // namespace engrais::navigation

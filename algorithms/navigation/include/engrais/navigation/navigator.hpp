@@ -14,7 +14,7 @@
 #include "engrais/navigation/fsm.hpp"
 #include "engrais/navigation/fusion.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
-#include "engrais/navigation/lane_filter.hpp"
+#include "engrais/navigation/lane_estimator.hpp"
 #include "engrais/navigation/lane_guidance.hpp"
 #include "engrais/navigation/row_tracker.hpp"
 #include "engrais/navigation/selector.hpp"
@@ -27,7 +27,8 @@ struct NavigatorParams {
   SelectorParams selector;
   FuzzyParams fuzzy;  // fll_path is required
   FsmParams fsm;
-  LaneFilterParams lane_filter;
+  LaneEstimatorParams estimator;
+  OdometryParams odometry;
   ClearanceParams clearance;
   double ratio_gain = 1.0;  // see LaneGuidanceParams
   double period = 0.25;     // s, control period
@@ -40,6 +41,7 @@ struct NavState {
   std::size_t lane = 0;
   std::optional<double> ratio;
   std::optional<double> angle;  // rad
+  LaneState estimate;
   TrackStatus track = TrackStatus::Initialising;
   double row_spacing = 0.0;
   std::vector<SelectedLine> lines;  // the N selected lines, robot frame
@@ -65,7 +67,9 @@ class Navigator {
   std::vector<std::string> add_lines(LidarId lidar, double stamp, const geometry::LineList& lines,
                                      const geometry::PointSet& points = {});
 
-  // Closes the window at `time` (s): fuse, select, step the FSM.
+  // Closes the window at `time` (s): fuse, select, step the FSM. `measured`: the wheels' rim
+  // speeds now, for the odometry and the stop states; without them the odometry integrates
+  // the commands this navigator gave.
   NavOutput step(double time, const std::optional<WheelSpeeds>& measured = std::nullopt);
 
   const Selector& selector() const { return tracker_.selector(); }

@@ -8,6 +8,8 @@
 
 #include "engrais/geometry/types.hpp"
 #include "engrais/navigation/fusion.hpp"
+#include "engrais/navigation/lane_estimator.hpp"
+#include "engrais/navigation/odometry.hpp"
 #include "engrais/navigation/selector.hpp"
 #include "engrais/navigation/types.hpp"
 
@@ -16,6 +18,12 @@ namespace engrais::navigation {
 struct RowTrackerParams {
   FusionParams fusion;
   SelectorParams selector;
+  LaneEstimatorParams estimator;
+  OdometryParams odometry;
+  // The lane the robot stands in changes when the estimate puts it more than reindex_fraction
+  // of a row spacing from the lane's centre (a little beyond the row between them, so that the
+  // robot straddling a row does not flip between lanes).
+  double reindex_fraction = 0.6;
   // Messages stamped more than this before the last window closed are dropped as stale.
   double max_message_age = 0.5;  // s
 };
@@ -29,14 +37,25 @@ class RowTracker {
   std::vector<std::string> add(LidarId lidar, double stamp, const geometry::LineList& lines,
                                const geometry::PointSet& points = {});
 
-  // Closes the window at `time` (s): fuses it and updates the selection. Returns the window's
-  // fused points (robot frame); the selection is selection().
+  // One wheel's measured rim speed (m/s) at `stamp` (s), for the odometry; false when it was
+  // not finite (and ignored).
+  bool add_wheel_speed(Wheel wheel, double stamp, double speed) {
+    return odometry_.add(wheel, stamp, speed);
+  }
+
+  // Closes the window at `time` (s): the robot's motion since the last window from the
+  // odometry, then fusion, selection and the lane estimate. Returns the window's fused points
+  // (robot frame); the selection (with the estimate) is selection().
   geometry::PointSet close_window(double time);
 
-  // The robot has moved `lanes` lanes (see Selector::shift_lanes).
-  void shift_lanes(int lanes) { selector_.shift_lanes(lanes); }
+  // The robot has moved `lanes` lanes (see Selector::shift_lanes); close_window() does it by
+  // itself as the estimate crosses lanes.
+  void shift_lanes(int lanes);
 
-  const Selection& selection() const { return selector_.selection(); }
+  const Selection& selection() const { return selection_; }
+  // The motion used by the last close_window().
+  const Motion& last_motion() const { return motion_; }
+  LaneUpdate last_update() const { return update_; }
   const Selector& selector() const { return selector_; }
   const RowTrackerParams& params() const { return params_; }
 
@@ -44,7 +63,13 @@ class RowTracker {
   RowTrackerParams params_;
   LineFusion fusion_;
   Selector selector_;
+  LaneEstimator estimator_;
+  WheelOdometry odometry_;
+  Selection selection_;
+  Motion motion_;
+  LaneUpdate update_ = LaneUpdate::None;
   std::optional<double> last_close_;
+  long lane_index_ = 0;
 };
 
 }  // namespace engrais::navigation

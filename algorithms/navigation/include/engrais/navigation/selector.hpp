@@ -3,8 +3,11 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "engrais/geometry/types.hpp"
+#include "engrais/navigation/odometry.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
@@ -12,12 +15,16 @@ namespace engrais::navigation {
 struct SelectorParams {
   std::size_t num_lines = 4;      // N, even, >= 2; half on each side of the robot
   std::size_t init_samples = 10;  // windows averaged for the row spacing
-  // Initialisation pair: near-horizontal, parallel, either side of the robot. The reference
-  // used |a| < 0.05 and |b1 + b2| <= 0.2 m (or a ratio test, D12), which a start yawed by more
-  // than 3 degrees or 10 cm off-centre never passes; these defaults allow 8.5 deg and 20 cm.
-  double init_max_slope = 0.15;          // |a|
-  double init_same_slope = 0.1;          // |a1 - a2|
-  double init_opposite_tolerance = 0.4;  // m, |b1 + b2|, absolute
+  // Initialisation ("find my lane"): the lane the robot stands in is bounded by the nearest
+  // row on each side. A pair qualifies when its lines run within init_max_angle of the robot's
+  // heading (a person places the robot up to 20 degrees off the rows), are parallel within
+  // init_same_angle, lie on either side of the robot and each at least init_wheel_clearance
+  // from its centre (a row closer than that would run under a wheel: the wheels' outer edges
+  // are 0.35 m out, less the sowing scatter), and are a plausible row spacing apart. Nothing
+  // here assumes the robot starts centred or aligned.
+  double init_max_angle = 0.45;       // rad
+  double init_same_angle = 0.1;       // rad
+  double init_wheel_clearance = 0.25;  // m
   // Each line of the pair must also be a row, not a few scattered plants that happen to
   // align: its support must be at least init_min_support times that of the best-supported
   // near-horizontal candidate on the same side of the robot (per side, because a row seen by
@@ -34,8 +41,14 @@ struct SelectorParams {
   double delta_step = 0.05;
   double delta_max = 0.30;
   double intercept_factor = 1.2;  // intercept tolerance = factor * delta (m)
-  // Cycles without any match during which the last selection is kept (D21); then "lost".
+  // Without odometry: cycles without any match during which the last selection is kept, then
+  // "lost". With odometry the kept rows move with the robot, so they stay usable for as long as
+  // the robot has not driven hold_distance (or turned hold_turn) since the last match: a hole or
+  // the headland is crossed on them. The lane estimate's uncertainty, not this, decides when the
+  // robot must stop; this only bounds how far rows are extrapolated for matching.
   std::size_t hold_cycles = 4;
+  double hold_distance = 8.0;  // m
+  double hold_turn = 3.2;      // rad
   // Outlier rejection: every found row implies a lane centre (its offset minus its slot's place
   // in a lane of spacing d) and a field angle. A found line whose lane centre lies farther than
   // consistency_tolerance from the weighted median of all of them, or whose angle is farther
@@ -71,8 +84,10 @@ class Selector {
  public:
   explicit Selector(SelectorParams params = {});
 
-  // One control period: fused robot-frame lines in, the N slots out.
-  const Selection& update(const geometry::LineList& candidates);
+  // One control period: fused robot-frame lines in, the N slots out. `motion`: the robot's
+  // motion since the previous period (odometry); when valid, the slots are first carried along
+  // with it so that they are matched where the rows now are.
+  const Selection& update(const geometry::LineList& candidates, const Motion& motion = {});
 
   // The robot has moved `lanes` lanes toward +y (> 0) or -y (< 0): re-index the slots so
   // that N/2-1 and N/2 are again the rows either side of it; new outer slots are predicted.
@@ -82,11 +97,16 @@ class Selector {
   void reset();
 
   const Selection& selection() const { return sel_; }
+  // While initialising: what the last period's lines looked like and why no pair qualified,
+  // in words for a person (empty once tracking).
+  const std::string& init_note() const { return init_note_; }
   bool initialised() const { return sel_.status != TrackStatus::Initialising; }
   const SelectorParams& params() const { return params_; }
 
  private:
   void initialise(const geometry::LineList& candidates);
+  void apply_motion(const Motion& motion);
+  void count_miss();
   void track(const geometry::LineList& candidates);
   void correct_slip();
   void reject_inconsistent();
@@ -96,11 +116,15 @@ class Selector {
 
   SelectorParams params_;
   Selection sel_;
-  double slope_sum_ = 0.0;
-  double spacing_sum_ = 0.0;
+  std::string init_note_;
+  std::vector<double> init_slopes_;
+  std::vector<double> init_spacings_;
   std::optional<double> last_centre_;  // lane centre of the last cycle with rows found
   std::optional<double> last_angle_;   // field angle of that cycle, rad
   std::size_t jump_cycles_ = 0;
+  bool motion_known_ = false;      // this period's motion was valid
+  double unmatched_distance_ = 0.0;  // m driven since the last match
+  double unmatched_turn_ = 0.0;      // rad turned since the last match
   double spacing_info_ = 0.0;      // information of the refined spacing so far
   double spacing_weighted_ = 0.0;  // its information-weighted sum
 };

@@ -36,6 +36,17 @@ struct SelectedLine {
   bool found = false;
 };
 
+// The lane-relative estimate (lane_estimator.hpp) as the rest of navigation sees it.
+struct LaneState {
+  bool valid = false;   // false until the first measurement (and after reset)
+  double centre = 0.0;  // m, the lane centre line's perpendicular offset, > 0 when it is left
+  double angle = 0.0;   // rad, the rows' direction in the robot frame
+  double centre_sigma = 0.0;  // m, one standard deviation
+  double angle_sigma = 0.0;   // rad
+  double along = 0.0;        // m driven along the rows since the estimate started
+  double unobserved = 0.0;   // m driven since the last accepted measurement
+};
+
 // The selector's output: N slots indexed left to right (decreasing intercept); slots N/2-1
 // and N/2 are the rows on either side of the robot.
 struct Selection {
@@ -45,6 +56,11 @@ struct Selection {
   std::size_t found_count = 0;
   std::size_t init_samples = 0;   // initialisation samples gathered so far
   std::size_t missed_cycles = 0;  // consecutive cycles without any match
+  LaneState estimate;             // the lane estimate after this period's rows
+  std::string note;               // while initialising: what is seen and why no lane yet
+  // Lanes toward +y (> 0) the robot has moved since the selection started: the slots and the
+  // estimate are re-indexed whenever the robot crosses into another lane.
+  long lane_index = 0;
 
   bool has_found() const { return found_count > 0; }
 };
