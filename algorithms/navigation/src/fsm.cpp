@@ -164,7 +164,10 @@ void StateMachine::go(FsmState next, double time, const std::string& why, FsmOut
   out.reason = std::string(to_string(state_)) + " -> " + to_string(next) + ": " + why;
   state_ = next;
   entered_at_ = time;
-  if (next == FsmState::Forward || next == FsmState::Backward) end_hits_ = 0;
+  if (next == FsmState::Forward || next == FsmState::Backward) {
+    end_hits_ = 0;
+    row_end_.reset();
+  }
 }
 
 void StateMachine::enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
@@ -186,19 +189,30 @@ std::vector<std::size_t> StateMachine::end_of_row_slots(const Selection& sel) co
   return slots;
 }
 
-bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) const {
+bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) {
   const auto slots = end_of_row_slots(sel);
   const double dist = end_of_row_distance(d);
   bool any = false;
-  extreme = last_motion_ > 0 ? -1e300 : 1e300;
+  double seen = last_motion_ > 0 ? -1e300 : 1e300;
   for (std::size_t i : slots) {
     const auto& s = sel.lines[i];
-    if (!s.found) continue;  // predicted or held lines carry no extent (D19)
+    if (!s.found) continue;  // predicted or held lines carry no extent
     any = true;
-    extreme = last_motion_ > 0 ? std::max(extreme, s.line.x_max) : std::min(extreme, s.line.x_min);
+    seen = last_motion_ > 0 ? std::max(seen, s.line.x_max) : std::min(seen, s.line.x_min);
   }
-  if (!any) return false;
-  if (!(last_motion_ > 0 ? extreme <= -dist : extreme >= dist)) return false;
+  // Where the rows end, as progress along the lane in the direction of travel: the rows in view
+  // decide, and the last ones seen are remembered, so that sparse rows whose last plants no
+  // longer make a line still end the lane once the robot has driven past them on odometry.
+  if (sel.lane_index != row_end_lane_) row_end_.reset();
+  row_end_lane_ = sel.lane_index;
+  const double progress = last_motion_ * sel.estimate.along;
+  if (any) {
+    const double end = progress + last_motion_ * seen;
+    row_end_ = end;
+  }
+  if (!row_end_) return false;
+  extreme = last_motion_ * (*row_end_ - progress);
+  if (!(*row_end_ - progress <= -dist)) return false;
   if (points_ && !points_->empty() && params_.end_of_row_points > 0) {
     int near = 0;
     for (const auto& p : *points_) {

@@ -179,7 +179,7 @@ class StateMachine {
   void begin_state(double time, const Selection& sel, FsmOutput& out);
   void mid_state(double time, const Selection& sel, FsmOutput& out);
   void merge_state(double time, const Selection& sel, FsmOutput& out);
-  bool end_of_row(const Selection& sel, double d, double& extreme) const;
+  bool end_of_row(const Selection& sel, double d, double& extreme);
   std::vector<std::size_t> end_of_row_slots(const Selection& sel) const;
   int turn_side() const { return turn_lanes_ > 0 ? +1 : -1; }  // toward +y or -y
   int turn_sign() const { return last_motion_ * turn_side(); }
@@ -192,6 +192,8 @@ class StateMachine {
   int last_motion_ = +1;  // +1 forward, -1 backward
   std::size_t lane_ = 0;
   int end_hits_ = 0;
+  std::optional<double> row_end_;  // the lane's row end, as progress along it (m)
+  long row_end_lane_ = 0;           // the selection's lane index row_end_ belongs to
   int turn_lanes_ = 0;    // the turn under way, lanes toward +y
   long target_lane_ = 0;  // the selection's lane index the turn ends in
   std::optional<double> unusable_since_;
