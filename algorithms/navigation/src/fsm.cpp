@@ -12,6 +12,12 @@ const char* to_string(FsmState s) {
   switch (s) {
     case FsmState::Initial:
       return "Initial";
+    case FsmState::EntryTurn:
+      return "EntryTurn";
+    case FsmState::EntryDrive:
+      return "EntryDrive";
+    case FsmState::EntryBack:
+      return "EntryBack";
     case FsmState::Forward:
       return "Forward";
     case FsmState::Backward:
@@ -279,8 +285,9 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
         for (const auto& s : sel.lines)
           if (s.found) front = std::max(front, s.line.x_max);
       last_motion_ = front >= 0.0 ? +1 : -1;
-      go(last_motion_ > 0 ? FsmState::Forward : FsmState::Backward, time,
-         fmt("rows ahead end at x = %.2f m", front), out);
+      const std::string direct = start_state(time, sel, out);
+      if (!out.transitioned)
+        go(lane_following(), time, fmt("rows ahead end at x = %.2f m", front) + direct, out);
     } else {
       if (!waiting_since_) waiting_since_ = time;
       out.reason = std::string("waiting for a lane (selector ") + to_string(sel.status) +
@@ -319,6 +326,12 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
         case FsmState::LeftTurnMerge:
         case FsmState::RightTurnMerge:
           merge_state(time, sel, out);
+          ok = true;
+          break;
+        case FsmState::EntryTurn:
+        case FsmState::EntryDrive:
+        case FsmState::EntryBack:
+          entry_state(time, sel, out);
           ok = true;
           break;
         default:
@@ -509,6 +522,56 @@ void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) 
   // Back toward the rows along the turned heading: reverse after a forward lane and vice versa.
   const double v = -last_motion_ * params_.mid_speed * params_.unit_speed;
   out.command = WheelCommand{v, v};
+}
+
+std::string StateMachine::start_state(double time, const Selection& sel, FsmOutput& out) {
+  const LaneState& e = sel.estimate;
+  if (!e.valid) return "";
+  if (!(std::abs(e.centre) > params_.entry_offset) && !(std::abs(e.angle) > params_.entry_heading))
+    return fmt("; lane centre %.3f m to the side, rows at %.1f deg", e.centre, e.angle * kDeg);
+  if (points_)
+    for (const auto& p : *points_)
+      if (std::hypot(p.x, p.y) < params_.entry_keepout)
+        return fmt("; lane centre %.3f m to the side, a plant %.2f m away: steering in", e.centre,
+                   std::hypot(p.x, p.y));
+  entry_side_ = e.centre > 0.0 ? +1 : -1;
+  // Only turned: the drive ends at once and the last spin aligns the robot.
+  go(FsmState::EntryTurn, time,
+     fmt("lane centre %.3f m to the side, rows at %.1f deg: turning to enter it", e.centre,
+         e.angle * kDeg),
+     out);
+  return "";
+}
+
+void StateMachine::entry_state(double time, const Selection& sel, FsmOutput& out) {
+  const LaneState& e = sel.estimate;
+  constexpr double kAligned = 0.03;  // rad
+  if (state_ == FsmState::EntryDrive) {
+    if (entry_side_ * e.centre <= 0.01 || std::abs(e.centre) <= 0.01) {
+      enter_stop(FsmState::LinearStop, FsmState::EntryBack, time,
+                 fmt("at the lane centre (offset %.3f m)", e.centre), out);
+      return;
+    }
+    const double v = -last_motion_ * params_.mid_speed * params_.unit_speed;
+    out.command = WheelCommand{v, v};
+    return;
+  }
+  // Backing toward the centre, against the direction of travel: driving backward with heading
+  // psi moves the robot by -sin(psi) sideways, so the rows must read motion * side * angle.
+  const double target =
+      state_ == FsmState::EntryTurn ? last_motion_ * entry_side_ * params_.entry_angle : 0.0;
+  const double error = e.angle - target;
+  if (std::abs(error) <= kAligned) {
+    if (state_ == FsmState::EntryTurn)
+      enter_stop(FsmState::AngularStop, FsmState::EntryDrive, time,
+                 fmt("rows at %.1f deg", e.angle * kDeg), out);
+    else
+      enter_stop(FsmState::AngularStop, lane_following(), time,
+                 fmt("aligned with the rows (%.1f deg), entering the lane", e.angle * kDeg), out);
+    return;
+  }
+  // The rows' angle falls as the robot turns counter-clockwise.
+  out.command = spin(error > 0.0 ? -1 : +1);
 }
 
 void StateMachine::merge_state(double time, const Selection& sel, FsmOutput& out) {

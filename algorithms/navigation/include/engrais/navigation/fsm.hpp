@@ -25,6 +25,9 @@ namespace engrais::navigation {
 
 enum class FsmState {
   Initial,
+  EntryTurn,
+  EntryDrive,
+  EntryBack,
   Forward,
   Backward,
   LinearStop,
@@ -99,6 +102,20 @@ struct FsmParams {
   // Waiting in Initial this long without a lane, the robot says so (once, as a warning with what
   // it sees) and keeps waiting: a person may still move it or the rows may come into view.
   double acquire_timeout = 20.0;  // s
+  // Entering the first lane from a start off its centre: with the rows still ahead (no plant
+  // within entry_keepout of the robot centre: the wheels' contact strips reach 0.41 m from it,
+  // so a spin in place touches none), a start more
+  // than entry_offset from the lane centre first spins to entry_angle, backs away from the rows
+  // toward the centre until centred, and spins back, instead of steering in on the controller:
+  // a wheel placed a few centimetres from a row would otherwise reach the first plants before
+  // the robot has moved over. Backing away keeps the last spin at least as far from the plants
+  // as the first. Among the plants already, the controller steers in as usual.
+  double entry_offset = 0.03;  // m
+  // Likewise a start turned more than entry_heading from the rows: 0.1 rad sends a wheel 5 cm
+  // sideways over the half metre before the first plants.
+  double entry_heading = 0.05;  // rad
+  double entry_angle = 0.35;   // rad
+  double entry_keepout = 0.5;  // m
   int lane_shift_side = +1;   // +1: next lane toward +y (left); -1: toward -y
   // When not empty, replaces turn_times and lane_shift_side: one turn per entry, entering the
   // |n|-th lane to the left (n > 0) or right (n < 0) of the direction of travel at the row end.
@@ -179,6 +196,12 @@ class StateMachine {
   void begin_state(double time, const Selection& sel, FsmOutput& out);
   void mid_state(double time, const Selection& sel, FsmOutput& out);
   void merge_state(double time, const Selection& sel, FsmOutput& out);
+  // Starts the entry manoeuvre when it is needed and safe; otherwise returns why not.
+  std::string start_state(double time, const Selection& sel, FsmOutput& out);
+  void entry_state(double time, const Selection& sel, FsmOutput& out);
+  FsmState lane_following() const {
+    return last_motion_ > 0 ? FsmState::Forward : FsmState::Backward;
+  }
   bool end_of_row(const Selection& sel, double d, double& extreme);
   std::vector<std::size_t> end_of_row_slots(const Selection& sel) const;
   int turn_side() const { return turn_lanes_ > 0 ? +1 : -1; }  // toward +y or -y
@@ -194,6 +217,7 @@ class StateMachine {
   int end_hits_ = 0;
   std::optional<double> row_end_;  // the lane's row end, as progress along it (m)
   long row_end_lane_ = 0;           // the selection's lane index row_end_ belongs to
+  int entry_side_ = 0;    // +1: the entry moves toward the lane centre on the left
   int turn_lanes_ = 0;    // the turn under way, lanes toward +y
   long target_lane_ = 0;  // the selection's lane index the turn ends in
   std::optional<double> unusable_since_;
