@@ -21,24 +21,31 @@ std::optional<double> LaneGuidance::clearance_shift(const Selection& sel, double
   if (!c.enabled || points.empty() || !(sel.row_spacing > 0.0)) return std::nullopt;
   const double half_d = 0.5 * sel.row_spacing;
   const double ca = std::cos(angle), sa = std::sin(angle);
-  double inner_left = half_d + c.band, inner_right = -half_d - c.band;
+  // A plant counts as a row's within `band` of its line, and at most a quarter of the half
+  // spacing: in a narrow lane a wider band takes the weeds between the rows for crops.
+  const double band = std::min(c.band, 0.25 * half_d);
+  double inner_left = half_d + band, inner_right = -half_d - band;
   bool left = false, right = false;
   for (const auto& p : points) {
     // Along and across the rows, the latter from the lane centre (> 0 toward the left row).
     const double along = motion * (ca * p.x + sa * p.y);
     const double across = -sa * p.x + ca * p.y - centre;
     if (along < c.near || along > c.far) continue;
-    if (std::abs(across - half_d) <= c.band) {
+    if (std::abs(across - half_d) <= band) {
       inner_left = std::min(inner_left, across);
       left = true;
-    } else if (std::abs(across + half_d) <= c.band) {
+    } else if (std::abs(across + half_d) <= band) {
       inner_right = std::max(inner_right, across);
       right = true;
     }
   }
-  // Limits on the target (from the lane centre) that keep `margin` to the innermost plants.
-  const double hi = left ? inner_left - c.wheel_outer - c.margin : 1e9;
-  const double lo = right ? inner_right + c.wheel_outer + c.margin : -1e9;
+  // Limits on the target (from the lane centre) that keep a margin to the innermost plants. A
+  // narrow lane cannot leave `margin` on both sides: there at most half the nominal free space
+  // (between a centred wheel and the row line) is asked for, or every plant would count as too
+  // close and the target would chase the scatter of the innermost ones from side to side.
+  const double margin = std::min(c.margin, 0.5 * (half_d - c.wheel_outer));
+  const double hi = left ? inner_left - c.wheel_outer - margin : 1e9;
+  const double lo = right ? inner_right + c.wheel_outer + margin : -1e9;
   const double target = lo <= hi ? std::clamp(0.0, lo, hi) : 0.5 * (lo + hi);
   return std::clamp(target, -c.max_shift, c.max_shift);
 }

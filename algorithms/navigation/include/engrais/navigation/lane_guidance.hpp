@@ -26,7 +26,8 @@ struct ClearanceParams {
   double far = 1.8;           // m
   double band = 0.2;          // m, half-width around a lane row that counts as that row
   double wheel_outer = 0.35;  // m, track / 2 + wheel width / 2
-  double margin = 0.10;       // m wanted between a wheel's outer edge and a plant centre
+  double margin = 0.10;       // m wanted between a wheel's outer edge and a plant centre (at
+                              // most half the free space of a centred wheel, see update())
   double max_shift = 0.03;    // m
   double gain = 0.3;          // low-pass weight of a new shift per period, (0, 1]
 };
