@@ -15,6 +15,7 @@
 #   TeleopMixer (central): manual -> teleop set point mixed for a 0.55 m track,
 #                          automatic -> /nav/wheel_command passed through   => /wheels/command
 #   /wheels/command -> MotorBridge right (rasp1) and left (rasp2) -> /wheels/right|left/status
+#                                                                  -> RowFsm (odometry)
 #   Heartbeat (central, 20 ms) and the teleop's own heartbeat (pc) -> /safety/heartbeat; each
 #   MotorBridge stops its wheel after 500 ms of silence or on an emergency flag.
 graph:
@@ -162,9 +163,9 @@ components:
   - name: fsm
     type: engrais::RowFsm
     host: central
-    # use_wheel_status: true (remap left_status/right_status to /wheels/left|right/status)
-    # would end the stop states on odometry instead of the rows' apparent motion; not yet
-    # tried on the robot.
+    # use_wheel_status ends the stop states on the motor bridges' measured speeds instead of the
+    # rows' apparent motion, as in simulation (tests/graphs keeps the two alike); not yet tried
+    # on the robot: false here and no status remaps bring back the rows-only test.
     parameters:
       lidar_silence_timeout: 0.5
       ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
@@ -173,8 +174,10 @@ components:
       clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
+      use_wheel_status: true  # the stop states end on the wheels' measured speeds
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
             lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
+            left_status: /wheels/left/status, right_status: /wheels/right/status,
             wheel_command: /nav/wheel_command, state: /nav/state}
 
   - name: heartbeat

@@ -16,6 +16,8 @@ topics:
   /front/lines: {type: engrais_msgs/msg/LineSet, depth: 50}
   /back/lines: {type: engrais_msgs/msg/LineSet, depth: 50}
   /wheels/command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
+  /wheels/right/status: {type: engrais_msgs/msg/WheelStatus, reliability: best_effort, depth: 5}
+  /wheels/left/status: {type: engrais_msgs/msg/WheelStatus, reliability: best_effort, depth: 5}
   /nav/state: {type: engrais_msgs/msg/NavState, depth: 10}
   /nav/selection: {type: engrais_msgs/msg/RowSelection, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, depth: 10}
@@ -28,15 +30,24 @@ components:
     type: engrais::SimulatedField
     parameters:
       field: engrais1
+      # realistic: wheel slip, command noise and rounding, odometry rounding, the TiM's 2 cm
+      # range noise and dropped returns (values and why in sim/README.md); perfect: none of them
+      # but a 1 cm range noise. Any value of the profile can be overridden here (robot:
+      # {slip_mean: 0.05}, lidars: {front: {noise_sigma: 0.01}}, mount_error: {offset: 0.02}).
+      profile: realistic
       physics_rate: 200.0
       trajectory_rate: 20.0
+      wheel_status_rate: 4.0  # the Ez-Wheel bridges' poll_period of 0.25 s in robot.yaml
       start: {x: 0.0, y: 0.0, yaw: 0.0}
+      # The simulated lidars' true mounts. They may differ from the selector's (its own lidars:
+      # block below), which is how a calibration is tested: the navigation believes its graph.
       lidars:
-        front: {x: 0.50, y: 0.0, yaw: 0.0, frame_id: sick_front_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0, noise_sigma: 0.01}
-        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793, frame_id: sick_back_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0, noise_sigma: 0.01}
+        front: {x: 0.50, y: 0.0, yaw: 0.0, frame_id: sick_front_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
+        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793, frame_id: sick_back_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
       timing_topics: [/front/lines, /back/lines]
       end_states: [End, Lost]
     remap: {front_scan: /front/scan, back_scan: /back/scan, wheel_command: /wheels/command,
+            left_status: /wheels/left/status, right_status: /wheels/right/status,
             truth: /sim/truth, nav_state: /nav/state}
 
   - name: filter_front
@@ -95,6 +106,8 @@ components:
       clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
+      use_wheel_status: true  # the stop states end on the wheels' measured speeds
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
             lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
+            left_status: /wheels/left/status, right_status: /wheels/right/status,
             wheel_command: /wheels/command, state: /nav/state}

@@ -9,6 +9,7 @@ add_library(engrais_sim
   src/scoring.cpp
   src/scripted_driver.cpp
   src/simulation.cpp
+  src/profile.cpp
   src/run_outputs.cpp
 )
 add_library(engrais::sim ALIAS engrais_sim)

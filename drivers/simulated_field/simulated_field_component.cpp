@@ -7,6 +7,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/data_path.hpp"
+#include "engrais/sim/profile.hpp"
 
 namespace engrais::drivers {
 
@@ -27,11 +28,11 @@ sim::LidarParams read_lidar(const Parameters& p, sim::LidarParams l) {
   l.range_max = p.get<double>("range_max", l.range_max);
   l.rate_hz = p.get<double>("rate", l.rate_hz);
   l.noise_sigma = p.get<double>("noise_sigma", l.noise_sigma);
+  l.dropout_probability = p.get<double>("dropout_probability", l.dropout_probability);
   return l;
 }
 
-sim::RobotParams read_robot(const Parameters& p) {
-  sim::RobotParams r;
+sim::RobotParams read_robot(const Parameters& p, sim::RobotParams r) {
   r.wheel_radius = p.get<double>("wheel_radius", r.wheel_radius);
   r.wheel_width = p.get<double>("wheel_width", r.wheel_width);
   r.track = p.get<double>("track", r.track);
@@ -40,9 +41,46 @@ sim::RobotParams read_robot(const Parameters& p) {
   r.max_wheel_accel = p.get<double>("max_wheel_accel", r.max_wheel_accel);
   r.time_constant = p.get<double>("time_constant", r.time_constant);
   r.max_wheel_speed = p.get<double>("max_wheel_speed", r.max_wheel_speed);
+  r.slip_mean = p.get<double>("slip_mean", r.slip_mean);
   r.slip_sigma = p.get<double>("slip_sigma", r.slip_sigma);
+  r.slip_correlation_time = p.get<double>("slip_correlation_time", r.slip_correlation_time);
+  r.command_resolution = p.get<double>("command_resolution", r.command_resolution);
   r.command_noise_sigma = p.get<double>("command_noise_sigma", r.command_noise_sigma);
+  r.odometry_resolution = p.get<double>("odometry_resolution", r.odometry_resolution);
   return r;
+}
+
+sim::MountError read_mount_error(const Parameters& p, sim::MountError e) {
+  e.offset = p.get<double>("offset", e.offset);
+  e.yaw = p.get<double>("yaw", e.yaw);
+  return e;
+}
+
+// The fields the Ez-Wheel bridge fills, from the simulated wheel.
+engrais_msgs::msg::WheelStatus wheel_status(composition::Time now, const std::string& wheel,
+                                            double speed) {
+  engrais_msgs::msg::WheelStatus m;
+  m.header(components::make_header(now, wheel + "_wheel"));
+  m.wheel(wheel);
+  m.speed(speed);
+  // The simulated wheels have no battery: NaN is what the bridge sends for a value the wheel did
+  // not report (and always for the voltage, which the Ez-Wheel does not report at all).
+  m.battery_voltage(std::nan(""));
+  m.battery_percent(std::nan(""));
+  m.status_bits(0u);  // no wheel structure data
+  return m;
+}
+
+// The graph parameter behind a sim::Simulation constructor's message, which names its field.
+std::string parameter_at_fault(const std::string& message) {
+  for (const auto& [field, parameter] :
+       {std::pair{"RobotParams", "robot"}, std::pair{"LidarParams", "lidars"},
+        std::pair{"mount_error", "mount_error"},
+        std::pair{"wheel_status_rate", "wheel_status_rate"},
+        std::pair{"trajectory_rate", "trajectory_rate"}}) {
+    if (message.find(field) != std::string::npos) return parameter;
+  }
+  return "physics_rate";
 }
 
 double percentile(std::vector<double> values, double q) {
@@ -68,14 +106,24 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   sim::SimulationParams params;
   params.physics_rate_hz = p.get<double>("physics_rate", params.physics_rate_hz);
   params.trajectory_rate_hz = p.get<double>("trajectory_rate", params.trajectory_rate_hz);
+  params.wheel_status_rate_hz = p.get<double>("wheel_status_rate", params.wheel_status_rate_hz);
   params.seed = p.get<std::uint64_t>("seed", context.seed());
-  params.robot = read_robot(p.child("robot"));
   const Parameters start = p.child("start");
   params.start = {start.get<double>("x", 0.0), start.get<double>("y", 0.0),
                   start.get<double>("yaw", 0.0)};
+  // The profile sets the world's imperfections; the graph's own values then override them one
+  // by one.
+  profile_ = p.get<std::string>("profile", "realistic");
+  try {
+    sim::apply_profile(profile_, params);
+  } catch (const std::invalid_argument& e) {
+    p.fail("profile", e.what());
+  }
+  params.robot = read_robot(p.child("robot"), params.robot);
+  params.mount_error = read_mount_error(p.child("mount_error"), params.mount_error);
   const Parameters lidars = p.child("lidars");
-  params.lidars = {read_lidar(lidars.child("front"), sim::front_lidar_params()),
-                   read_lidar(lidars.child("back"), sim::back_lidar_params())};
+  params.lidars = {read_lidar(lidars.child("front"), params.lidars.at(0)),
+                   read_lidar(lidars.child("back"), params.lidars.at(1))};
   output_dir_ = p.get<std::string>("output_dir", "");
   // A run asked to drive fewer lanes than the field has succeeds on those lanes.
   lanes_ = p.get<int>("lanes", 0);
@@ -89,7 +137,7 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   try {
     simulation_ = std::make_unique<sim::Simulation>(std::move(field), params);
   } catch (const std::invalid_argument& e) {
-    p.fail("physics_rate", e.what());
+    p.fail(parameter_at_fault(e.what()), e.what());
   }
   truth_every_ = std::max<std::uint64_t>(
       1, static_cast<std::uint64_t>(params.physics_rate_hz / truth_rate + 0.5));
@@ -98,6 +146,8 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
     scan_publishers_.push_back(context.publisher<sensor_msgs::msg::LaserScan>(name));
   }
   truth_publisher_ = context.publisher<engrais_msgs::msg::Pose2DStamped>("truth");
+  left_status_ = context.publisher<engrais_msgs::msg::WheelStatus>("left_status");
+  right_status_ = context.publisher<engrais_msgs::msg::WheelStatus>("right_status");
   context.subscribe<engrais_msgs::msg::WheelCommand>(
       "wheel_command", [this](const std::shared_ptr<const engrais_msgs::msg::WheelCommand>& m) {
         if (!std::isfinite(m->left()) || !std::isfinite(m->right())) {
@@ -120,6 +170,13 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
 
 void SimulatedFieldComponent::start() {
   wall_start_ = std::chrono::steady_clock::now();
+  auto line = context_.logger().info();
+  line << "profile " << profile_ << "; true lidar mounts";
+  for (std::size_t i = 0; i < simulation_->lidar_count(); ++i) {
+    const sim::LidarParams& l = simulation_->lidar(i);
+    line << " " << l.frame_id << " (" << l.mount.x << ", " << l.mount.y << ", " << l.mount.yaw
+         << ")";
+  }
 }
 
 void SimulatedFieldComponent::finish_summary(double wall_seconds) {
@@ -180,6 +237,11 @@ void SimulatedFieldComponent::step() {
   ++ticks_;
   const composition::Time now = context_.now();
   for (std::size_t i : simulation_->fired()) publish_scan(i, now);
+  if (simulation_->wheel_status_fired()) {
+    const sim::WheelSpeeds& measured = simulation_->wheel_status();
+    left_status_.publish(wheel_status(now, "left", measured.left));
+    right_status_.publish(wheel_status(now, "right", measured.right));
+  }
   if (ticks_ % truth_every_ == 0) {
     engrais_msgs::msg::Pose2DStamped truth;
     truth.header(components::make_header(now, "field"));
@@ -223,6 +285,7 @@ void SimulatedFieldComponent::on_nav_state(const engrais_msgs::msg::NavState& st
 
 }  // namespace engrais::drivers
 
-ENGRAIS_REGISTER_COMPONENT(engrais::drivers::SimulatedFieldComponent, "engrais::SimulatedField",
-                           "simulated field: both lidars, both wheels and the ground truth (field, "
-                           "lidars, robot, output_dir)")
+ENGRAIS_REGISTER_COMPONENT(
+    engrais::drivers::SimulatedFieldComponent, "engrais::SimulatedField",
+    "simulated field: both lidars, both wheels (commands in, wheel status out) "
+    "and the ground truth (field, profile, lidars, robot, output_dir)")

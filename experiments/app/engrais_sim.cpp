@@ -9,6 +9,7 @@
 #include "engrais/experiments/sim_run.hpp"
 #include "engrais/findlines/line_extractor.hpp"
 #include "engrais/sim/field.hpp"
+#include "engrais/sim/profile.hpp"
 
 int main(int argc, char** argv) {
   using namespace engrais;
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", request.seed, "seed of every random draw of the run")
       ->capture_default_str();
+  app.add_option("--profile", request.profile,
+                 "simulated world: realistic (slip, command and odometry rounding and noise, "
+                 "dropped lidar returns) or perfect (none); default: the graph's, realistic")
+      ->check(CLI::IsMember(sim::profile_names()));
   app.add_option("--out", request.out_dir,
                  "folder for trajectory.csv, trajectory.svg and summary.json")
       ->required();

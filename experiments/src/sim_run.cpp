@@ -43,6 +43,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     if (c.type == "engrais::SimulatedField") {
       has_field = true;
       c.parameters["field"] = field;
+      if (!r.profile.empty()) c.parameters["profile"] = r.profile;
       if (r.lanes) c.parameters["lanes"] = *r.lanes;
       c.parameters["label"] =
           r.script.empty() ? r.algorithm : "scripted " + r.script.filename().string();

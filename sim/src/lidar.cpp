@@ -32,6 +32,9 @@ Lidar::Lidar(LidarParams params) : params_(std::move(params)) {
   }
   if (!(params_.rate_hz > 0.0)) bad("rate_hz must be positive");
   if (!(params_.noise_sigma >= 0.0)) bad("noise_sigma must be >= 0");
+  if (!(params_.dropout_probability >= 0.0 && params_.dropout_probability <= 1.0)) {
+    bad("dropout_probability must be in [0, 1]");
+  }
   increment_ = (params_.angle_max - params_.angle_min) / (params_.beam_count - 1);
   const auto n = static_cast<std::size_t>(params_.beam_count);
   cos_.resize(n);
@@ -45,7 +48,7 @@ Lidar::Lidar(LidarParams params) : params_(std::move(params)) {
 }
 
 void Lidar::scan(const PlantIndex& plants, const geometry::Pose2& robot, double stamp,
-                 std::mt19937_64* rng, LaserScan& out) {
+                 std::mt19937_64* rng, LaserScan& out, std::mt19937_64* dropouts) {
   const geometry::Point2 origin = robot.apply({params_.mount.x, params_.mount.y});
   const double yaw = robot.yaw + params_.mount.yaw;
   const double c = std::cos(yaw), s = std::sin(yaw);
@@ -103,9 +106,12 @@ void Lidar::scan(const PlantIndex& plants, const geometry::Pose2& robot, double 
   out.intensities.assign(best_.size(), 0.0F);
   const bool noisy = rng != nullptr && params_.noise_sigma > 0.0;
   std::normal_distribution<double> noise(0.0, noisy ? params_.noise_sigma : 1.0);
+  const bool dropping = dropouts != nullptr && params_.dropout_probability > 0.0;
+  std::bernoulli_distribution dropped(dropping ? params_.dropout_probability : 0.0);
   for (std::size_t i = 0; i < best_.size(); ++i) {
     double range = best_[i];
     if (noisy && range != inf) range = std::clamp(range + noise(*rng), rmin, rmax);
+    if (dropping && range != inf && dropped(*dropouts)) range = inf;
     out.ranges[i] = static_cast<float>(range);
   }
 }

@@ -17,12 +17,30 @@ Simulation::Simulation(Field field, SimulationParams params)
   if (!(params_.trajectory_rate_hz > 0.0)) {
     throw std::invalid_argument("SimulationParams.trajectory_rate_hz must be positive");
   }
+  if (!(params_.wheel_status_rate_hz > 0.0)) {
+    throw std::invalid_argument("SimulationParams.wheel_status_rate_hz must be positive");
+  }
+  const MountError& error = params_.mount_error;
+  if (!(error.offset >= 0.0) || !(error.yaw >= 0.0)) {
+    throw std::invalid_argument("SimulationParams.mount_error offset/yaw must be >= 0");
+  }
   dt_ = 1.0 / params_.physics_rate_hz;
+  // Engines are drawn in a fixed order, the older ones first, so that a world without the
+  // newer effects gets the same draws as before they existed.
   std::mt19937_64 master(params_.seed);
   robot_rng_.seed(master());
-  for (const LidarParams& p : params_.lidars) {
+  for (std::size_t i = 0; i < params_.lidars.size(); ++i) lidar_rngs_.emplace_back(master());
+  slip_rng_.seed(master());
+  for (std::size_t i = 0; i < params_.lidars.size(); ++i) dropout_rngs_.emplace_back(master());
+  std::mt19937_64 mount_rng(master());
+  for (LidarParams p : params_.lidars) {
+    if (error.offset > 0.0 || error.yaw > 0.0) {
+      std::uniform_real_distribution<double> unit(-1.0, 1.0);
+      p.mount.x += error.offset * unit(mount_rng);
+      p.mount.y += error.offset * unit(mount_rng);
+      p.mount.yaw += error.yaw * unit(mount_rng);
+    }
     lidars_.emplace_back(p);
-    lidar_rngs_.emplace_back(master());
   }
   scans_.resize(lidars_.size());
   scans_done_.assign(lidars_.size(), 0);
@@ -36,7 +54,7 @@ void Simulation::set_command(const WheelSpeeds& command) {
 }
 
 void Simulation::step() {
-  robot_.step(dt_, &robot_rng_);
+  robot_.step(dt_, &slip_rng_);
   ++tick_;
   const double t = time();
   const geometry::Pose2& pose = robot_.pose();
@@ -50,10 +68,15 @@ void Simulation::step() {
   fired_.clear();
   for (std::size_t i = 0; i < lidars_.size(); ++i) {
     if (t + kSlack >= static_cast<double>(scans_done_[i]) / lidars_[i].params().rate_hz) {
-      lidars_[i].scan(index_, pose, t, &lidar_rngs_[i], scans_[i]);
+      lidars_[i].scan(index_, pose, t, &lidar_rngs_[i], scans_[i], &dropout_rngs_[i]);
       ++scans_done_[i];
       fired_.push_back(i);
     }
+  }
+  status_fired_ = t + kSlack >= static_cast<double>(statuses_done_) / params_.wheel_status_rate_hz;
+  if (status_fired_) {
+    status_ = robot_.measured_speeds();
+    ++statuses_done_;
   }
 }
 

@@ -23,6 +23,7 @@ struct SimRunRequest {
   std::string field = "engrais1";  // engrais1..4 or a CSV path
   std::string algorithm = "rgop";
   std::uint64_t seed = 1;
+  std::string profile;            // simulation profile (realistic, perfect); empty: the graph's
   std::filesystem::path out_dir;  // empty: no files written
   std::optional<int> lanes;
   std::optional<geometry::Pose2> start;

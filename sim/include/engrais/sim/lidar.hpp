@@ -24,6 +24,9 @@ struct LidarParams {
   double range_max = 4.0;
   double rate_hz = 40.0;
   double noise_sigma = 0.01;  // Gaussian range noise on every return; 0 disables it
+  // Chance that a return goes missing (reported as +inf, as the TiM reports a beam without
+  // echo); each return independently. 0 disables it.
+  double dropout_probability = 0.0;
 };
 
 LidarParams front_lidar_params();
@@ -53,9 +56,11 @@ class Lidar {
   double angle_increment() const { return increment_; }
 
   // Traces every beam from the sensor at `robot` (world pose of the body centre). Noise is drawn
-  // from `rng` when it is non-null and noise_sigma > 0. `out` is reused without reallocating.
+  // from `rng` when it is non-null and noise_sigma > 0, dropped returns from `dropouts` when it
+  // is non-null and dropout_probability > 0 (their own engine, so that the noise stays the same
+  // whatever the dropout rate). `out` is reused without reallocating.
   void scan(const PlantIndex& plants, const geometry::Pose2& robot, double stamp,
-            std::mt19937_64* rng, LaserScan& out);
+            std::mt19937_64* rng, LaserScan& out, std::mt19937_64* dropouts = nullptr);
 
  private:
   LidarParams params_;

@@ -15,14 +15,27 @@
 
 namespace engrais::sim {
 
+// Each lidar's true mount differs from its nominal one by a draw, uniform in +-offset (m, along x
+// and y independently) and +-yaw (rad): the brackets of a real robot are never where the drawing
+// puts them. 0 (the default) keeps the nominal mounts.
+struct MountError {
+  double offset = 0.0;
+  double yaw = 0.0;
+};
+
 struct SimulationParams {
   double physics_rate_hz = 200.0;    // >= 200
   double trajectory_rate_hz = 20.0;  // true-pose log
   RobotParams robot;
   std::vector<LidarParams> lidars{front_lidar_params(), back_lidar_params()};
+  MountError mount_error;
+  // Both wheels' measured speeds are sampled at this rate, the Ez-Wheel bridge's polling rate.
+  double wheel_status_rate_hz = 4.0;
   geometry::Pose2 start{};  // the original spawns every world at (0, 0, 0)
   ScoringParams scoring;
-  std::uint64_t seed = 0;  // robot and each lidar get their own engine drawn from this one
+  // Command noise, slip, each lidar's noise and dropouts and the mount errors each get their own
+  // engine drawn from this one, so that enabling one leaves the others' draws unchanged.
+  std::uint64_t seed = 0;
 };
 
 class Simulation {
@@ -34,7 +47,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   void set_command(const WheelSpeeds& command);
-  // One physics step; afterwards fired() lists the lidars whose scan(i) is new.
+  // One physics step; afterwards fired() lists the lidars whose scan(i) is new, and
+  // wheel_status_fired() says whether wheel_status() is new.
   void step();
   // Steps until time() >= t_end, feeding the driver's command before each step.
   void run(const ScriptedDriver& driver, double t_end);
@@ -43,6 +57,11 @@ class Simulation {
   const geometry::Pose2& pose() const { return robot_.pose(); }
   const std::vector<std::size_t>& fired() const { return fired_; }
   const LaserScan& scan(std::size_t lidar) const { return scans_.at(lidar); }
+  bool wheel_status_fired() const { return status_fired_; }
+  // The wheels' measured rim speeds at the last status sample (quantised, slip not included).
+  const WheelSpeeds& wheel_status() const { return status_; }
+  // The lidars' true mounts, mount errors included.
+  const LidarParams& lidar(std::size_t i) const { return lidars_.at(i).params(); }
   std::size_t lidar_count() const { return lidars_.size(); }
   const std::vector<TrajectorySample>& trajectory() const { return trajectory_; }
   Score score() const { return scorer_.score(); }
@@ -60,6 +79,11 @@ class Simulation {
   std::vector<std::uint64_t> scans_done_;
   std::vector<std::mt19937_64> lidar_rngs_;
   std::mt19937_64 robot_rng_;
+  std::mt19937_64 slip_rng_;
+  std::vector<std::mt19937_64> dropout_rngs_;
+  WheelSpeeds status_;
+  std::uint64_t statuses_done_ = 0;
+  bool status_fired_ = false;
   std::vector<std::size_t> fired_;
   std::vector<TrajectorySample> trajectory_;
   std::uint64_t tick_ = 0;

@@ -1,8 +1,9 @@
 // engrais::SimulatedField: stands in for both lidars and both wheels, and referees the run.
 // It steps the simulated robot at a fixed physics rate on the graph clock, publishes each lidar's
-// scan and the true pose, takes wheel commands, and at the end writes trajectory.csv,
-// summary.json and trajectory.svg (ground truth computed from the true pose only). Front ends
-// (engrais-sim, engrais-bench) read the run's results from it after the host has run.
+// scan, each wheel's status (as the Ez-Wheel bridge does) and the true pose, takes wheel
+// commands, and at the end writes trajectory.csv, summary.json and trajectory.svg (ground truth
+// computed from the true pose only). Front ends (engrais-sim, engrais-bench) read the run's
+// results from it after the host has run.
 #pragma once
 
 #include <chrono>
@@ -38,6 +39,9 @@ class SimulatedFieldComponent final : public composition::Component {
   std::unique_ptr<sim::Simulation> simulation_;
   std::vector<composition::Publisher<sensor_msgs::msg::LaserScan>> scan_publishers_;
   composition::Publisher<engrais_msgs::msg::Pose2DStamped> truth_publisher_;
+  composition::Publisher<engrais_msgs::msg::WheelStatus> left_status_;
+  composition::Publisher<engrais_msgs::msg::WheelStatus> right_status_;
+  std::string profile_;
   std::uint64_t truth_every_ = 4;
   std::uint64_t ticks_ = 0;
   std::string output_dir_;
