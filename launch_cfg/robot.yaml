@@ -9,12 +9,13 @@
 #   lidar -> /back|front/scan -> LidarFilter -> /back|front/points -> Findlines -> /back|front/lines
 #   /back/lines, /front/lines -> RowSelector (central) -> /nav/selection -> RowFsm (central)
 #   RowFsm -> /nav/control_inputs -> FuzzyController (central) -> /nav/lane_command -> RowFsm
-#   RowFsm -> /nav/wheel_command, /nav/state, and /nav/lane_shift -> RowSelector
+#   RowFsm -> /nav/wheel_command, /nav/state
 #   PS4 or keyboard (pc) -> /teleop/command (linear m/s, angular rad/s, deadman, emergency)
 #                        -> /teleop/mode (DriveMode, 0 manual / 1 automatic)
 #   TeleopMixer (central): manual -> teleop set point mixed for a 0.55 m track,
 #                          automatic -> /nav/wheel_command passed through   => /wheels/command
 #   /wheels/command -> MotorBridge right (rasp1) and left (rasp2) -> /wheels/right|left/status
+#                                                  -> RowSelector (odometry), RowFsm (stops)
 #   Heartbeat (central, 20 ms) and the teleop's own heartbeat (pc) -> /safety/heartbeat; each
 #   MotorBridge stops its wheel after 500 ms of silence or on an emergency flag.
 graph:
@@ -41,7 +42,6 @@ topics:
   /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, reliability: reliable, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
-  /nav/lane_shift: {type: engrais_msgs/msg/LaneShift, reliability: reliable, depth: 10}
   /teleop/command: {type: engrais_msgs/msg/TeleopCommand, reliability: reliable, depth: 10}
   /teleop/mode: {type: engrais_msgs/msg/DriveMode, reliability: reliable, durability: transient_local, depth: 1}
   /wheels/command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
@@ -158,7 +158,7 @@ components:
       estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
                   min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
-            back_points: /back/points, selection: /nav/selection, lane_shift: /nav/lane_shift,
+            back_points: /back/points, selection: /nav/selection,
             left_status: /wheels/left/status,
             right_status: /wheels/right/status}
   - name: fuzzy
@@ -169,9 +169,9 @@ components:
   - name: fsm
     type: engrais::RowFsm
     host: central
-    # use_wheel_status: true (remap left_status/right_status to /wheels/left|right/status)
-    # would end the stop states on odometry instead of the rows' apparent motion; not yet
-    # tried on the robot.
+    # use_wheel_status ends the stop states on the motor bridges' measured speeds instead of the
+    # rows' apparent motion, as in simulation (tests/graphs keeps the two alike); not yet tried
+    # on the robot: false here and no status remaps bring back the rows-only test.
     parameters:
       lidar_silence_timeout: 0.5
       ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
@@ -179,8 +179,10 @@ components:
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
             stop_sigma: 0.08, lost_timeout: 30.0}
+      use_wheel_status: true  # the stop states end on the wheels' measured speeds
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
-            lane_command: /nav/lane_command, lane_shift: /nav/lane_shift,
+            lane_command: /nav/lane_command,
+            left_status: /wheels/left/status, right_status: /wheels/right/status,
             wheel_command: /nav/wheel_command, state: /nav/state}
 
   - name: heartbeat
