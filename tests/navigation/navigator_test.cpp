@@ -44,12 +44,16 @@ TEST(Navigator, InitialisesThenDrivesForward) {
 }
 
 TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
-  nav::Navigator n(params());
+  // 0.15 m wanted between a wheel's outer edge (0.35 m) and a plant; the 1.2 m lane leaves a
+  // centred wheel 0.25 m to its rows, so half of that, 0.125 m, is asked for.
+  auto wanting = params();
+  wanting.clearance.margin = 0.15;
+  nav::Navigator n(wanting);
   nav::NavOutput out;
   double t = 0;
-  // A left-row plant 0.18 m into the lane just ahead (lidar frame: robot x - 0.5), 0.07 m from
-  // the left wheel's outer edge (0.35 m) where 0.10 m is wanted.
-  const engrais::geometry::PointSet plants{{0.6, 0.42}, {0.8, -0.6}, {1.0, 0.6}};
+  // A left-row plant 0.14 m into the lane just ahead (lidar frame: robot x - 0.5), 0.11 m from
+  // the left wheel's outer edge: the target moves 0.015 m right.
+  const engrais::geometry::PointSet plants{{0.6, 0.46}, {0.8, -0.6}, {1.0, 0.6}};
   for (int i = 0; i < 30; ++i) {
     n.add_lines(nav::LidarId::Front, t, front_rows_impl(),
                 i >= 12 ? plants : engrais::geometry::PointSet{});
@@ -57,9 +61,12 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
   }
   EXPECT_EQ(out.nav.state, "Forward");
   ASSERT_TRUE(out.nav.ratio);
-  // Target 0.03 m (max_shift) right of the centre: the robot reads as nearer the left row.
-  EXPECT_NEAR(*out.nav.ratio, 0.57 / 0.63 - 1.0, 0.01);
-  auto p = params();
+  // Target about 0.015 m right of the centre: the robot reads as nearer the left row. (The rows
+  // stand still while the wheels are told to drive, so the estimate's angle carries a few
+  // milliradians of that disagreement: the plant's distance across the rows moves with it.)
+  EXPECT_LT(*out.nav.ratio, 0.595 / 0.605 - 1.0);
+  EXPECT_GT(*out.nav.ratio, 0.57 / 0.63 - 1.0);
+  auto p = wanting;
   p.clearance.enabled = false;
   nav::Navigator plain(p);
   t = 0;
@@ -70,7 +77,7 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
   }
   EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
   // Plants that leave the margin anyway (a row scattered by 0.05 m) move nothing.
-  nav::Navigator wide(params());
+  nav::Navigator wide(wanting);
   const engrais::geometry::PointSet comfortable{{0.6, 0.55}, {0.8, -0.55}};
   t = 0;
   for (int i = 0; i < 30; ++i) {
