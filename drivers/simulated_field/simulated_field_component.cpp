@@ -128,6 +128,13 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   // A run asked to drive fewer lanes than the field has succeeds on those lanes.
   lanes_ = p.get<int>("lanes", 0);
   p.check(lanes_ >= 0, "lanes", "must be >= 0 (0: every lane of the field)");
+  // A lane pattern visits lanes in its own order: the run succeeds when each of these (lane
+  // indices of the field, 0 = the start lane) was driven end to end.
+  for (const double lane : p.get<std::vector<double>>("lanes_required", {})) {
+    p.check(lane >= 0 && lane < 1000 && lane == std::floor(lane), "lanes_required",
+            "must hold whole lane indices of the field, from 0");
+    lanes_required_.push_back(static_cast<std::size_t>(lane));
+  }
   label_ = p.get<std::string>("label", "");
   end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
   linger_ = p.get<double>("linger", 1.0);
@@ -190,6 +197,17 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
         summary_.score.crushed.empty() &&
         std::all_of(driven.begin(), driven.begin() + lanes_, [](bool d) { return d; });
     summary_.notes["lanes_required"] = std::to_string(lanes_);
+  }
+  if (!lanes_required_.empty()) {
+    const auto& driven = summary_.score.lanes_driven;
+    std::string list;
+    bool all = true;
+    for (const std::size_t lane : lanes_required_) {
+      all = all && lane < driven.size() && driven[lane];
+      list += (list.empty() ? "" : ",") + std::to_string(lane);
+    }
+    summary_.score.success = summary_.score.crushed.empty() && all;
+    summary_.notes["lanes_required"] = list;
   }
   summary_.sim_time = simulation_->time();
   summary_.wall_time = wall_seconds;

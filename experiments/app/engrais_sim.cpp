@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--lanes", lanes, "lanes to drive (default: the graph's, 5)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--pattern", request.pattern,
+                 "lane pattern as the Field Robot Event writes it, e.g. S-2L-1R-F: after each row "
+                 "end, enter the N-th lane left or right of the direction of travel");
   app.add_option("--start", start, "start pose X,Y,YAW in the field frame (default 0,0,0)");
   app.add_option("--max-time", max_time, "seconds of simulated time at most (default: the graph's)")
       ->check(CLI::PositiveNumber);

@@ -8,6 +8,7 @@
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
 #include "engrais/drivers/simulated_field.hpp"
+#include "engrais/navigation/fsm.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::experiments {
@@ -35,6 +36,25 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     graph.duration = composition::from_seconds(*r.max_time);
   }
   if (r.lanes && *r.lanes < 1) throw std::invalid_argument("lanes must be at least 1");
+  // The lanes a pattern visits, the start lane being 0: it drives lane 0 forward, and "left of
+  // the direction of travel" is +y forward and -y backward.
+  std::vector<double> pattern_lanes;
+  if (!r.pattern.empty()) {
+    if (r.lanes) throw std::invalid_argument("give either lanes or a pattern, not both");
+    const std::vector<int> turns = navigation::parse_lane_pattern(r.pattern);
+    long lane = 0;
+    int motion = +1;
+    pattern_lanes.push_back(0.0);
+    for (std::size_t i = 0; i < turns.size(); ++i) {
+      lane += turns[i] * motion;
+      motion = -motion;
+      if (lane < 0)
+        throw std::invalid_argument("pattern '" + r.pattern + "': turn " + std::to_string(i + 1) +
+                                    " leaves the field (lane " + std::to_string(lane) +
+                                    "; the start lane is 0, the field's first toward -y)");
+      pattern_lanes.push_back(static_cast<double>(lane));
+    }
+  }
   // A CSV path is made absolute so that the graph's fields_dir does not reinterpret it.
   std::string field = r.field;
   if (std::filesystem::exists(field)) field = std::filesystem::absolute(field).string();
@@ -45,6 +65,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
       c.parameters["field"] = field;
       if (!r.profile.empty()) c.parameters["profile"] = r.profile;
       if (r.lanes) c.parameters["lanes"] = *r.lanes;
+      if (!pattern_lanes.empty()) c.parameters["lanes_required"] = pattern_lanes;
       c.parameters["label"] =
           r.script.empty() ? r.algorithm : "scripted " + r.script.filename().string();
       if (!r.out_dir.empty())
@@ -58,6 +79,8 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
       c.parameters["algorithm"] = r.algorithm;
     } else if (c.type == "engrais::RowFsm" && r.lanes) {
       c.parameters["fsm"]["lanes"] = *r.lanes;
+    } else if (c.type == "engrais::RowFsm" && !r.pattern.empty()) {
+      c.parameters["fsm"]["pattern"] = r.pattern;
     }
   }
   if (!r.script.empty()) {

@@ -26,6 +26,8 @@ struct SimRunRequest {
   std::string profile;            // simulation profile (realistic, perfect); empty: the graph's
   std::filesystem::path out_dir;  // empty: no files written
   std::optional<int> lanes;
+  // A lane pattern ("S-2L-1R-F"): the FSM follows it and the run must drive the lanes it visits.
+  std::string pattern;
   std::optional<geometry::Pose2> start;
   std::optional<double> max_time;  // s of simulated time; default: the graph's duration
   // CSV t,left,right (m/s): open-loop commands replace the navigation (the run ends with the

@@ -49,6 +49,7 @@ class SimulatedFieldComponent final : public composition::Component {
   std::vector<std::string> end_states_;
   double linger_ = 1.0;
   int lanes_ = 0;
+  std::vector<std::size_t> lanes_required_;
   bool ending_ = false;
   std::string final_state_;
   std::string final_reason_;
