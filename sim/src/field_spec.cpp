@@ -4,6 +4,7 @@
 #include <string>
 
 #include "engrais/sim/field.hpp"
+#include "engrais/sim/field_family.hpp"
 #include "engrais/sim/field_generator.hpp"
 
 namespace engrais::sim {
@@ -12,8 +13,10 @@ namespace {
 constexpr std::string_view kGeneratedPrefix = "generated:";
 
 [[noreturn]] void bad_spec(std::string_view spec, const std::string& what) {
-  throw FieldError(std::string(spec) + ":0: " + what +
-                   " (expected generated:engrais1..engrais4[:SEED], e.g. generated:engrais3:7)");
+  throw FieldError(
+      std::string(spec) + ":0: " + what +
+      " (expected generated:engrais1..engrais4[:SEED] or generated:family[:SEED], e.g. "
+      "generated:engrais3:7)");
 }
 
 }  // namespace
@@ -34,6 +37,13 @@ Field generated_field(std::string_view spec) {
     const auto [ptr, ec] = std::from_chars(digits.data(), end, seed);
     if (digits.empty() || ec != std::errc{} || ptr != end) {
       bad_spec(spec, "seed '" + std::string(digits) + "' is not a non-negative integer");
+    }
+  }
+  if (rule == "family") {
+    try {
+      return family_field(seed);
+    } catch (const std::exception& e) {
+      bad_spec(spec, e.what());
     }
   }
   int which = 0;

@@ -218,9 +218,14 @@ std::string trajectories_svg(const Field& field, const std::vector<PlotTrajector
 
   const FieldLayout& L = field.layout;
   for (int k = 0; k < L.lane_count(); ++k) {
-    o << "<line x1=\"" << sx(L.crop_x_min) << "\" y1=\"" << sy(L.lane_y(k)) << "\" x2=\""
-      << sx(L.crop_x_max) << "\" y2=\"" << sy(L.lane_y(k))
-      << "\" stroke=\"#999999\" stroke-dasharray=\"6 4\"/>\n";
+    // The lane's centre line over its own extent (straight lanes: two points).
+    const LaneLine lane = L.lane(k);
+    o << "<polyline fill=\"none\" stroke=\"#999999\" stroke-dasharray=\"6 4\" points=\"";
+    o << sx(lane.x_start) << ',' << sy(lane.centre.y_at(lane.x_start)) << ' ';
+    for (const auto& p : lane.centre.points()) {
+      if (p.x > lane.x_start && p.x < lane.x_end) o << sx(p.x) << ',' << sy(p.y) << ' ';
+    }
+    o << sx(lane.x_end) << ',' << sy(lane.centre.y_at(lane.x_end)) << "\"/>\n";
   }
   for (const Plant& p : field.plants) {
     o << "<circle cx=\"" << sx(p.x) << "\" cy=\"" << sy(p.y) << "\" r=\""

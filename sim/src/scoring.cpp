@@ -44,9 +44,8 @@ void Scorer::check_crush(double t, const geometry::Pose2& pose) {
 }
 
 void Scorer::track_lanes(const geometry::Pose2& pose) {
-  const double rel = (pose.y - layout_.first_row_y) / layout_.row_spacing;
-  const int lane = static_cast<int>(std::floor(rel));
-  const bool in_lane = lane >= 0 && lane < layout_.lane_count();
+  const int lane = layout_.lane_at(pose.x, pose.y);
+  const bool in_lane = lane >= 0;
   if (!in_lane || lane != stint_lane_) {
     stint_lane_ = in_lane ? lane : -1;
     stint_min_x_ = stint_max_x_ = pose.x;
@@ -54,13 +53,17 @@ void Scorer::track_lanes(const geometry::Pose2& pose) {
   if (!in_lane) return;
   stint_min_x_ = std::min(stint_min_x_, pose.x);
   stint_max_x_ = std::max(stint_max_x_, pose.x);
-  if (stint_min_x_ <= layout_.crop_x_min + params_.lane_end_margin &&
-      stint_max_x_ >= layout_.crop_x_max - params_.lane_end_margin) {
-    lanes_driven_[static_cast<std::size_t>(lane)] = true;
+  const bool lines = layout_.has_lines();
+  const auto k = static_cast<std::size_t>(lane);
+  const double x_start = lines ? layout_.lane_lines[k].x_start : layout_.crop_x_min;
+  const double x_end = lines ? layout_.lane_lines[k].x_end : layout_.crop_x_max;
+  if (stint_min_x_ <= x_start + params_.lane_end_margin &&
+      stint_max_x_ >= x_end - params_.lane_end_margin) {
+    lanes_driven_[k] = true;
   }
-  if (pose.x >= layout_.crop_x_min + params_.mse_end_margin &&
-      pose.x <= layout_.crop_x_max - params_.mse_end_margin) {
-    const double e = pose.y - layout_.lane_y(lane);
+  if (pose.x >= x_start + params_.mse_end_margin && pose.x <= x_end - params_.mse_end_margin) {
+    const double e = lines ? layout_.lane_lines[k].centre.distance_to(pose.x, pose.y)
+                           : pose.y - layout_.lane_y(lane);
     sq_sum_ += e * e;
     ++sq_count_;
   }

@@ -140,7 +140,7 @@ TEST(Outputs, SvgHasPlantsPathsLegendAndTitle) {
   };
   EXPECT_EQ(count("fill=\"#2ca02c\"/>"), 240U + 1U);  // crops + legend
   EXPECT_EQ(count("fill=\"#d62728\"/>"), 50U + 1U);
-  EXPECT_EQ(count("<polyline"), 2U);
+  EXPECT_EQ(count("<polyline"), 2U + 5U);  // paths + lane centres
   EXPECT_NE(svg.find("ruby &lt;&amp;&gt; (1 crushed)"), std::string::npos);
   EXPECT_NE(svg.find("engrais3 seed 1"), std::string::npos);
   EXPECT_NE(svg.find("x (m)"), std::string::npos);

@@ -1,4 +1,7 @@
 // Ground truth from the true pose only: crushed crops, lanes driven end to end, in-lane MSE.
+// Lanes are the layout's: straight at lane_y(k) over the field's crop extent, or, when the layout
+// carries lane lines (curved or ragged rows), between the rows' lines over each lane's own extent,
+// with the MSE taken as the squared distance to the lane's centre line.
 #pragma once
 
 #include <cstddef>
@@ -19,8 +22,8 @@ struct CrushedCrop {
 };
 
 struct ScoringParams {
-  double lane_end_margin = 0.5;      // a lane counts from <= first crop x + this to >= last - this
-  double mse_end_margin = 1.0;       // MSE samples need first crop x + this <= x <= last - this
+  double lane_end_margin = 0.5;  // a lane counts from <= its first crop x + this to >= last - this
+  double mse_end_margin = 1.0;   // MSE samples need its first crop x + this <= x <= last - this
   double crush_sample_step = 0.005;  // m: max motion of any wheel point between crush checks
 };
 
