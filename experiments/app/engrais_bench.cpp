@@ -12,6 +12,7 @@
 #include "engrais/experiments/bench_options.hpp"
 #include "engrais/experiments/bench_progress.hpp"
 #include "engrais/experiments/bench_report.hpp"
+#include "engrais/experiments/stress_report.hpp"
 
 int main(int argc, char** argv) {
   using namespace engrais::experiments;
@@ -35,8 +36,10 @@ int main(int argc, char** argv) {
     const double total_cost = std::accumulate(
         jobs.begin(), jobs.end(), 0.0, [](double s, const BenchJob& j) { return s + j.cost; });
     std::fprintf(
-        stderr, "engrais-bench: %zu runs (%zu algorithms x %zu fields x %d seeds) on %u threads\n",
-        jobs.size(), options.algorithms.size(), options.fields.size(), options.seeds, options.jobs);
+        stderr,
+        "engrais-bench: %zu runs (%zu algorithms x %zu fields x %d seeds) on %u threads%s\n",
+        jobs.size(), options.algorithms.size(), options.fields.size(), options.seeds, options.jobs,
+        options.start_jitter ? ", random start poses" : "");
     std::vector<RunRecord> records;
     {
       Progress progress(jobs.size(), total_cost, isatty(STDERR_FILENO) != 0);
@@ -58,7 +61,12 @@ int main(int argc, char** argv) {
     ctx.first_seed = options.first_seed;
     ctx.max_time = options.max_time;
     ctx.lanes = options.lanes;
-    write_bench_outputs(options.out_dir, records, ctx, options.fields);
+    ctx.start_jitter = options.start_jitter;
+    if (options.suite == BenchSuite::stress) {
+      write_stress_outputs(options.out_dir, records, ctx, options.fields);
+    } else {
+      write_bench_outputs(options.out_dir, records, ctx, options.fields);
+    }
 
     std::size_t failed = 0, succeeded = 0;
     for (const auto& r : records) {

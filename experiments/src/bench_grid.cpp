@@ -35,7 +35,8 @@ std::vector<BenchJob> plan_jobs(const BenchOptions& o) {
     for (std::size_t f = 0; f < o.fields.size(); ++f) {
       const double cost = estimated_run_cost(o.algorithms[a], o.fields[f].field.name);
       for (std::size_t s = 0; s < seeds; ++s) {
-        jobs.push_back({(a * o.fields.size() + f) * seeds + s, a, f, o.first_seed + s, cost});
+        const std::uint64_t seed = o.fields[f].seed ? *o.fields[f].seed + s : o.first_seed + s;
+        jobs.push_back({(a * o.fields.size() + f) * seeds + s, a, f, seed, cost});
       }
     }
   }
@@ -70,6 +71,12 @@ RunRecord make_record(const std::string& algorithm, const std::string& field, st
   r.wall_time_s = s.wall_time;
   const auto state = s.notes.find("final_state");
   r.final_state = state != s.notes.end() ? state->second : "";
+  const auto reason = s.notes.find("final_reason");
+  r.final_reason = reason != s.notes.end() ? reason->second : "";
+  const auto& path = result.trajectory;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    r.distance_m += std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+  if (!path.empty()) r.final_pose = {path.back().x, path.back().y, path.back().yaw};
 
   const auto& calls = result.findlines_calls;
   r.findlines_calls = calls.size();
@@ -125,12 +132,21 @@ std::vector<RunRecord> run_grid(const BenchOptions& o, const std::vector<BenchJo
         request.field = field.spec;
         request.algorithm = algorithm;
         request.seed = job.seed;
-        request.lanes = o.lanes;
-        request.max_time = o.max_time;
+        request.lanes = field.lanes ? field.lanes : o.lanes;
+        request.max_time = o.max_time ? o.max_time : field.max_time;
         request.log_sink = std::make_shared<composition::MemorySink>();
+        const StartPose start =
+            o.start_jitter ? draw_start_pose(field.field, job.seed) : nominal_start(field.field);
+        if (o.start_jitter) request.start = start.pose;
         const SimRunResult result = run_simulation(request);
-        record =
-            make_record(algorithm, field.field.name, job.seed, result, job.seed == o.first_seed);
+        const bool stress = o.suite == BenchSuite::stress;
+        record = make_record(algorithm, field.field.name, job.seed, result,
+                             stress ? !result.summary.score.success : job.seed == o.first_seed);
+        record.lanes_required = request.lanes ? static_cast<std::size_t>(*request.lanes) : 0;
+        record.start = start.pose;
+        record.start_along = start.along;
+        record.start_offset = start.offset;
+        record.start_yaw = start.yaw;
       } catch (const std::exception& e) {
         record = {};
         record.algorithm = algorithm;

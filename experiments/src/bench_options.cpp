@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <set>
 #include <thread>
 
@@ -82,20 +83,35 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
   long long jobs = 0;
   double max_time = 0.0;
   int lanes = 0;
+  std::string suite;
+  bool start_jitter = false;
+  app.add_option("--suite", suite,
+                 "'stress': N fields drawn from the parametric field family "
+                 "(generated:family:SEED, seeds --first-seed .. +N-1), one run per algorithm and "
+                 "field with the field's seed, every lane of each field, random start poses; "
+                 "report.md and runs.csv give distance per failure and every failure's cause");
+  app.add_flag("--start-jitter,!--no-start-jitter", start_jitter,
+               "draw a start pose per run in the first lane: up to 3 m before its first plants, "
+               "off centre with both wheels clear of its rows, turned up to 0.35 rad (on by "
+               "default with --suite stress)");
   app.add_option("--out", out, "output folder (runs.csv, report.md, SVG plots)")->required();
   app.add_option("--algorithms", algorithms,
                  "comma-separated list (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni)");
   app.add_option(
       "--fields", fields,
-      "comma-separated engrais1..engrais4, CSV paths or generated:engraisN[:SEED] (a new field "
-      "drawn with paper field N's rule; default: engrais1,...,engrais4)");
+      "comma-separated engrais1..engrais4, CSV paths, generated:engraisN[:SEED] (a new field "
+      "drawn with paper field N's rule) or generated:family[:SEED] (default: "
+      "engrais1,...,engrais4); with --suite stress: the number of fields (default 200)");
   app.add_option("--seeds", seeds, "runs per algorithm and field")->capture_default_str();
-  app.add_option("--first-seed", first_seed, "seed of the first run; then +1, +2, ...")
+  app.add_option("--first-seed", first_seed,
+                 "seed of the first run; then +1, +2, ... (--suite stress: of the first field)")
       ->capture_default_str();
   app.add_option("--jobs", jobs, "runs at once (default: the number of cores)");
   app.add_option("--max-time", max_time,
                  "seconds of simulated time per run at most (default: the graph's)");
-  app.add_option("--lanes", lanes, "lanes to drive per run (default: the graph's, 5)");
+  app.add_option("--lanes", lanes,
+                 "lanes to drive per run (default: the graph's, 5; --suite stress: every lane of "
+                 "the field, at most this many)");
   app.add_option("--graph", graph, "simulation graph (default: launch_cfg/sim.yaml)");
 
   std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
@@ -127,8 +143,36 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
     if (!seen.insert(a).second) throw BenchArgError("--algorithms: '" + a + "' given twice");
   }
 
+  if (suite == "stress") {
+    o.suite = BenchSuite::stress;
+  } else if (!suite.empty()) {
+    throw BenchArgError("--suite '" + suite + "': unknown suite (known: stress)");
+  }
+  o.start_jitter = app.count("--start-jitter") + app.count("--no-start-jitter") > 0
+                       ? start_jitter
+                       : o.suite == BenchSuite::stress;
+
   seen.clear();
-  const auto specs = fields.empty() ? default_bench_fields() : split_list(fields, "--fields");
+  std::vector<std::string> specs;
+  if (o.suite == BenchSuite::stress) {
+    if (app.count("--seeds"))
+      throw BenchArgError("--seeds: --suite stress runs each field once, with the field's seed");
+    long long count = kDefaultStressFields;
+    if (!fields.empty()) {
+      const char* end = fields.data() + fields.size();
+      const auto [ptr, ec] = std::from_chars(fields.data(), end, count);
+      if (ec != std::errc{} || ptr != end || count < 1)
+        throw BenchArgError("--fields '" + fields +
+                            "': with --suite stress, the number of fields (at least 1)");
+    }
+    if (first_seed < 0)
+      throw BenchArgError("--first-seed " + std::to_string(first_seed) + ": must be >= 0");
+    for (long long i = 0; i < count; ++i)
+      specs.push_back("generated:family:" + std::to_string(first_seed + i));
+    seeds = 1;
+  } else {
+    specs = fields.empty() ? default_bench_fields() : split_list(fields, "--fields");
+  }
   for (const auto& spec : specs) {
     BenchField f;
     f.spec = spec;
@@ -142,6 +186,15 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
     if (!seen.insert(f.field.name).second)
       throw BenchArgError("--fields: two fields are named '" + f.field.name +
                           "' (the name labels the tables and plots; rename one file)");
+    if (o.suite == BenchSuite::stress) {
+      f.seed = static_cast<std::uint64_t>(first_seed) + o.fields.size();
+      f.lanes = f.field.layout.lane_count();
+      if (app.count("--lanes")) f.lanes = std::min(*f.lanes, lanes);
+      // The graph's 30 minutes cannot drive eleven 60 m lanes; a run gets twice what the lanes
+      // and their headland turns take at 0.2 m/s, and fails on the time limit past that.
+      const auto& layout = f.field.layout;
+      f.max_time = 60.0 + 2.0 * *f.lanes * (layout.crop_x_max - layout.crop_x_min + 6.0) / 0.2;
+    }
     o.fields.push_back(std::move(f));
   }
 

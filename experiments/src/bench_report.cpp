@@ -13,55 +13,25 @@
 
 #include "engrais/experiments/bench_paper.hpp"
 #include "engrais/sim/run_outputs.hpp"
+#include "report_text.hpp"
 
 namespace engrais::experiments {
 
 namespace {
 
-std::string fmt(const char* format, double v) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, v);
-  return text;
-}
-
-// Three significant digits, "n/a" for NaN.
-std::string sig(double v) {
-  return std::isfinite(v) ? fmt("%.3g", v) : std::string("n/a");
-}
-
-std::string percent(double fraction) {
-  return fmt("%.0f", fraction * 100.0) + " %";
-}
-
-std::string csv_number(double v) {
-  return std::isfinite(v) ? fmt("%.9g", v) : std::string();
-}
-
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-  return q + "\"";
-}
-
-std::string md_text(std::string s) {
-  for (auto& c : s)
-    if (c == '|' || c == '\n') c = ' ';
-  return s;
-}
+using report_text::csv_number;
+using report_text::csv_text;
+using report_text::fmt;
+using report_text::md_text;
+using report_text::percent;
+using report_text::sig;
+using report_text::write_file;
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
 // The records of one table cell (no errored runs); field empty: every field.

@@ -5,7 +5,9 @@ add_executable(engrais_experiments_tests
   bench_options_test.cpp
   bench_stats_test.cpp
   bench_report_test.cpp
-  bench_grid_test.cpp)
+  bench_grid_test.cpp
+  start_pose_test.cpp
+  stress_suite_test.cpp)
 target_link_libraries(engrais_experiments_tests PRIVATE engrais_experiments_bench
   engrais_experiments engrais_components engrais_drivers engrais::findlines engrais::sim
   GTest::gtest_main engrais_warnings)

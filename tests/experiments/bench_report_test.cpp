@@ -140,8 +140,12 @@ TEST(BenchReport, WritesEveryFile) {
   const auto dir = std::filesystem::temp_directory_path() / "engrais_bench_report_test";
   std::filesystem::remove_all(dir);
   std::vector<ex::BenchField> fields;
-  for (const auto& f : context().fields)
-    fields.push_back({f, engrais::sim::load_field(f, ex::bench_fields_dir())});
+  for (const auto& f : context().fields) {
+    ex::BenchField field;
+    field.spec = f;
+    field.field = engrais::sim::load_field(f, ex::bench_fields_dir());
+    fields.push_back(std::move(field));
+  }
   auto records = synthetic();
   for (auto& r : records)
     if (r.seed == 1) r.trajectory = {{0, 0, 0, 0}, {1, 1, 0.01, 0}, {2, 2, 0.0, 0}};

@@ -13,6 +13,7 @@
 #include "engrais/experiments/bench_options.hpp"
 #include "engrais/experiments/bench_stats.hpp"
 #include "engrais/experiments/sim_run.hpp"
+#include "engrais/experiments/start_pose.hpp"
 #include "engrais/sim/run_outputs.hpp"
 
 namespace engrais::experiments {
@@ -56,10 +57,18 @@ struct RunRecord {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::string final_state;
-  std::string error;  // non-empty when the run threw instead of finishing
+  std::string final_reason;        // the FSM's reason for its last transition
+  std::string error;               // non-empty when the run threw instead of finishing
+  std::size_t lanes_required = 0;  // lanes the run had to drive (0: every lane)
+  double distance_m = 0.0;         // path length of the true trajectory
+  geometry::Pose2 start;           // the run's start pose, field frame
+  double start_along = 0.0;        // the same relative to lane 0 at its first plants
+  double start_offset = 0.0;
+  double start_yaw = 0.0;
+  geometry::Pose2 final_pose;  // last logged true pose
 
   // Not in runs.csv.
-  std::vector<sim::TrajectorySample> trajectory;  // first seed only
+  std::vector<sim::TrajectorySample> trajectory;  // first seed only; stress suite: failures
   std::vector<sim::CrushedCrop> crushed;
   std::vector<std::pair<double, double>> call_sample;  // (points, ms), evenly spaced calls
   LogLogAccumulator loglog;                            // every call, (points, ms)

@@ -23,7 +23,15 @@ class BenchArgError : public std::invalid_argument {
 struct BenchField {
   std::string spec;  // as given: engrais1..4 or a CSV path
   sim::Field field;  // loaded, to validate it and to draw it; field.name labels it everywhere
+  // The stress suite's: the field's own run seed and lanes to drive (unset: the grid's).
+  std::optional<std::uint64_t> seed;
+  std::optional<int> lanes;
+  std::optional<double> max_time;  // s: twice the lanes' length at 0.2 m/s plus headlands
 };
+
+// The stress suite draws its fields from the parametric family (generated:family:SEED).
+enum class BenchSuite { paper, stress };
+inline constexpr int kDefaultStressFields = 200;
 
 struct BenchOptions {
   std::filesystem::path out_dir;
@@ -36,6 +44,8 @@ struct BenchOptions {
   std::optional<int> lanes;
   std::filesystem::path graph;  // empty: launch_cfg/sim.yaml
   std::string command_line;     // as typed, shell-quoted, for the report
+  BenchSuite suite = BenchSuite::paper;
+  bool start_jitter = false;  // a random start pose per run (start_pose.hpp)
 
   std::size_t run_count() const {
     return algorithms.size() * fields.size() * static_cast<std::size_t>(seeds);

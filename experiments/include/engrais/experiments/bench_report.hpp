@@ -33,6 +33,7 @@ struct ReportContext {
   std::uint64_t first_seed = 1;
   std::optional<double> max_time;
   std::optional<int> lanes;
+  bool start_jitter = false;
 };
 
 // runs.csv: a header, then one row per run sorted by algorithm, field, seed. The columns that
