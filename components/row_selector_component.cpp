@@ -45,7 +45,8 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
   s.init_wheel_clearance = sel.get<double>("init_wheel_clearance", s.init_wheel_clearance);
   sel.check(s.init_max_angle > 0 && s.init_max_angle < 1.5 && s.init_same_angle > 0 &&
                 s.init_wheel_clearance >= 0,
-            "init_max_angle", "initialisation gates: 0 < init_max_angle < 1.5 rad, "
+            "init_max_angle",
+            "initialisation gates: 0 < init_max_angle < 1.5 rad, "
             "init_same_angle > 0, init_wheel_clearance >= 0");
   s.init_min_support = sel.get<double>("init_min_support", s.init_min_support);
   sel.check(s.init_min_support >= 0 && s.init_min_support <= 1, "init_min_support",

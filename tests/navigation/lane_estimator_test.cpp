@@ -55,8 +55,8 @@ TEST(LaneEstimator, NormalisedErrorStaysWithinItsBoundsOnNoisyMotion) {
       const nav::LaneState s = est.state();
       const double ec = s.centre + t.e, ea = s.angle + t.psi;
       // Diagonal NEES is enough here: the cross term is small after every update.
-      nees_sum += ec * ec / (s.centre_sigma * s.centre_sigma) +
-                  ea * ea / (s.angle_sigma * s.angle_sigma);
+      nees_sum +=
+          ec * ec / (s.centre_sigma * s.centre_sigma) + ea * ea / (s.angle_sigma * s.angle_sigma);
       ++samples;
     }
   }

@@ -33,10 +33,11 @@ const std::map<std::string, std::string> kSelectorRemaps{{"front_lines", "/front
                                                          {"wheel_command", "/wheels/command"}};
 const std::map<std::string, std::string> kFuzzyRemaps{{"inputs", "/nav/control_inputs"},
                                                       {"command", "/nav/lane_command"}};
-const std::map<std::string, std::string> kFsmRemaps{
-    {"selection", "/nav/selection"},       {"control_inputs", "/nav/control_inputs"},
-    {"lane_command", "/nav/lane_command"},
-    {"wheel_command", "/wheels/command"},  {"state", "/nav/state"}};
+const std::map<std::string, std::string> kFsmRemaps{{"selection", "/nav/selection"},
+                                                    {"control_inputs", "/nav/control_inputs"},
+                                                    {"lane_command", "/nav/lane_command"},
+                                                    {"wheel_command", "/wheels/command"},
+                                                    {"state", "/nav/state"}};
 
 // Everything the navigation components publish.
 struct Received {

@@ -108,8 +108,8 @@ StateMachine::StateMachine(FsmParams params) : params_(std::move(params)) {
       params_.turn_merge_angle >= params_.turn_begin_angle || !positive(params_.unit_speed) ||
       !positive(params_.stop_dwell) || params_.stop_timeout < params_.stop_dwell ||
       !positive(params_.lost_timeout) || !positive(params_.acquire_timeout) ||
-      !positive(params_.slow_sigma) ||
-      !(params_.stop_sigma > params_.slow_sigma) || !std::isfinite(params_.stop_sigma) ||
+      !positive(params_.slow_sigma) || !(params_.stop_sigma > params_.slow_sigma) ||
+      !std::isfinite(params_.stop_sigma) ||
       !(params_.min_speed_factor > 0.0 && params_.min_speed_factor <= 1.0) ||
       params_.end_of_row_hits < 1 || params_.turn_times < 1 ||
       (params_.lane_shift_side != 1 && params_.lane_shift_side != -1) ||
@@ -127,8 +127,7 @@ bool StateMachine::usable(const Selection& sel) const {
     return false;
   // A corrupt row makes the whole selection suspect: hold still rather than trust the rest.
   for (const auto& s : sel.lines)
-    if (s.found && (!std::isfinite(s.line.slope) || !std::isfinite(s.line.intercept)))
-      return false;
+    if (s.found && (!std::isfinite(s.line.slope) || !std::isfinite(s.line.intercept))) return false;
   return true;
 }
 

@@ -80,9 +80,9 @@ LaneUpdate LaneEstimator::correct(const std::optional<double>& centre,
   const bool has_a = angle && std::isfinite(*angle) && slope_information > 0.0;
   if (!has_c && !has_a) return LaneUpdate::None;
   const double s2 = params_.row_scatter * params_.row_scatter;
-  const double rc = has_c ? std::max(s2 / offset_information,
-                                     params_.min_offset_sigma * params_.min_offset_sigma)
-                          : 0.0;
+  const double rc =
+      has_c ? std::max(s2 / offset_information, params_.min_offset_sigma * params_.min_offset_sigma)
+            : 0.0;
   // A least-squares slope over n points spread on a length L has variance 12 s^2 / (n L^2).
   const double ra = has_a ? std::max(12.0 * s2 / slope_information,
                                      params_.min_angle_sigma * params_.min_angle_sigma)
@@ -113,8 +113,8 @@ LaneUpdate LaneEstimator::correct(const std::optional<double>& centre,
   const double det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
   if (!(det > 0.0)) return LaneUpdate::None;
   const double si[2][2] = {{s[1][1] / det, -s[0][1] / det}, {-s[1][0] / det, s[0][0] / det}};
-  const double d2 = nu[0] * (si[0][0] * nu[0] + si[0][1] * nu[1]) +
-                    nu[1] * (si[1][0] * nu[0] + si[1][1] * nu[1]);
+  const double d2 =
+      nu[0] * (si[0][0] * nu[0] + si[0][1] * nu[1]) + nu[1] * (si[1][0] * nu[0] + si[1][1] * nu[1]);
   last_distance_ = d2;
   if (!(d2 <= params_.gate)) {
     const bool weak = has_c && information_ > 0.0 &&
@@ -136,7 +136,8 @@ LaneUpdate LaneEstimator::correct(const std::optional<double>& centre,
   x_[1] += k[1][0] * nu[0] + k[1][1] * nu[1];
   // P = (I - K H) P; H = I on the measured components.
   const double h[2] = {has_c ? 1.0 : 0.0, has_a ? 1.0 : 0.0};
-  double ikh[2][2] = {{1.0 - k[0][0] * h[0], -k[0][1] * h[1]}, {-k[1][0] * h[0], 1.0 - k[1][1] * h[1]}};
+  double ikh[2][2] = {{1.0 - k[0][0] * h[0], -k[0][1] * h[1]},
+                      {-k[1][0] * h[0], 1.0 - k[1][1] * h[1]}};
   double np[2][2];
   for (int r = 0; r < 2; ++r)
     for (int c = 0; c < 2; ++c) np[r][c] = ikh[r][0] * p_[0][c] + ikh[r][1] * p_[1][c];

@@ -6,8 +6,7 @@
 
 namespace engrais::navigation {
 
-LaneGuidance::LaneGuidance(LaneGuidanceParams params)
-    : params_(params) {
+LaneGuidance::LaneGuidance(LaneGuidanceParams params) : params_(params) {
   if (!(params_.ratio_gain > 0.0) || !(params_.clearance.gain > 0.0) ||
       !(params_.clearance.gain <= 1.0))
     throw std::invalid_argument(

@@ -114,9 +114,9 @@ struct FsmParams {
   // Likewise a start turned more than entry_heading from the rows: 0.1 rad sends a wheel 5 cm
   // sideways over the half metre before the first plants.
   double entry_heading = 0.05;  // rad
-  double entry_angle = 0.35;   // rad
-  double entry_keepout = 0.5;  // m
-  int lane_shift_side = +1;   // +1: next lane toward +y (left); -1: toward -y
+  double entry_angle = 0.35;    // rad
+  double entry_keepout = 0.5;   // m
+  int lane_shift_side = +1;     // +1: next lane toward +y (left); -1: toward -y
   // When not empty, replaces turn_times and lane_shift_side: one turn per entry, entering the
   // |n|-th lane to the left (n > 0) or right (n < 0) of the direction of travel at the row end.
   std::vector<int> pattern;
@@ -216,10 +216,10 @@ class StateMachine {
   std::size_t lane_ = 0;
   int end_hits_ = 0;
   std::optional<double> row_end_;  // the lane's row end, as progress along it (m)
-  long row_end_lane_ = 0;           // the selection's lane index row_end_ belongs to
-  int entry_side_ = 0;    // +1: the entry moves toward the lane centre on the left
-  int turn_lanes_ = 0;    // the turn under way, lanes toward +y
-  long target_lane_ = 0;  // the selection's lane index the turn ends in
+  long row_end_lane_ = 0;          // the selection's lane index row_end_ belongs to
+  int entry_side_ = 0;             // +1: the entry moves toward the lane centre on the left
+  int turn_lanes_ = 0;             // the turn under way, lanes toward +y
+  long target_lane_ = 0;           // the selection's lane index the turn ends in
   std::optional<double> unusable_since_;
   std::optional<double> waiting_since_;  // first step in Initial
   bool acquire_warned_ = false;

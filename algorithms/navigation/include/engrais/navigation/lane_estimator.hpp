@@ -36,7 +36,7 @@ struct LaneEstimatorParams {
   // jitter, the lidar's own noise), shared by the plants of one line, and a floor for what a
   // line fit can know however many plants it has (a row's line is bent by weeds next to it
   // and by the plants' own lean, errors that more points do not average out).
-  double row_scatter = 0.05;  // m, one plant about its row line
+  double row_scatter = 0.05;       // m, one plant about its row line
   double min_offset_sigma = 0.01;  // m
   double min_angle_sigma = 0.01;   // rad
   // Gate on the squared Mahalanobis distance of the innovation: 13.8 is chi-square with two
@@ -80,8 +80,8 @@ class LaneEstimator {
  private:
   LaneEstimatorParams params_;
   bool valid_ = false;
-  double x_[2] = {0.0, 0.0};            // centre, angle
-  double p_[2][2] = {{0, 0}, {0, 0}};   // covariance
+  double x_[2] = {0.0, 0.0};           // centre, angle
+  double p_[2][2] = {{0, 0}, {0, 0}};  // covariance
   double along_ = 0.0;
   double unobserved_ = 0.0;
   int rejects_ = 0;

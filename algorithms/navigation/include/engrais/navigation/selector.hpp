@@ -22,8 +22,8 @@ struct SelectorParams {
   // from its centre (a row closer than that would run under a wheel: the wheels' outer edges
   // are 0.35 m out, less the sowing scatter), and are a plausible row spacing apart. Nothing
   // here assumes the robot starts centred or aligned.
-  double init_max_angle = 0.45;       // rad
-  double init_same_angle = 0.1;       // rad
+  double init_max_angle = 0.45;        // rad
+  double init_same_angle = 0.1;        // rad
   double init_wheel_clearance = 0.25;  // m
   // Each line of the pair must also be a row, not a few scattered plants that happen to
   // align: its support must be at least init_min_support times that of the best-supported
@@ -122,11 +122,11 @@ class Selector {
   std::optional<double> last_centre_;  // lane centre of the last cycle with rows found
   std::optional<double> last_angle_;   // field angle of that cycle, rad
   std::size_t jump_cycles_ = 0;
-  bool motion_known_ = false;      // this period's motion was valid
+  bool motion_known_ = false;        // this period's motion was valid
   double unmatched_distance_ = 0.0;  // m driven since the last match
   double unmatched_turn_ = 0.0;      // rad turned since the last match
-  double spacing_info_ = 0.0;      // information of the refined spacing so far
-  double spacing_weighted_ = 0.0;  // its information-weighted sum
+  double spacing_info_ = 0.0;        // information of the refined spacing so far
+  double spacing_weighted_ = 0.0;    // its information-weighted sum
 };
 
 }  // namespace engrais::navigation

@@ -38,13 +38,13 @@ struct SelectedLine {
 
 // The lane-relative estimate (lane_estimator.hpp) as the rest of navigation sees it.
 struct LaneState {
-  bool valid = false;   // false until the first measurement (and after reset)
-  double centre = 0.0;  // m, the lane centre line's perpendicular offset, > 0 when it is left
-  double angle = 0.0;   // rad, the rows' direction in the robot frame
+  bool valid = false;         // false until the first measurement (and after reset)
+  double centre = 0.0;        // m, the lane centre line's perpendicular offset, > 0 when it is left
+  double angle = 0.0;         // rad, the rows' direction in the robot frame
   double centre_sigma = 0.0;  // m, one standard deviation
   double angle_sigma = 0.0;   // rad
-  double along = 0.0;        // m driven along the rows since the estimate started
-  double unobserved = 0.0;   // m driven since the last accepted measurement
+  double along = 0.0;         // m driven along the rows since the estimate started
+  double unobserved = 0.0;    // m driven since the last accepted measurement
 };
 
 // The selector's output: N slots indexed left to right (decreasing intercept); slots N/2-1

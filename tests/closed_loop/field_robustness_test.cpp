@@ -1,0 +1,153 @@
+// Closed-loop runs of the whole simulation graph on fields unlike the paper's: holes in both
+// rows, curved rows, a lane pattern, and a start off the lane centre and turned. Each field is
+// written by the test (row ids included) into its own scratch folder.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <unistd.h>
+
+#include "engrais/experiments/sim_run.hpp"
+
+namespace engrais::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path dir =
+      fs::temp_directory_path() / ("engrais_" + std::string(info->test_suite_name()) + "_" +
+                                   info->name() + "_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+struct FieldShape {
+  double spacing = 1.2;  // m between rows
+  int rows = 4;
+  double length = 14.0;                   // m
+  double step = 0.25;                     // m between crops in a row
+  double hole_from = 0.0, hole_to = 0.0;  // m along the rows, in every row
+  double sag = 0.0;  // m the rows bow at their middle (a circular arc, approximately)
+  int weeds = 40;
+};
+
+// Rows of crops with a little sowing scatter, weeds between them; the `row` column names each
+// crop's row so that scoring follows curved rows.
+fs::path write_field(const FieldShape& f, const std::string& name) {
+  const fs::path path = scratch(name);
+  std::ofstream out(path);
+  out << "x,y,kind,radius,row\n";
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+  const auto bow = [&](double x) {
+    const double u = 2.0 * x / f.length - 1.0;
+    return f.sag * (1.0 - u * u);
+  };
+  for (int k = 0; k < f.rows; ++k)
+    for (double x = 0.0; x <= f.length + 1e-9; x += f.step) {
+      if (x >= f.hole_from && x < f.hole_to) continue;
+      out << x << "," << (k - 0.5) * f.spacing + bow(x) + jitter(rng) << ",crop,0.02," << k << "\n";
+    }
+  std::uniform_real_distribution<double> wx(0.0, f.length), wy(0.0, 1.0);
+  for (int i = 0; i < f.weeds; ++i) {
+    const double x = wx(rng);
+    // Between two rows, at least 0.15 m from either, so a weed never sits on a crop.
+    const int lane = static_cast<int>(wy(rng) * (f.rows - 1));
+    const double y = lane * f.spacing + (wy(rng) - 0.5) * (f.spacing - 0.3);
+    out << x << "," << y + bow(x) << ",weed,0.01,\n";
+  }
+  return path;
+}
+
+SimRunResult drive(const fs::path& field, int lanes, const std::string& algorithm = "rgop") {
+  SimRunRequest request;
+  request.field = field.string();
+  request.algorithm = algorithm;
+  request.seed = 3;
+  request.lanes = lanes;
+  return run_simulation(request);
+}
+
+void expect_clean_success(const SimRunResult& r) {
+  const auto& s = r.summary.score;
+  EXPECT_TRUE(s.success) << r.summary.notes.at("final_state");
+  EXPECT_TRUE(s.crushed.empty()) << s.crushed.size() << " crops crushed";
+  EXPECT_EQ(r.summary.notes.at("final_state"), "End");
+}
+
+TEST(FieldRobustness, ThreeMetreHoleInBothRowsIsCrossedOnOdometry) {
+  FieldShape f;
+  f.hole_from = 5.0;
+  f.hole_to = 8.0;
+  const auto r = drive(write_field(f, "hole.csv"), 2);
+  expect_clean_success(r);
+  // The hole leaves no row within reach of a line for a while: the run must not have stopped
+  // for it (a hold would show as a longer run than the same field without the hole).
+  FieldShape whole;
+  const auto plain = drive(write_field(whole, "whole.csv"), 2);
+  EXPECT_LT(r.summary.sim_time, plain.summary.sim_time + 10.0);
+  // Cross-track error stays that of a field without a hole, within 1 cm RMS.
+  EXPECT_LT(std::sqrt(r.summary.score.mse), std::sqrt(plain.summary.score.mse) + 0.01);
+}
+
+TEST(FieldRobustness, CurvedRowsAreFollowedAndScored) {
+  FieldShape f;
+  f.length = 16.0;
+  f.sag = 0.3;  // a radius of about 16^2 / (8 * 0.3) = 107 m
+  const auto r = drive(write_field(f, "curved.csv"), 2);
+  expect_clean_success(r);
+  EXPECT_LT(std::sqrt(r.summary.score.mse), 0.03);  // RMS to the curved lane centre line
+}
+
+TEST(FieldRobustness, LanePatternVisitsItsLanes) {
+  FieldShape f;
+  f.rows = 6;
+  f.length = 8.0;
+  SimRunRequest request;
+  request.field = write_field(f, "pattern.csv").string();
+  request.algorithm = "rgop";
+  request.seed = 2;
+  request.pattern = "S-2L-1R-F";  // lanes 0, then 2 (left, forward), then 3 (right, backward)
+  const auto r = run_simulation(request);
+  expect_clean_success(r);
+  const auto& driven = r.summary.score.lanes_driven;
+  ASSERT_EQ(driven.size(), 5u);
+  EXPECT_TRUE(driven[0] && driven[2] && driven[3]);
+  EXPECT_FALSE(driven[1]) << "the pattern skips lane 1";
+  EXPECT_EQ(r.summary.notes.at("lanes_required"), "0,2,3");
+}
+
+TEST(FieldRobustness, OffCentreTurnedStartBeforeTheRowsFindsItsLane) {
+  // engrais2's 1.0 m rows leave a centred wheel 0.15 m; this start has the robot 1 m before the
+  // first plants, 8 cm left of the lane centre and turned 0.2 rad to the left.
+  SimRunRequest request;
+  request.field = "engrais2";
+  request.algorithm = "rgop";
+  request.seed = 4;
+  request.lanes = 2;
+  request.start = geometry::Pose2{-1.0, 0.08, 0.2};
+  const auto r = run_simulation(request);
+  expect_clean_success(r);
+}
+
+TEST(FieldRobustness, BadPatternsAreNamed) {
+  SimRunRequest request;
+  request.pattern = "S-0L-F";
+  EXPECT_THROW(run_simulation(request), std::invalid_argument);
+  request.pattern = "S-1R-F";  // right of a forward lane leaves the field toward -y
+  try {
+    run_simulation(request);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("leaves the field"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace engrais::experiments
