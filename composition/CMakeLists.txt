@@ -3,6 +3,7 @@ add_library(engrais_composition STATIC
   src/context.cpp
   src/data_path.cpp
   src/dds_bridge.cpp
+  src/dds_loopback.cpp
   src/executor.cpp
   src/graph_loader.cpp
   src/host.cpp

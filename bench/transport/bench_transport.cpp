@@ -40,6 +40,7 @@
 
 #include "engrais/composition/context.hpp"
 #include "engrais/composition/dds_bridge.hpp"
+#include "engrais/composition/dds_loopback.hpp"
 
 // ---- allocation counting --------------------------------------------------------------------
 // Per thread, so that Fast DDS threads of the two-process benchmarks never pollute the in-process
@@ -294,6 +295,7 @@ class EngraisPing final : public PingSide {
     ec::DdsSettings settings;
     settings.domain_id = kEngraisDomain;
     settings.participant_name = "bench/engrais/ping";
+    settings.loopback_only = true;
     bridge_ = std::make_unique<ec::DdsBridge>(settings, nullptr, executor_.clock());
     bridge_->export_topic(*ping_, bench_qos());
     bridge_->import_topic(pong, bench_qos());
@@ -328,6 +330,7 @@ int run_engrais_pong() {
   ec::DdsSettings settings;
   settings.domain_id = kEngraisDomain;
   settings.participant_name = "bench/engrais/pong";
+  settings.loopback_only = true;
   ec::DdsBridge bridge(settings, nullptr, executor.clock());
   bridge.import_topic(ping, bench_qos());
   bridge.export_topic(pong, bench_qos());
@@ -348,6 +351,9 @@ struct RawEndpoints {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos pqos;
     factory->get_default_participant_qos(pqos);
+    // The same restriction as the Engrais path: both measure loopback UDP, not the LAN.
+    ec::restrict_to_loopback(pqos);
+    ec::check_loopback_requirement(pqos, "bench/raw");
     participant = factory->create_participant(kRawDomain, pqos);
     type.register_type(participant);
     auto* publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);

@@ -4,6 +4,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -19,6 +20,7 @@
 #include <map>
 #include <vector>
 
+#include "engrais/composition/dds_loopback.hpp"
 #include "engrais/composition/error.hpp"
 
 namespace engrais::composition {
@@ -78,6 +80,35 @@ class WriterListener final : public dds::DataWriterListener {
   std::atomic<std::size_t> matched{0};
 };
 
+std::string describe(const rtps::RemoteLocatorList& locators) {
+  std::string out;
+  auto add = [&out](const rtps::Locator_t& l) {
+    out += (out.empty() ? "" : " ") + rtps::IPLocator::to_string(l);
+  };
+  for (const auto& l : locators.unicast) add(l);
+  for (const auto& l : locators.multicast) add(l);
+  return out;
+}
+
+// Logs every remote participant with the locators it announces, so that a run's log shows where
+// its DDS traffic goes. Called on a Fast DDS thread: its logger reads no graph clock.
+class DiscoveryLogger final : public dds::DomainParticipantListener {
+ public:
+  explicit DiscoveryLogger(std::shared_ptr<LogSink> sink)
+      : logger_("dds", nullptr, std::move(sink)) {}
+
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status != rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    logger_.info("discovered participant '" + std::string(info.info.m_participantName.c_str()) +
+                 "'; metatraffic locators: " + describe(info.info.metatraffic_locators) +
+                 "; data locators: " + describe(info.info.default_locators));
+  }
+
+ private:
+  Logger logger_;
+};
+
 rtps::Locator_t parse_server(const std::string& text) {
   const auto colon = text.rfind(':');
   const std::string ip = colon == std::string::npos ? text : text.substr(0, colon);
@@ -101,6 +132,7 @@ rtps::Locator_t parse_server(const std::string& text) {
 
 struct DdsBridge::Impl {
   Logger logger;
+  DiscoveryLogger discovery_logger;
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
@@ -112,7 +144,7 @@ struct DdsBridge::Impl {
   std::vector<dds::DataReader*> readers;
 
   Impl(const DdsSettings& s, std::shared_ptr<LogSink> sink, const Clock& clock)
-      : logger("dds", &clock, std::move(sink)) {
+      : logger("dds", &clock, sink), discovery_logger(sink) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // The default QoS honours FASTRTPS_DEFAULT_PROFILES_FILE and ROS_DISCOVERY_SERVER.
     factory->load_profiles();
@@ -129,7 +161,15 @@ struct DdsBridge::Impl {
       discovery.discoveryServer_client_syncperiod = eprosima::fastrtps::Duration_t(0, 250000000);
       logger.info("discovery through server " + s.discovery_server);
     }
-    participant = factory->create_participant(s.domain_id, pqos);
+    if (s.loopback_only || env_flag(kLoopbackEnv)) {
+      restrict_to_loopback(pqos);
+      logger.info("loopback only: UDPv4 on 127.0.0.1, unicast discovery");
+    }
+    check_loopback_requirement(pqos, s.participant_name);
+    // Participant discovery is reported whatever the mask; the mask keeps the endpoints' own
+    // statuses with their listeners.
+    participant =
+        factory->create_participant(s.domain_id, pqos, &discovery_logger, dds::StatusMask::none());
     if (!participant)
       throw std::runtime_error("Fast DDS: cannot create a participant on domain " +
                                std::to_string(s.domain_id));

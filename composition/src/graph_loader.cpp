@@ -147,8 +147,10 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
   GraphSpec g;
   g.file = file;
   if (const auto graph = root["graph"]) {
-    only_keys(file, graph, {"name", "seed", "clock", "duration", "domain_id", "discovery_server"},
-              "'graph'");
+    only_keys(
+        file, graph,
+        {"name", "seed", "clock", "duration", "domain_id", "discovery_server", "loopback_only"},
+        "'graph'");
     if (graph["name"]) g.name = scalar<std::string>(file, graph["name"], "name");
     if (graph["seed"]) g.seed = scalar<std::uint64_t>(file, graph["seed"], "seed");
     if (graph["clock"]) {
@@ -166,6 +168,8 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
     if (graph["discovery_server"]) {
       g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
     }
+    if (graph["loopback_only"])
+      g.loopback_only = scalar<bool>(file, graph["loopback_only"], "loopback_only");
   }
   std::set<std::string> host_set;
   if (const auto hosts = root["hosts"]) {

@@ -169,6 +169,7 @@ void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
       "engrais/" + (graph_.name.empty() ? std::string("graph") : graph_.name) + "/" + me;
   settings.discovery_server =
       options_.discovery_server.empty() ? graph_.discovery_server : options_.discovery_server;
+  settings.loopback_only = graph_.loopback_only;
   dds_ = std::make_unique<DdsBridge>(settings, sink_, executor_->clock());
   for (auto& [topic, is_export] : crossing) {
     const TopicQos qos = graph_.qos_of(topic->name());

@@ -36,11 +36,16 @@ TEST(Bus, SubscriberReceivesTheVeryPointerThatWasPublished) {
   auto message = std::make_shared<LaserScan>();
   message->ranges(std::vector<float>(360, 1.5f));
   const LaserScan* sent = message.get();
+  // The test keeps one owner: while the callback runs the bus and the callback hold others, and
+  // once delivered the bus keeps none (nothing is copied, nothing is retained).
+  const std::shared_ptr<const LaserScan> kept = message;
   publisher.publish(std::shared_ptr<const LaserScan>(std::move(message)));
   EXPECT_EQ(received, nullptr) << "delivery goes through the executor, not the publish call";
+  EXPECT_GE(kept.use_count(), 2) << "the queued delivery owns the message";
   executor.drain();
   EXPECT_EQ(received, sent);
-  EXPECT_GE(use_count_in_callback, 1);
+  EXPECT_GE(use_count_in_callback, 2) << "the callback's pointer shares the test's message";
+  EXPECT_EQ(kept.use_count(), 1) << "the bus still holds the message after delivering it";
   EXPECT_EQ(bus.find("/scan")->type_name(), "sensor_msgs/msg/LaserScan");
 }
 

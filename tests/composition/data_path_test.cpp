@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/scratch_dir.hpp"
 #include "engrais/composition/data_path.hpp"
 
 namespace fs = std::filesystem;
@@ -31,7 +32,8 @@ TEST(DataPath, FindsTheShippedConfigurationInTheSourceTree) {
 }
 
 TEST(DataPath, AnExplicitDataDirComesFirstAndFallsThroughWhenItLacksTheFile) {
-  const fs::path dir = fs::temp_directory_path() / "engrais_data_path_test";
+  const engrais::test_support::ScratchDir scratch;
+  const fs::path dir = scratch.path();
   fs::create_directories(dir / "launch_cfg");
   std::ofstream(dir / "launch_cfg/sim.yaml") << "graph: {name: override}\n";
   const ScopedDataDir scoped(dir);
@@ -39,7 +41,6 @@ TEST(DataPath, AnExplicitDataDirComesFirstAndFallsThroughWhenItLacksTheFile) {
   EXPECT_EQ(data_path("launch_cfg/sim.yaml"), dir / "launch_cfg/sim.yaml");
   EXPECT_EQ(data_path("launch_cfg/robot.yaml"),
             fs::path(ENGRAIS_SOURCE_TREE) / "launch_cfg/robot.yaml");
-  fs::remove_all(dir);
 }
 
 TEST(DataPath, AMissingFileIsNamedUnderTheLastRoot) {

@@ -160,8 +160,11 @@ TEST(GraphFile, WrongParameterType) {
 }
 
 TEST(GraphFile, NestedParameterBlock) {
-  EXPECT_NO_THROW(make_host(with_components(
-      {"  - name: l", "    type: test::NestedLidar", "    parameters: {lidar: {range: 3}}"})));
+  const auto host = make_host(with_components(
+      {"  - name: l", "    type: test::NestedLidar", "    parameters: {lidar: {range: 3}}"}));
+  const auto* lidar = dynamic_cast<const testing::NestedLidar*>(host->find_component("l"));
+  ASSERT_NE(lidar, nullptr);
+  EXPECT_EQ(lidar->range(), 3.0);  // read from the block, not the default of 10
   const std::string what =
       host_error(with_components({"  - name: l", "    type: test::NestedLidar",
                                   "    parameters:", "      lidar:", "        rang: 3"}));

@@ -2,12 +2,16 @@
 // processes over Fast DDS on this machine (simple discovery, then a discovery server the test
 // starts itself, named on the command line or through ROS_DISCOVERY_SERVER). Every child process
 // is owned by a guard that kills it when the test ends, passes or fails, and every wait is bounded.
+// Every participant is restricted to loopback (ENGRAIS_DDS_LOOPBACK=1); every child also gets
+// ENGRAIS_DDS_REQUIRE_LOOPBACK=1, so a host started without the restriction fails, and each split
+// run checks that the peers it discovered announced loopback locators only.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -54,10 +58,13 @@ class Child {
     std::vector<std::string> env_strings;
     for (char** e = environ; *e; ++e) {
       const std::string entry(*e);
-      // The test decides on discovery; a setting from the caller's shell must not leak in.
-      if (entry.rfind("ROS_DISCOVERY_SERVER=", 0) == 0) continue;
+      // The test decides on discovery and transports; the caller's shell must not leak in.
+      if (entry.rfind("ROS_DISCOVERY_SERVER=", 0) == 0 || entry.rfind("ENGRAIS_DDS_", 0) == 0)
+        continue;
       env_strings.push_back(entry);
     }
+    // The suite's guard: a host whose participant is not restricted to loopback refuses to start.
+    env_strings.push_back("ENGRAIS_DDS_REQUIRE_LOOPBACK=1");
     for (auto& e : extra_env) env_strings.push_back(e);
     std::vector<char*> env;
     for (auto& e : env_strings) env.push_back(e.data());
@@ -138,11 +145,42 @@ class TempDir {
   fs::path path_;
 };
 
-// A DDS domain of its own for each test (and each concurrent ctest run), so that parallel runs
-// never see each other's samples. Fast DDS's port formula allows domains up to 232.
-int unique_domain(int test_index) {
-  return 20 + static_cast<int>((static_cast<unsigned>(::getpid()) * 4u + test_index) % 200u);
-}
+// A DDS domain of its own for each test, held until the test ends, so that concurrent tests (and
+// concurrent ctest runs of several presets) never share one: the domain is taken by an exclusive
+// lock on a file named after it, which the kernel drops when the holder dies. Fast DDS's port
+// formula allows domains up to 232.
+class DomainLease {
+ public:
+  DomainLease() {
+    constexpr int kFirst = 20, kCount = 213;
+    const int start = static_cast<int>(static_cast<unsigned>(::getpid()) % kCount);
+    for (int i = 0; i < kCount && domain_ < 0; ++i) {
+      const int domain = kFirst + (start + i) % kCount;
+      const fs::path lock =
+          fs::temp_directory_path() / ("engrais_dds_domain_" + std::to_string(domain) + ".lock");
+      const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        fd_ = fd;
+        domain_ = domain;
+      } else {
+        ::close(fd);
+      }
+    }
+    if (domain_ < 0)
+      ADD_FAILURE() << "no free DDS domain in " << kFirst << ".." << kFirst + kCount - 1;
+  }
+  DomainLease(const DomainLease&) = delete;
+  DomainLease& operator=(const DomainLease&) = delete;
+  ~DomainLease() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  int domain() const { return domain_; }
+
+ private:
+  int fd_ = -1;
+  int domain_ = -1;
+};
 
 // A copy of the demo graph on its own domain.
 fs::path demo_graph_on_domain(const TempDir& dir, int domain) {
@@ -203,21 +241,63 @@ TEST(EngraisHostIntegration, HostNotInTheGraphExitsWithCode2) {
       << host.log();
 }
 
+// engrais-host running `host` of `graph`, then `extra_args`.
+std::vector<std::string> host_args(const fs::path& graph, const std::string& host,
+                                   const std::vector<std::string>& extra_args = {}) {
+  std::vector<std::string> a{ENGRAIS_HOST_BIN, "--graph", graph.string(), "--host", host};
+  a.insert(a.end(), extra_args.begin(), extra_args.end());
+  return a;
+}
+
+constexpr const char* kLoopbackOnly = "ENGRAIS_DDS_LOOPBACK=1";
+
+// The locators after "; LABEL locators: " on each "discovered participant" line of `log` whose
+// name starts with `participant` ("" matches all), one list per line.
+std::vector<std::vector<std::string>> announced_locators(const std::string& log,
+                                                         const std::string& participant,
+                                                         const std::string& label) {
+  std::vector<std::vector<std::string>> out;
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("discovered participant '" + participant) == std::string::npos) continue;
+    const std::string key = "; " + label + " locators: ";
+    const auto at = line.find(key);
+    if (at == std::string::npos) continue;
+    const auto from = at + key.size();
+    std::istringstream words(line.substr(from, line.find(';', from) - from));
+    std::vector<std::string> list;
+    for (std::string w; words >> w;) list.push_back(w);
+    out.push_back(list);
+  }
+  return out;
+}
+
+// Every locator the peer announced is a UDPv4 one on 127.0.0.1, and it announced some.
+void expect_peer_on_loopback(const std::string& log, const std::string& peer) {
+  for (const char* label : {"metatraffic", "data"}) {
+    const auto lists = announced_locators(log, peer, label);
+    ASSERT_FALSE(lists.empty()) << "no discovery of '" << peer << "' logged:\n" << log;
+    for (const auto& list : lists) {
+      EXPECT_FALSE(list.empty()) << peer << " announced no " << label << " locator:\n" << log;
+      for (const auto& locator : list)
+        EXPECT_EQ(locator.rfind("UDPv4:[127.0.0.1]:", 0), 0U)
+            << peer << " announced " << label << " locator " << locator << ":\n"
+            << log;
+    }
+  }
+}
+
 // The demo graph split over two engrais-host processes: the sink first, so that it is discovering
 // when the source starts; the checker exits 0 only when all 200 counts arrived in order. The source
 // keeps running after its last message and must stop cleanly on SIGINT.
 void run_split(const std::string& name, int domain, const std::vector<std::string>& extra_args,
-               const std::vector<std::string>& extra_env, std::string* sink_log = nullptr) {
+               std::vector<std::string> extra_env, std::string* sink_log = nullptr) {
+  extra_env.push_back(kLoopbackOnly);
   TempDir dir(name);
   const fs::path graph = demo_graph_on_domain(dir, domain);
   ASSERT_FALSE(graph.empty());
-  auto args = [&](const std::string& host) {
-    std::vector<std::string> a{ENGRAIS_HOST_BIN, "--graph", graph.string(), "--host", host};
-    a.insert(a.end(), extra_args.begin(), extra_args.end());
-    return a;
-  };
-  Child sink(args("sink"), dir.path() / "sink.log", extra_env);
-  Child source(args("source"), dir.path() / "source.log", extra_env);
+  Child sink(host_args(graph, "sink", extra_args), dir.path() / "sink.log", extra_env);
+  Child source(host_args(graph, "source", extra_args), dir.path() / "source.log", extra_env);
   const auto sink_status = sink.wait_for(seconds(30));
   EXPECT_TRUE(exited_with(sink_status, 0))
       << "sink: " << describe(sink_status) << "\n--- sink log:\n"
@@ -226,6 +306,9 @@ void run_split(const std::string& name, int domain, const std::vector<std::strin
   EXPECT_NE(sink.log().find("OK: received 200 of 200 messages in order"), std::string::npos)
       << sink.log();
   EXPECT_NE(source.log().find("sent 200 messages"), std::string::npos) << source.log();
+  expect_peer_on_loopback(sink.log(), "engrais/demo/source");
+  expect_peer_on_loopback(source.log(), "engrais/demo/sink");
+  expect_peer_on_loopback(sink.log(), "");  // a discovery server too
   if (sink_log) *sink_log = sink.log();
   ASSERT_TRUE(source.running()) << "source ended before SIGINT: " << source.log();
   source.signal(SIGINT);
@@ -236,7 +319,50 @@ void run_split(const std::string& name, int domain, const std::vector<std::strin
 }
 
 TEST(EngraisHostIntegration, SplitOverFastDdsSimpleDiscovery) {
-  run_split("simple", unique_domain(0), {}, {});
+  DomainLease domain;
+  ASSERT_GE(domain.domain(), 0);
+  run_split("simple", domain.domain(), {}, {});
+}
+
+// The guard itself: a child without ENGRAIS_DDS_LOOPBACK, whose participant would use the default
+// transports (multicast on every interface), refuses to start and names the restriction.
+TEST(EngraisHostIntegration, UnrestrictedParticipantIsRefusedWhenLoopbackIsRequired) {
+  DomainLease domain;
+  ASSERT_GE(domain.domain(), 0);
+  TempDir dir("unrestricted");
+  const fs::path graph = demo_graph_on_domain(dir, domain.domain());
+  ASSERT_FALSE(graph.empty());
+  Child sink(host_args(graph, "sink"), dir.path() / "sink.log");
+  const auto status = sink.wait_for(seconds(20));
+  EXPECT_TRUE(exited_with(status, 2)) << describe(status) << "\n" << sink.log();
+  EXPECT_NE(sink.log().find("'engrais/demo/sink' is not restricted to loopback"), std::string::npos)
+      << sink.log();
+}
+
+// A Fast DDS profile that keeps the discovery server's transports on 127.0.0.1 as well (its -l
+// option places only the locator it listens on for clients).
+fs::path loopback_server_profile(const TempDir& dir) {
+  const fs::path path = dir.path() / "loopback_server.xml";
+  std::ofstream(path) << R"(<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>loopback_udp</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="loopback_server" is_default_profile="true">
+      <rtps>
+        <userTransports><transport_id>loopback_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+)";
+  return path;
 }
 
 // fast-discovery-server on a free loopback port; stopped (and reaped) by its guard.
@@ -245,7 +371,7 @@ class DiscoveryServer {
   explicit DiscoveryServer(const TempDir& dir)
       : port_(free_udp_port()),
         process_({ENGRAIS_DISCOVERY_SERVER_BIN, "-i", "0", "-l", "127.0.0.1", "-p",
-                  std::to_string(port_)},
+                  std::to_string(port_), "-x", loopback_server_profile(dir).string()},
                  dir.path() / "server.log") {}
   ~DiscoveryServer() {
     process_.signal(SIGINT);
@@ -269,7 +395,9 @@ TEST(EngraisHostIntegration, SplitOverFastDdsDiscoveryServerFlag) {
   ASSERT_GT(server.port(), 0);
   ASSERT_TRUE(server.wait_ready()) << server.log();
   std::string sink_log;
-  run_split("ds_flag_hosts", unique_domain(1), {"--discovery-server", server.address()}, {},
+  DomainLease domain;
+  ASSERT_GE(domain.domain(), 0);
+  run_split("ds_flag_hosts", domain.domain(), {"--discovery-server", server.address()}, {},
             &sink_log);
   EXPECT_NE(sink_log.find("discovery through server " + server.address()), std::string::npos)
       << sink_log;
@@ -282,7 +410,41 @@ TEST(EngraisHostIntegration, SplitOverFastDdsDiscoveryServerEnv) {
   DiscoveryServer server(dir);
   ASSERT_GT(server.port(), 0);
   ASSERT_TRUE(server.wait_ready()) << server.log();
-  run_split("ds_env_hosts", unique_domain(2), {}, {"ROS_DISCOVERY_SERVER=" + server.address()});
+  DomainLease domain;
+  ASSERT_GE(domain.domain(), 0);
+  run_split("ds_env_hosts", domain.domain(), {}, {"ROS_DISCOVERY_SERVER=" + server.address()});
+}
+
+// Negative controls for the two discovery-server routes: pointed at a loopback port where no
+// server listens, the hosts must not find each other, although simple discovery (which the
+// loopback initial peers would carry) delivers within a second when the setting is ignored.
+void expect_no_discovery(const std::string& name, const std::vector<std::string>& extra_args,
+                         const std::vector<std::string>& extra_env) {
+  DomainLease domain;
+  ASSERT_GE(domain.domain(), 0);
+  TempDir dir(name);
+  const fs::path graph = demo_graph_on_domain(dir, domain.domain());
+  ASSERT_FALSE(graph.empty());
+  std::vector<std::string> env = extra_env;
+  env.push_back(kLoopbackOnly);
+  Child sink(host_args(graph, "sink", extra_args), dir.path() / "sink.log", env);
+  Child source(host_args(graph, "source", extra_args), dir.path() / "source.log", env);
+  std::this_thread::sleep_for(seconds(6));
+  EXPECT_TRUE(sink.running()) << "sink: " << describe(sink.wait_for(seconds(0))) << "\n"
+                              << sink.log();
+  EXPECT_EQ(sink.log().find("discovered participant"), std::string::npos) << sink.log();
+  EXPECT_EQ(source.log().find("discovered participant"), std::string::npos) << source.log();
+  EXPECT_EQ(sink.log().find("OK: received"), std::string::npos) << sink.log();
+}
+
+TEST(EngraisHostIntegration, DiscoveryServerFlagWithoutServerFindsNoPeer) {
+  const std::string nowhere = "127.0.0.1:" + std::to_string(free_udp_port());
+  expect_no_discovery("ds_flag_none", {"--discovery-server", nowhere}, {});
+}
+
+TEST(EngraisHostIntegration, DiscoveryServerEnvWithoutServerFindsNoPeer) {
+  const std::string nowhere = "127.0.0.1:" + std::to_string(free_udp_port());
+  expect_no_discovery("ds_env_none", {}, {"ROS_DISCOVERY_SERVER=" + nowhere});
 }
 
 }  // namespace

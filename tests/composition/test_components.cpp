@@ -13,6 +13,10 @@ std::string lines(const std::vector<std::string>& rows) {
   return text;
 }
 
+NestedLidar::NestedLidar(Context& context) {
+  range_ = context.parameters().child("lidar").get<double>("range", 10.0);
+}
+
 namespace {
 
 class ScanSink final : public Component {
@@ -29,17 +33,6 @@ class NeedsGain final : public Component {
 
  private:
   double gain_;
-};
-
-class NestedLidar final : public Component {
- public:
-  explicit NestedLidar(Context& context) {
-    const Parameters lidar = context.parameters().child("lidar");
-    range_ = lidar.get<double>("range", 10.0);
-  }
-
- private:
-  double range_ = 0;
 };
 
 // Logs every count with a random draw from its own stream, so that a run's log depends on the

@@ -4,7 +4,19 @@
 #include <string>
 #include <vector>
 
+#include "engrais/composition/component.hpp"
+
 namespace engrais::composition::testing {
+
+// Reads lidar.range (default 10) from a nested parameter block.
+class NestedLidar final : public Component {
+ public:
+  explicit NestedLidar(Context& context);
+  double range() const { return range_; }
+
+ private:
+  double range_ = 0;
+};
 
 // Graph text of a small file, numbered from line 1, for error-location assertions.
 std::string lines(const std::vector<std::string>& rows);

@@ -15,6 +15,9 @@ struct DdsSettings {
   // "ip:port" of a Fast DDS discovery server (fast-discovery-server -i 0); empty: the standard
   // ROS_DISCOVERY_SERVER variable if set (Fast DDS reads it itself), else simple discovery.
   std::string discovery_server;
+  // UDPv4 through 127.0.0.1 only, unicast discovery (see dds_loopback.hpp); also forced on by
+  // ENGRAIS_DDS_LOOPBACK=1.
+  bool loopback_only = false;
 };
 
 // Carries the topics whose publishers and subscribers live in different processes over Fast DDS,

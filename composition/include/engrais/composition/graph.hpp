@@ -45,6 +45,7 @@ struct GraphSpec {
   std::optional<Duration> duration;
   int domain_id = 0;
   std::string discovery_server;  // "ip:port"; empty: ROS_DISCOVERY_SERVER or simple discovery
+  bool loopback_only = false;    // Fast DDS through 127.0.0.1 only (dds_loopback.hpp)
   std::vector<std::string> hosts;
   std::map<std::string, TopicSpec> topics;
   std::vector<ComponentSpec> components;
