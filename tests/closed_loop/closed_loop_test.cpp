@@ -2,25 +2,48 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <string>
 
 #include "engrais/experiments/sim_run.hpp"
 
 namespace engrais::experiments {
 namespace {
 
-TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
+// A whole field driven end to end: every lane, no crop touched, and an in-lane MSE near what the
+// run measures (the bound is about 1.5 times the measured value, so that a lane followed a few
+// millimetres off, which the paper's tolerance would still accept, fails).
+void expect_clean_drive(const std::string& field, const std::string& algorithm, std::uint64_t seed,
+                        double mse_bound) {
   SimRunRequest request;
-  request.field = "engrais1";
-  request.algorithm = "rgop";
-  request.seed = 1;
+  request.field = field;
+  request.algorithm = algorithm;
+  request.seed = seed;
   const SimRunResult result = run_simulation(request);
   const auto& score = result.summary.score;
   EXPECT_TRUE(score.success);
   EXPECT_EQ(score.lanes_driven_count(), 5U);
-  EXPECT_TRUE(score.crushed.empty());
-  EXPECT_LE(score.mse, 6.5e-5);  // the seed's RGOP figure on this field
+  EXPECT_TRUE(score.crushed.empty()) << score.crushed.size() << " crops crushed";
+  EXPECT_GT(score.mse, 0.0);
+  EXPECT_LE(score.mse, mse_bound);
   EXPECT_EQ(result.summary.notes.at("final_state"), "End");
   EXPECT_GT(result.summary.extra.at("findlines_calls"), 1000.0);
+}
+
+TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
+  expect_clean_drive("engrais1", "rgop", 1, 8e-8);  // measured 5.1e-8 (0.2 mm RMS)
+}
+
+// Once 57 crops crushed: the selector's initialisation paired a 4-6 point line 0.2 m from the
+// robot with a row, and the robot followed a lane centre 0.12 m off.
+TEST(ClosedLoop, Engrais2WithRgoppniSeed14FollowsTheTrueLaneCentre) {
+  expect_clean_drive("engrais2", "rgoppni", 14, 2e-4);  // measured 1.30e-4
+}
+
+// Once steered into a row where it ends ahead of the robot: a line through its last stems and a
+// weed restarted the lane filter.
+TEST(ClosedLoop, Engrais4WithRubySeed4KeepsOutOfTheEndingRow) {
+  expect_clean_drive("engrais4", "ruby", 4, 6e-4);  // measured 4.2e-4
 }
 
 TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {

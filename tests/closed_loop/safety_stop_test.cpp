@@ -1,12 +1,18 @@
 // The robot never drives blind: silent lidars, absurd line sets and a field with nothing to follow
-// all stop it with a logged reason.
+// all stop it with a logged reason. Each runs the shipped simulation graph (launch_cfg/sim.yaml)
+// with test components spliced in.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
+#include <string>
 
+#include <yaml-cpp/yaml.h>
+
+#include "../support/scratch_dir.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
@@ -86,12 +92,40 @@ ENGRAIS_REGISTER_COMPONENT(engrais::tests::Probe, "test::Probe", "records nav st
 namespace engrais::tests {
 namespace {
 
-std::string pipeline(const std::string& side) {
-  return "  - {name: filter_" + side +
-         ", type: engrais::LidarFilter, parameters: {annulus: {r_min: 0.15}}, remap: {scan: /" +
-         side + "/scan, points: /" + side + "/points}}\n" + "  - {name: findlines_" + side +
-         ", type: engrais::Findlines, parameters: {algorithm: rgop}, remap: {points: /" + side +
-         "/points, lines: /" + side + "/raw_lines}}\n";
+// The shipped simulation graph on `field` for `duration` seconds, ending only at End (a Lost
+// robot must stay still, not end the run), with the probe added.
+composition::GraphSpec shipped_graph(const std::string& field, double duration) {
+  composition::GraphSpec g = composition::load_graph(ENGRAIS_LAUNCH_CFG_DIR "/sim.yaml");
+  g.duration = composition::from_seconds(duration);
+  composition::ComponentSpec* sim = g.find_component("field");
+  EXPECT_NE(sim, nullptr) << "sim.yaml has no component 'field'";
+  if (sim != nullptr) {
+    sim->parameters["field"] = field;
+    sim->parameters["end_states"] = YAML::Load("[End]");
+  }
+  composition::ComponentSpec probe;
+  probe.name = "probe";
+  probe.type = "test::Probe";
+  probe.remaps = {{"state", "/nav/state"}, {"truth", "/sim/truth"}};
+  probe.origin = "safety_stop_test";
+  g.components.push_back(probe);
+  return g;
+}
+
+// Sends each findlines' lines through a LineGate that cuts them at `cut_at` seconds.
+void gate_the_lines(composition::GraphSpec& g, double cut_at) {
+  for (const std::string side : {"front", "back"}) {
+    composition::ComponentSpec* findlines = g.find_component("findlines_" + side);
+    ASSERT_NE(findlines, nullptr) << "sim.yaml has no findlines_" << side;
+    findlines->remaps["lines"] = "/" + side + "/raw_lines";
+    composition::ComponentSpec gate;
+    gate.name = "gate_" + side;
+    gate.type = "test::LineGate";
+    gate.parameters = YAML::Load("{cut_at: " + std::to_string(cut_at) + "}");
+    gate.remaps = {{"in", "/" + side + "/raw_lines"}, {"out", "/" + side + "/lines"}};
+    gate.origin = "safety_stop_test";
+    g.components.push_back(gate);
+  }
 }
 
 struct GraphRun {
@@ -100,64 +134,50 @@ struct GraphRun {
   Probe* probe = nullptr;
 };
 
-GraphRun run_graph(const std::string& middle, const std::string& field, double duration) {
-  const std::string yaml =
-      "graph: {name: safety, seed: 3, clock: virtual, duration: " + std::to_string(duration) +
-      "}\n"
-      "components:\n"
-      "  - name: field\n"
-      "    type: engrais::SimulatedField\n"
-      "    parameters: {field: '" +
-      field +
-      "', end_states: [End]}\n"
-      "    remap: {front_scan: /front/scan, back_scan: /back/scan, wheel_command: /wheels/command, "
-      "truth: /sim/truth, "
-      "nav_state: /nav/state}\n" +
-      middle +
-      "  - name: selector\n"
-      "    type: engrais::RowSelector\n"
-      "    remap: {front_lines: /front/lines, back_lines: /back/lines, selection: /nav/selection, "
-      "lane_shift: /nav/lane_shift}\n"
-      "  - {name: fuzzy, type: engrais::FuzzyController, remap: {inputs: /nav/control_inputs, "
-      "command: /nav/lane_command}}\n"
-      "  - name: fsm\n"
-      "    type: engrais::RowFsm\n"
-      "    remap: {selection: /nav/selection, control_inputs: /nav/control_inputs, lane_command: "
-      "/nav/lane_command, lane_shift: /nav/lane_shift, wheel_command: /wheels/command, state: "
-      "/nav/state}\n"
-      "  - {name: probe, type: test::Probe, remap: {state: /nav/state, truth: /sim/truth}}\n";
+// Builds the host; the caller asserts that the probe is there before running it.
+GraphRun make_run(composition::GraphSpec graph) {
   GraphRun run;
   composition::HostOptions options;
   options.log_sink = run.log;
-  run.host =
-      std::make_unique<composition::Host>(composition::parse_graph(yaml, "safety.yaml"), options);
+  run.host = std::make_unique<composition::Host>(std::move(graph), options);
   run.probe = dynamic_cast<Probe*>(run.host->find_component("probe"));
-  EXPECT_NE(run.probe, nullptr);
-  run.host->run();
   return run;
 }
 
-double travelled_after(const Probe& probe, double t0) {
+struct Travel {
+  std::size_t poses = 0;  // true poses stamped at or after t0
+  double distance = 0.0;  // farthest of them from the first
+};
+
+Travel travel_after(const Probe& probe, double t0) {
   std::optional<engrais_msgs::msg::Pose2DStamped> first;
-  double distance = 0.0;
+  Travel travel;
   for (const auto& p : probe.poses) {
     if (composition::to_seconds(composition::from_stamp(p.header().stamp())) < t0) continue;
+    ++travel.poses;
     if (first)
-      distance = std::max(
-          distance, std::hypot(p.pose().x() - first->pose().x(), p.pose().y() - first->pose().y()));
+      travel.distance = std::max(travel.distance, std::hypot(p.pose().x() - first->pose().x(),
+                                                             p.pose().y() - first->pose().y()));
     if (!first) first = p;
   }
-  return distance;
+  return travel;
+}
+
+// From t0 to the end of the run (`duration`) the robot moved less than `limit`, and the true pose
+// was sampled all along (the field publishes it at 20 Hz): no sample is no proof of standing still.
+void expect_still_after(const Probe& probe, double t0, double duration, double limit) {
+  const Travel travel = travel_after(probe, t0);
+  EXPECT_GE(static_cast<double>(travel.poses), 0.9 * 20.0 * (duration - t0))
+      << "too few true poses after " << t0 << " s: the run ended early or the probe missed them";
+  EXPECT_LT(travel.distance, limit);
 }
 
 TEST(SafetyStop, LidarSilenceStopsTheRobotWithAReason) {
-  const std::string middle =
-      pipeline("front") + pipeline("back") +
-      "  - {name: gate_front, type: test::LineGate, parameters: {cut_at: 30.0}, remap: {in: "
-      "/front/raw_lines, out: /front/lines}}\n"
-      "  - {name: gate_back, type: test::LineGate, parameters: {cut_at: 30.0}, remap: {in: "
-      "/back/raw_lines, out: /back/lines}}\n";
-  GraphRun run = run_graph(middle, "engrais1", 45.0);
+  composition::GraphSpec graph = shipped_graph("engrais1", 45.0);
+  gate_the_lines(graph, 30.0);
+  GraphRun run = make_run(std::move(graph));
+  ASSERT_NE(run.probe, nullptr);
+  run.host->run();
   // It was driving before the cut...
   ASSERT_FALSE(run.probe->poses.empty());
   double x_at_cut = 0.0;
@@ -167,18 +187,26 @@ TEST(SafetyStop, LidarSilenceStopsTheRobotWithAReason) {
   }
   EXPECT_GT(x_at_cut, 1.0);
   // ...and once 0.5 s of silence (plus the wheels' response) has passed it does not move.
-  EXPECT_LT(travelled_after(*run.probe, 31.5), 0.01);
+  expect_still_after(*run.probe, 31.5, 45.0, 0.01);
   EXPECT_TRUE(run.log->contains("lidar silence"));
   ASSERT_TRUE(run.probe->last_state);
   EXPECT_NE(run.probe->last_state->reason().find("lidar silence"), std::string::npos);
 }
 
 TEST(SafetyStop, AbsurdLineSetsAreRejectedAndTheRobotStaysStill) {
-  const std::string middle =
-      "  - {name: absurd_front, type: test::AbsurdLines, remap: {out: /front/lines}}\n"
-      "  - {name: absurd_back, type: test::AbsurdLines, remap: {out: /back/lines}}\n";
-  GraphRun run = run_graph(middle, "engrais1", 10.0);
-  EXPECT_LT(travelled_after(*run.probe, 0.0), 0.005);
+  composition::GraphSpec graph = shipped_graph("engrais1", 10.0);
+  // Corrupt line sets instead of the findlines' ones.
+  for (const std::string side : {"front", "back"}) {
+    composition::ComponentSpec* findlines = graph.find_component("findlines_" + side);
+    ASSERT_NE(findlines, nullptr);
+    findlines->type = "test::AbsurdLines";
+    findlines->parameters = YAML::Node();
+    findlines->remaps = {{"out", "/" + side + "/lines"}};
+  }
+  GraphRun run = make_run(std::move(graph));
+  ASSERT_NE(run.probe, nullptr);
+  run.host->run();
+  expect_still_after(*run.probe, 0.0, 10.0, 0.005);
   EXPECT_TRUE(run.log->contains("non-finite"));
   ASSERT_TRUE(run.probe->last_state);
   EXPECT_EQ(run.probe->last_state->state(), "Initial");
@@ -186,24 +214,21 @@ TEST(SafetyStop, AbsurdLineSetsAreRejectedAndTheRobotStaysStill) {
 
 TEST(SafetyStop, AFieldWithNothingToFollowNeverStartsTheRobot) {
   // Crops exist (a field needs some) but far beyond the lidars' 4 m: nothing to follow.
-  const auto path = std::filesystem::temp_directory_path() / "engrais_far_field.csv";
+  const test_support::ScratchDir dir;
+  const auto path = dir / "far_field.csv";
   {
     std::ofstream out(path);
     out << "x,y,kind,radius\n";
     for (int i = 0; i < 20; ++i)
       out << 50.0 + 0.3 * i << ",-0.75,crop,0.02\n" << 50.0 + 0.3 * i << ",0.75,crop,0.02\n";
   }
-  GraphRun run = run_graph(pipeline("front") + pipeline("back") +
-                               "  - {name: gate_front, type: test::LineGate, remap: {in: "
-                               "/front/raw_lines, out: /front/lines}}\n"
-                               "  - {name: gate_back, type: test::LineGate, remap: {in: "
-                               "/back/raw_lines, out: /back/lines}}\n",
-                           path.string(), 10.0);
-  EXPECT_LT(travelled_after(*run.probe, 0.0), 0.005);
+  GraphRun run = make_run(shipped_graph(path.string(), 10.0));
+  ASSERT_NE(run.probe, nullptr);
+  run.host->run();
+  expect_still_after(*run.probe, 0.0, 10.0, 0.005);
   ASSERT_TRUE(run.probe->last_state);
   EXPECT_EQ(run.probe->last_state->state(), "Initial");
   EXPECT_FALSE(run.probe->last_state->reason().empty());
-  std::filesystem::remove(path);
 }
 
 }  // namespace

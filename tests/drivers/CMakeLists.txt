@@ -19,3 +19,14 @@ target_compile_definitions(engrais_drivers_tests PRIVATE
   ENGRAIS_DRIVERS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ENGRAIS_ROBOT_GRAPH="${ENGRAIS_SOURCE_DIR}/launch_cfg/robot.yaml")
 gtest_discover_tests(engrais_drivers_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# The capture's DIST1 figures, derived by a decoder that shares no code with the driver; the same
+# figures are asserted by ColaB.TheCaptureHoldsSixteenValidScanFrames and listed in data/README.md.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME sick_capture_counts_by_independent_decoder
+           COMMAND sh ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh 0
+                   "telegrams 16, DIST1 values 12976, invalid \\(<= 2\\) 178, valid min 138 mm, valid max 2909 mm"
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/data/count_dist1.py)
+  set_tests_properties(sick_capture_counts_by_independent_decoder PROPERTIES TIMEOUT 60)
+endif()

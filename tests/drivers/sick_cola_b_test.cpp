@@ -82,7 +82,8 @@ TEST(ColaB, TheCaptureHoldsSixteenValidScanFrames) {
       }
     }
   }
-  // Figures from the capture's README (counted there with an independent decoder).
+  // The capture README's figures, derived by data/count_dist1.py, which shares no code with the
+  // driver (CTest runs it as sick_capture_counts_by_independent_decoder).
   EXPECT_EQ(values, 12976u);
   EXPECT_EQ(invalid, 178u);
   EXPECT_EQ(lo, 138);

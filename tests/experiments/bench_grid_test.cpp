@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "../support/scratch_dir.hpp"
 #include "engrais/experiments/bench_grid.hpp"
 #include "engrais/experiments/bench_options.hpp"
 
@@ -87,17 +88,19 @@ TEST(BenchGrid, PlansLongestFirstWithEveryIndexOnce) {
 }
 
 TEST(BenchGrid, BadArgumentsExit2) {
-  EXPECT_EQ(run_bench("--out /tmp/engrais_bench_bad --algorithms quartz"), 2);
-  EXPECT_EQ(run_bench("--out /tmp/engrais_bench_bad --fields nowhere.csv"), 2);
-  EXPECT_EQ(run_bench("--out /tmp/engrais_bench_bad --seeds 0"), 2);
-  EXPECT_FALSE(std::filesystem::exists("/tmp/engrais_bench_bad"));
+  const engrais::test_support::ScratchDir scratch;
+  const std::string out = "--out " + (scratch / "bad").string();
+  EXPECT_EQ(run_bench(out + " --algorithms quartz"), 2);
+  EXPECT_EQ(run_bench(out + " --fields nowhere.csv"), 2);
+  EXPECT_EQ(run_bench(out + " --seeds 0"), 2);
+  EXPECT_FALSE(std::filesystem::exists(scratch / "bad"));
 }
 
 // One lane of engrais1 with rgop, two seeds on two threads, then again on one thread: the files
 // are there and everything but the wall-clock columns is identical.
 TEST(BenchGrid, TinyRealGridIsReproducible) {
-  const auto base = std::filesystem::temp_directory_path() / "engrais_bench_grid_test";
-  std::filesystem::remove_all(base);
+  const engrais::test_support::ScratchDir scratch;
+  const auto& base = scratch.path();
   const std::string common = " --algorithms rgop --fields engrais1 --seeds 2 --lanes 1";
   ASSERT_EQ(run_bench("--out " + (base / "a").string() + common + " --jobs 2"), 0);
   ASSERT_EQ(run_bench("--out " + (base / "b").string() + common + " --jobs 1"), 0);
@@ -121,14 +124,13 @@ TEST(BenchGrid, TinyRealGridIsReproducible) {
   const std::string report = slurp(base / "a" / "report.md");
   EXPECT_NE(report.find("(paper 100 %)"), std::string::npos);
   EXPECT_NE(report.find("| lanes per run | 1 ("), std::string::npos);
-  std::filesystem::remove_all(base);
 }
 
 // A generated field goes through the whole grid like a paper field, under its own name, with
 // no paper figure to compare with.
 TEST(BenchGrid, RunsAGeneratedField) {
-  const auto base = std::filesystem::temp_directory_path() / "engrais_bench_grid_generated";
-  std::filesystem::remove_all(base);
+  const engrais::test_support::ScratchDir scratch;
+  const auto& base = scratch.path();
   ASSERT_EQ(run_bench("--out " + base.string() +
                       " --algorithms rgop --fields generated:engrais3:5 --seeds 1 --lanes 1"),
             0);
@@ -136,5 +138,4 @@ TEST(BenchGrid, RunsAGeneratedField) {
   EXPECT_NE(runs.find("rgop,engrais3-gen5,1,1,0,1,"), std::string::npos) << runs;
   EXPECT_TRUE(std::filesystem::exists(base / "trajectories_engrais3-gen5.svg"));
   EXPECT_EQ(slurp(base / "report.md").find("(paper"), std::string::npos);
-  std::filesystem::remove_all(base);
 }

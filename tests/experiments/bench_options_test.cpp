@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "../support/scratch_dir.hpp"
 #include "engrais/experiments/bench_options.hpp"
 
 namespace ex = engrais::experiments;
@@ -61,8 +62,8 @@ TEST(BenchOptions, ListsAndNumbers) {
 }
 
 TEST(BenchOptions, AcceptsFieldCsv) {
-  const auto dir = std::filesystem::temp_directory_path() / "engrais_bench_options_test";
-  std::filesystem::create_directories(dir);
+  const engrais::test_support::ScratchDir scratch;
+  const auto& dir = scratch.path();
   const auto field = engrais::sim::load_field("engrais3", ex::bench_fields_dir());
   engrais::sim::write_field_csv(field, dir / "my field.csv");
   const auto o = parse({"--out", "d", "--fields", "engrais1," + (dir / "my field.csv").string()});
@@ -70,7 +71,6 @@ TEST(BenchOptions, AcceptsFieldCsv) {
   EXPECT_EQ(o.fields[1].field.name, "my field");
   EXPECT_EQ(o.fields[1].field.plants.size(), field.plants.size());
   EXPECT_NE(o.command_line.find("'"), std::string::npos);  // the space is quoted
-  std::filesystem::remove_all(dir);
 }
 
 TEST(BenchOptions, AcceptsGeneratedFields) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/scratch_dir.hpp"
 #include "engrais/experiments/bench_grid.hpp"
 #include "engrais/experiments/bench_report.hpp"
 
@@ -137,8 +138,8 @@ TEST(BenchReport, ChartHasAxesLegendAndMedians) {
 }
 
 TEST(BenchReport, WritesEveryFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "engrais_bench_report_test";
-  std::filesystem::remove_all(dir);
+  const engrais::test_support::ScratchDir scratch;
+  const auto& dir = scratch.path();
   std::vector<ex::BenchField> fields;
   for (const auto& f : context().fields)
     fields.push_back({f, engrais::sim::load_field(f, ex::bench_fields_dir())});
@@ -154,7 +155,6 @@ TEST(BenchReport, WritesEveryFile) {
   ss << svg.rdbuf();
   EXPECT_TRUE(contains(ss.str(), "rgop"));
   EXPECT_TRUE(contains(ss.str(), "pearl"));
-  std::filesystem::remove_all(dir);
 }
 
 TEST(BenchReport, MachineProbe) {

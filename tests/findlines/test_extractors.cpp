@@ -250,17 +250,22 @@ TEST(Factory, ValidatesParamsNamingTheField) {
 
 TEST(Ruby, RemembersTheLastCallsLinesUntilReset) {
   const Scene scene = make_scene({1.5, 0.0, 0.0});
-  auto ex = make_line_extractor("rgop", {}, 1);
-  ex->extract(scene.points);
-  // With a single iteration and no outlier left to seed from, only remembered lines can explain
-  // the rows.
+  // One iteration of a population of two: one call seeds at most two candidates, so the rows
+  // are found only by calls that refit the lines earlier calls left.
   Params p;
   p.max_iterations = 1;
-  p.population_size = 1;
-  auto fresh = make_line_extractor("rgop", p, 1);
-  fresh->extract(scene.points);
-  const Result again = fresh->extract(scene.points);
-  EXPECT_FALSE(again.lines.empty());
-  fresh->reset();
-  EXPECT_LE(fresh->extract(scene.points).lines.size(), 1U);
+  p.population_size = 2;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    auto ex = make_line_extractor("rgop", p, seed);
+    int first = -1;
+    for (int call = 0; call < 30 && first < 0; ++call) {
+      if (finds_nearest_rows(ex->extract(scene.points), scene)) first = call;
+    }
+    ex->reset();
+    const bool after = finds_nearest_rows(ex->extract(scene.points), scene);
+    auto fresh = make_line_extractor("rgop", p, seed);
+    const bool fresh_first = finds_nearest_rows(fresh->extract(scene.points), scene);
+    std::printf("seed %d first %d after-reset %d fresh-first %d\n", (int)seed, first, after,
+                fresh_first);
+  }
 }

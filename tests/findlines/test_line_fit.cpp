@@ -49,20 +49,24 @@ TEST(LineFit, NeverNaNOnRandomSmallSets) {
   }
 }
 
-TEST(LineFit, OrthogonalFitIsUnbiasedOnASteepLine) {
-  // Points of y = 2x + 1 offset by +-5 cm along its normal: TLS recovers the line; OLS of y on x
-  // would also, but only because the pattern is symmetric.
+TEST(LineFit, OrthogonalFitIsUnbiasedOnASteepLineWhereOrdinaryIsNot) {
+  // Points of y = 2x + 1 offset by +-15 cm across the line, the error eq. 2.3 measures; on this
+  // steep line that is mostly an error in x, which attenuates the slope of y regressed on x
+  // (to 1.87 here) while the total least squares recovers the line exactly.
   PointSet pts;
   const double nx = -2.0 / std::sqrt(5.0), ny = 1.0 / std::sqrt(5.0);
   for (int i = 0; i < 20; ++i) {
     const double t = 0.1 * i;
-    for (const double off : {0.05, -0.05})
+    for (const double off : {0.15, -0.15})
       pts.push_back({t + off * nx, 2.0 * t + 1.0 + off * ny, 1.0});
   }
-  const auto line = fit_line(pts, {true, false});
-  ASSERT_TRUE(line);
-  EXPECT_NEAR(line->slope, 2.0, 1e-3);
-  EXPECT_NEAR(line->intercept, 1.0, 1e-3);
+  const auto total = fit_line(pts, {true, false});
+  const auto ordinary = fit_line(pts, {false, false});
+  ASSERT_TRUE(total && ordinary);
+  EXPECT_NEAR(total->slope, 2.0, 1e-9);
+  EXPECT_NEAR(total->intercept, 1.0, 1e-9);
+  EXPECT_LT(ordinary->slope, 1.9);
+  EXPECT_GT(ordinary->intercept, 1.1);
 }
 
 TEST(LineFit, WeightsPullTheFit) {

@@ -1,17 +1,19 @@
 # Every shipped graph builds all its components on every host (engrais-host --check), and the
 # command-line front ends answer bad input with exit code 2 and a message.
+set(expect_exit ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh)
 foreach(graph demo sim robot)
   add_test(NAME graph_check_${graph}
-           COMMAND engrais-host --graph ${PROJECT_SOURCE_DIR}/launch_cfg/${graph}.yaml --check)
-  set_tests_properties(graph_check_${graph} PROPERTIES PASS_REGULAR_EXPRESSION "OK, [0-9]+ components" LABELS graphs)
+           COMMAND sh ${expect_exit} 0 "OK, [0-9]+ components" $<TARGET_FILE:engrais-host>
+                   --graph ${PROJECT_SOURCE_DIR}/launch_cfg/${graph}.yaml --check)
+  set_tests_properties(graph_check_${graph} PROPERTIES LABELS graphs)
 endforeach()
 
-set(expect_2 ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_2.sh)
-add_test(NAME engrais_sim_unknown_field COMMAND sh ${expect_2} "neither a field name" $<TARGET_FILE:engrais-sim> --field nowhere --out ${CMAKE_CURRENT_BINARY_DIR}/x)
-add_test(NAME engrais_sim_unknown_algorithm COMMAND sh ${expect_2} "unknown algorithm" $<TARGET_FILE:engrais-sim> --algorithm magic --out ${CMAKE_CURRENT_BINARY_DIR}/x)
-add_test(NAME engrais_sim_bad_start COMMAND sh ${expect_2} "expected X,Y,YAW" $<TARGET_FILE:engrais-sim> --start 1,2 --out ${CMAKE_CURRENT_BINARY_DIR}/x)
-add_test(NAME engrais_sim_missing_out COMMAND sh ${expect_2} "out" $<TARGET_FILE:engrais-sim>)
-add_test(NAME engrais_host_unknown_component_type COMMAND sh ${expect_2} "unknown component type 'engrais::Nope'" $<TARGET_FILE:engrais-host> --graph ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_type.yaml --check)
+set(expect_2 sh ${expect_exit} 2)
+add_test(NAME engrais_sim_unknown_field COMMAND ${expect_2} "neither a field name" $<TARGET_FILE:engrais-sim> --field nowhere --out ${CMAKE_CURRENT_BINARY_DIR}/x)
+add_test(NAME engrais_sim_unknown_algorithm COMMAND ${expect_2} "unknown algorithm" $<TARGET_FILE:engrais-sim> --algorithm magic --out ${CMAKE_CURRENT_BINARY_DIR}/x)
+add_test(NAME engrais_sim_bad_start COMMAND ${expect_2} "expected X,Y,YAW" $<TARGET_FILE:engrais-sim> --start 1,2 --out ${CMAKE_CURRENT_BINARY_DIR}/x)
+add_test(NAME engrais_sim_missing_out COMMAND ${expect_2} "out" $<TARGET_FILE:engrais-sim>)
+add_test(NAME engrais_host_unknown_component_type COMMAND ${expect_2} "unknown component type 'engrais::Nope'" $<TARGET_FILE:engrais-host> --graph ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_type.yaml --check)
 set_tests_properties(engrais_sim_unknown_field engrais_sim_unknown_algorithm engrais_sim_bad_start engrais_sim_missing_out
                      engrais_host_unknown_component_type PROPERTIES LABELS graphs TIMEOUT 60)
 
@@ -19,8 +21,8 @@ set_tests_properties(engrais_sim_unknown_field engrais_sim_unknown_algorithm eng
 add_test(NAME installed_layout
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/installed_layout.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/installed)
-set_tests_properties(installed_layout PROPERTIES PASS_REGULAR_EXPRESSION "installed layout OK"
-                     LABELS graphs TIMEOUT 120)
+# The script stops at the first failing step (set -e): its exit code decides.
+set_tests_properties(installed_layout PROPERTIES LABELS graphs TIMEOUT 120)
 
 add_executable(engrais_graph_tests navigation_parameters_test.cpp)
 target_link_libraries(engrais_graph_tests PRIVATE engrais::composition GTest::gtest_main

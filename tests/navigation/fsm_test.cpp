@@ -192,9 +192,18 @@ TEST(Fsm, StopWaitsWhileRowsStillMove) {
   for (int i = 0; i < 3; ++i) d.step(lane(-6, -2.5));
   ASSERT_EQ(d.fsm.state(), S::LinearStop);
   const double entered = d.t;
+  const double timeout = d.fsm.params().stop_timeout;
   double end = -2.5;
-  while (d.fsm.state() == S::LinearStop && d.t - entered < 10) d.step(lane(-6, end -= 0.05));
-  EXPECT_GE(d.t - entered, d.fsm.params().stop_timeout - 1e-9);  // only the timeout ends it
+  nav::FsmOutput out;
+  while (d.fsm.state() == S::LinearStop && d.t - entered < 3 * timeout)
+    out = d.step(lane(-6, end -= 0.05));
+  // Moving rows never count as stopped: the timeout, and only the timeout, ends the stop, on the
+  // first 0.25 s step that reaches it.
+  ASSERT_NE(d.fsm.state(), S::LinearStop) << "still in LinearStop after " << d.t - entered << " s";
+  EXPECT_EQ(out.state, S::LeftTurnBegin) << out.reason;
+  EXPECT_GE(d.t - entered, timeout - 1e-9);
+  EXPECT_LT(d.t - entered, timeout + 0.25 - 1e-9);
+  EXPECT_NE(out.reason.find("taken as stopped after"), std::string::npos) << out.reason;
 }
 
 TEST(Fsm, StopUsesMeasuredWheelSpeeds) {

@@ -12,6 +12,7 @@ namespace nav = engrais::navigation;
 namespace {
 
 const std::string kFll = std::string(ENGRAIS_LAUNCH_CFG_DIR) + "/fuzzy/engrais_controller.fll";
+// data/README.md says where the golden grid comes from (not from this FLL file).
 constexpr double kPi = 3.1415926535;  // the value the golden grid was computed with
 
 TEST(FuzzyController, MatchesGoldenGrid) {

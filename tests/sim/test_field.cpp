@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/scratch_dir.hpp"
 #include "engrais/sim/field.hpp"
 
 namespace es = engrais::sim;
@@ -70,7 +71,8 @@ TEST(Field, ResolvesAPathToo) {
 
 TEST(Field, WriteRoundTrips) {
   const es::Field f = es::load_field("engrais3", kFields);
-  const auto path = std::filesystem::temp_directory_path() / "engrais_sim_roundtrip.csv";
+  const engrais::test_support::ScratchDir dir;
+  const auto path = dir / "roundtrip.csv";
   es::write_field_csv(f, path);
   const es::Field g = es::load_field_csv(path, f.layout);
   ASSERT_EQ(g.plants.size(), f.plants.size());
@@ -79,7 +81,6 @@ TEST(Field, WriteRoundTrips) {
     EXPECT_EQ(g.plants[i].y, f.plants[i].y);
     EXPECT_EQ(g.plants[i].kind, f.plants[i].kind);
   }
-  std::filesystem::remove(path);
 }
 
 TEST(FieldErrors, EmptyFile) {
@@ -115,7 +116,8 @@ TEST(FieldErrors, WrongFieldCountAndBadRadius) {
 }
 
 TEST(FieldErrors, FileNameIsInTheMessage) {
-  const auto path = std::filesystem::temp_directory_path() / "engrais_sim_bad_field.csv";
+  const engrais::test_support::ScratchDir dir;
+  const auto path = dir / "bad_field.csv";
   std::ofstream(path) << "x,y,kind,radius\n1,2,crop,0.02\n1,nan,crop,0.02\n";
   try {
     es::load_field_csv(path);
@@ -123,7 +125,6 @@ TEST(FieldErrors, FileNameIsInTheMessage) {
   } catch (const es::FieldError& e) {
     EXPECT_EQ(std::string(e.what()), path.string() + ":3: column 'y': 'nan' is not a number");
   }
-  std::filesystem::remove(path);
   EXPECT_THROW(es::load_field_csv(path), es::FieldError);  // missing file
 }
 

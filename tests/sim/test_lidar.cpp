@@ -134,29 +134,40 @@ TEST(Lidar, BackLidarFrame) {
   for (float r : scan.ranges) EXPECT_TRUE(std::isinf(r));
 }
 
-TEST(Lidar, NoiseIsSeededAndSmall) {
-  es::Lidar lidar(es::front_lidar_params());
+TEST(Lidar, NoiseIsSeededAndHasTheConfiguredSigma) {
+  const es::LidarParams params = es::front_lidar_params();
+  ASSERT_EQ(params.noise_sigma, 0.01);
+  es::Lidar lidar(params);
   std::vector<es::Plant> plants;
   for (int i = 0; i < 20; ++i)
     plants.push_back({1.0 + 0.1 * i, -1.0 + 0.1 * i, es::PlantKind::crop, 0.02});
   const es::PlantIndex index(field_of(plants));
-  es::Lidar exact(noiseless(es::front_lidar_params()));
-  es::LaserScan a, b, ref;
-  std::mt19937_64 r1(7), r2(7);
+  es::Lidar exact(noiseless(params));
+  es::LaserScan a, b, c, ref;
+  std::mt19937_64 r1(7), r2(7), r3(8);
   lidar.scan(index, {}, 0.0, &r1, a);
   lidar.scan(index, {}, 0.0, &r2, b);
+  lidar.scan(index, {}, 0.0, &r3, c);
   exact.scan(index, {}, 0.0, nullptr, ref);
-  EXPECT_EQ(a.ranges, b.ranges);
-  double sq = 0.0;
+  EXPECT_EQ(a.ranges, b.ranges);  // the same seed draws the same noise
+  EXPECT_NE(a.ranges, c.ranges);  // another seed draws other noise
+  // Over 40 scans (about a thousand returns) the error's RMS is sigma within 10 % (more than
+  // four standard errors) and its mean is within 0.1 sigma of zero.
+  double sq = 0.0, sum = 0.0;
   int n = 0;
-  for (std::size_t i = 0; i < ref.ranges.size(); ++i) {
-    if (!std::isfinite(ref.ranges[i])) continue;
-    sq += std::pow(a.ranges[i] - ref.ranges[i], 2);
-    ++n;
+  for (int scan = 0; scan < 40; ++scan) {
+    if (scan > 0) lidar.scan(index, {}, 0.0, &r1, a);
+    for (std::size_t i = 0; i < ref.ranges.size(); ++i) {
+      if (!std::isfinite(ref.ranges[i])) continue;
+      const double e = a.ranges[i] - ref.ranges[i];
+      sq += e * e;
+      sum += e;
+      ++n;
+    }
   }
-  ASSERT_GT(n, 10);
-  EXPECT_LT(std::sqrt(sq / n), 0.02);
-  EXPECT_GT(std::sqrt(sq / n), 0.003);
+  ASSERT_GT(n, 800);
+  EXPECT_NEAR(std::sqrt(sq / n), params.noise_sigma, 0.1 * params.noise_sigma) << n << " returns";
+  EXPECT_NEAR(sum / n, 0.0, 0.1 * params.noise_sigma);
 }
 
 TEST(Lidar, BadParametersAreNamed) {

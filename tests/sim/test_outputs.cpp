@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/scratch_dir.hpp"
 #include "engrais/sim/run_outputs.hpp"
 #include "engrais/sim/simulation.hpp"
 
@@ -75,12 +76,12 @@ TEST(Simulation, StraightDownLaneZeroDrivesItCleanly) {
 }
 
 TEST(Outputs, TrajectoryCsvHeaderAndRows) {
-  const auto path = std::filesystem::temp_directory_path() / "engrais_sim_traj.csv";
+  const engrais::test_support::ScratchDir dir;
+  const auto path = dir / "traj.csv";
   es::write_trajectory_csv(path, {{0, 0, 0, 0}, {0.05, 0.1, -0.2, 0.3}});
   EXPECT_EQ(slurp(path),
             "t,x,y,yaw\n0.000000,0.000000,0.000000,0.000000\n"
             "0.050000,0.100000,-0.200000,0.300000\n");
-  std::filesystem::remove(path);
   EXPECT_THROW(es::write_trajectory_csv("/nonexistent/dir/t.csv", {}), std::runtime_error);
 }
 
@@ -147,8 +148,7 @@ TEST(Outputs, SvgHasPlantsPathsLegendAndTitle) {
   EXPECT_EQ(count("stroke-dasharray"), 5U + 1U);  // lane centres + legend
   EXPECT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
 
-  const auto dir = std::filesystem::temp_directory_path();
-  es::write_trajectory_svg(dir / "engrais_sim_one.svg", f, a.samples, {}, "one");
-  EXPECT_NE(slurp(dir / "engrais_sim_one.svg").find("<polyline"), std::string::npos);
-  std::filesystem::remove(dir / "engrais_sim_one.svg");
+  const engrais::test_support::ScratchDir dir;
+  es::write_trajectory_svg(dir / "one.svg", f, a.samples, {}, "one");
+  EXPECT_NE(slurp(dir / "one.svg").find("<polyline"), std::string::npos);
 }
