@@ -31,19 +31,21 @@ void expect_clean_drive(const std::string& field, const std::string& algorithm, 
 }
 
 TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
-  expect_clean_drive("engrais1", "rgop", 1, 8e-8);  // measured 5.1e-8 (0.2 mm RMS)
+  // Measured 3.3e-5 (5.7 mm RMS) in the realistic world (slip, command noise); the paper's RGOP
+  // figure is 6.5e-5.
+  expect_clean_drive("engrais1", "rgop", 1, 5e-5);
 }
 
 // Once 57 crops crushed: the selector's initialisation paired a 4-6 point line 0.2 m from the
 // robot with a row, and the robot followed a lane centre 0.12 m off.
 TEST(ClosedLoop, Engrais2WithRgoppniSeed14FollowsTheTrueLaneCentre) {
-  expect_clean_drive("engrais2", "rgoppni", 14, 2e-4);  // measured 1.30e-4
+  expect_clean_drive("engrais2", "rgoppni", 14, 3e-4);  // measured 2.0e-4 (realistic world)
 }
 
 // Once steered into a row where it ends ahead of the robot: a line through its last stems and a
 // weed restarted the lane filter.
 TEST(ClosedLoop, Engrais4WithRubySeed4KeepsOutOfTheEndingRow) {
-  expect_clean_drive("engrais4", "ruby", 4, 6e-4);  // measured 4.2e-4
+  expect_clean_drive("engrais4", "ruby", 4, 4.2e-4);  // measured 2.8e-4 (realistic world)
 }
 
 TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {
