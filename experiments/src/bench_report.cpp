@@ -116,7 +116,7 @@ std::string runs_csv(const std::vector<RunRecord>& records) {
       "algorithm,field,seed,success,crops_crushed,lanes_driven,lane_count,mse,mse_samples,"
       "findlines_calls,points_per_scan,points_first500,sim_time_s,final_state,error,"
       "time_mean_ms,time_median_ms,time_p99_ms,time_first500_mean_ms,time_per_100_points_ms,"
-      "wall_time_s\n";
+      "wall_time_s,start_along,start_offset,start_yaw\n";
   for (const RunRecord* r : sorted) {
     out += csv_text(r->algorithm) + "," + csv_text(r->field) + "," + std::to_string(r->seed) + "," +
            (r->success ? "1" : "0") + "," + std::to_string(r->crops_crushed) + "," +
@@ -127,7 +127,8 @@ std::string runs_csv(const std::vector<RunRecord>& records) {
            csv_text(r->final_state) + "," + csv_text(r->error) + "," + csv_number(r->time_mean_ms) +
            "," + csv_number(r->time_median_ms) + "," + csv_number(r->time_p99_ms) + "," +
            csv_number(r->time_first500_mean_ms) + "," + csv_number(r->time_per_100_points_ms) +
-           "," + csv_number(r->wall_time_s) + "\n";
+           "," + csv_number(r->wall_time_s) + "," + csv_number(r->start_along) + "," +
+           csv_number(r->start_offset) + "," + csv_number(r->start_yaw) + "\n";
   }
   return out;
 }
