@@ -8,6 +8,7 @@
 
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/field_family.hpp"
+#include "engrais/sim/scoring.hpp"
 
 namespace es = engrais::sim;
 
@@ -123,4 +124,38 @@ TEST(FieldFamily, ABendTooSharpForTheGeometryIsRefused) {
   p.row_length = 60.0;
   p.row_end.assign(p.row_end.size(), 60.0);
   EXPECT_THROW(es::build_family_field(p, rng, "sharp"), std::invalid_argument);
+}
+
+// A robot on the lane centre lines, lane after lane (turning in the headland past both lanes'
+// ends), drives every lane and crushes nothing on any field of the family: the scorer's lanes and
+// the crops agree, and a centred robot clears the rows even at D = 0.9 m with 7 cm of jitter.
+TEST(FieldFamily, DrivingTheLaneCentresSucceeds) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const es::Field f = es::family_field(seed);
+    const es::PlantIndex index(f);
+    es::Scorer scorer(f, index);
+    const auto& L = f.layout;
+    double t = 0.0;
+    const auto at = [&](int k, double x) {
+      const es::XCurve& c = L.lane_lines[static_cast<std::size_t>(k)].centre;
+      scorer.update(t += 0.05, {x, c.y_at(x), c.heading_at(x)});
+    };
+    for (int k = 0; k < L.lane_count(); ++k) {
+      const es::LaneLine& lane = L.lane(k);
+      const double before = lane.x_start - 0.6, after = lane.x_end + 0.6;
+      // The headland turn happens beyond the ends of both lanes it joins.
+      const es::LaneLine& next = L.lane(std::min(k + 1, L.lane_count() - 1));
+      const double turn =
+          k % 2 == 0 ? std::max(after, next.x_end + 0.8) : std::min(before, next.x_start - 0.8);
+      if (k % 2 == 0) {
+        for (double x = before; x <= turn; x += 0.05) at(k, x);
+      } else {
+        for (double x = after; x >= turn; x -= 0.05) at(k, x);
+      }
+    }
+    const es::Score s = scorer.score();
+    EXPECT_TRUE(s.crushed.empty()) << seed << ": " << s.crushed.size() << " crushed";
+    EXPECT_EQ(s.lanes_driven_count(), static_cast<std::size_t>(L.lane_count())) << seed;
+    EXPECT_LT(s.mse, 1e-8) << seed;
+  }
 }
