@@ -22,8 +22,9 @@ int main(int argc, char** argv) {
   int lanes = 0;
   bool verbose = false;
   app.add_option("--field", request.field,
-                 "engrais1|engrais2|engrais3|engrais4, a CSV of plants (x,y,kind,radius) or "
-                 "generated:engraisN[:SEED] (a new field drawn with paper field N's rule)")
+                 "engrais1|engrais2|engrais3|engrais4, a CSV of plants (x,y,kind,radius and "
+                 "optionally row), generated:engraisN[:SEED] (a new field drawn with paper field "
+                 "N's rule) or generated:family[:SEED] (one of the parametric field family)")
       ->capture_default_str();
   app.add_option("--algorithm", request.algorithm, "pearl|ruby|ruby-genetic|rgop|rgoppn|rgoppni")
       ->capture_default_str();

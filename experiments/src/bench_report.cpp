@@ -115,7 +115,8 @@ std::string runs_csv(const std::vector<RunRecord>& records) {
   std::string out =
       "algorithm,field,seed,success,crops_crushed,lanes_driven,lane_count,mse,mse_samples,"
       "findlines_calls,points_per_scan,points_first500,sim_time_s,final_state,error,"
-      "time_mean_ms,time_median_ms,time_p99_ms,time_first500_mean_ms,time_per_100_points_ms,"
+      "final_reason,distance_m,start_x,start_y,start_yaw,time_mean_ms,time_median_ms,time_p99_ms,"
+      "time_first500_mean_ms,time_per_100_points_ms,"
       "wall_time_s\n";
   for (const RunRecord* r : sorted) {
     out += csv_text(r->algorithm) + "," + csv_text(r->field) + "," + std::to_string(r->seed) + "," +
@@ -124,10 +125,12 @@ std::string runs_csv(const std::vector<RunRecord>& records) {
            csv_number(r->mse) + "," + std::to_string(r->mse_samples) + "," +
            std::to_string(r->findlines_calls) + "," + csv_number(r->points_per_scan) + "," +
            csv_number(r->points_first500) + "," + csv_number(r->sim_time_s) + "," +
-           csv_text(r->final_state) + "," + csv_text(r->error) + "," + csv_number(r->time_mean_ms) +
-           "," + csv_number(r->time_median_ms) + "," + csv_number(r->time_p99_ms) + "," +
-           csv_number(r->time_first500_mean_ms) + "," + csv_number(r->time_per_100_points_ms) +
-           "," + csv_number(r->wall_time_s) + "\n";
+           csv_text(r->final_state) + "," + csv_text(r->error) + "," + csv_text(r->final_reason) +
+           "," + csv_number(r->distance_m) + "," + csv_number(r->start.x) + "," +
+           csv_number(r->start.y) + "," + csv_number(r->start.yaw) + "," +
+           csv_number(r->time_mean_ms) + "," + csv_number(r->time_median_ms) + "," +
+           csv_number(r->time_p99_ms) + "," + csv_number(r->time_first500_mean_ms) + "," +
+           csv_number(r->time_per_100_points_ms) + "," + csv_number(r->wall_time_s) + "\n";
   }
   return out;
 }
@@ -182,11 +185,33 @@ std::string report_markdown(const std::vector<RunRecord>& records, const ReportC
   if (ctx.lanes)
     md << "| lanes per run | " << *ctx.lanes
        << " (a run succeeds when it drives that many lanes without crushing a crop) |\n";
+  if (ctx.start_jitter)
+    md << "| start poses | random per run in lane 0: up to 3 m before its first plants, both "
+          "wheels clear of its rows, turned up to 0.35 rad (each run's in runs.csv: start_x, "
+          "start_y, start_yaw; failures below) |\n";
   md << "| machine | " << md_text(ctx.machine.cpu_model) << ", " << ctx.machine.cores << " cores; "
      << md_text(ctx.machine.os) << " |\n";
   md << "| parallel runs | " << ctx.jobs << " |\n";
   md << "| total wall time | " << fmt("%.1f", ctx.total_wall_s) << " s |\n";
   md << "| command | `" << md_text(ctx.command_line) << "` |\n\n";
+
+  if (ctx.start_jitter) {
+    std::string failed;
+    for (const auto& r : records) {
+      if (r.success && r.error.empty()) continue;
+      failed += "| " + r.algorithm + " | " + r.field + " | " + std::to_string(r.seed) + " | " +
+                fmt("%.2f", r.start.x) + ", " + fmt("%.2f", r.start.y) + ", " +
+                fmt("%.3f", r.start.yaw) + " | " + std::to_string(r.crops_crushed) + " | " +
+                std::to_string(r.lanes_driven) + "/" + std::to_string(r.lane_count) + " | " +
+                md_text(r.final_state + (r.final_reason.empty() ? "" : ": " + r.final_reason)) +
+                " |\n";
+    }
+    md << "**Failed runs and their start poses** (x, y, yaw in the field frame): "
+       << (failed.empty() ? std::string("none.\n\n")
+                          : "\n\n| algorithm | field | seed | start | crushed | lanes | final "
+                            "state |\n|---|---|---|---|---|---|---|\n" +
+                                failed + "\n");
+  }
 
   md << "**How it was measured.** Execution times time `findlines` alone, on the wall clock, as "
         "the paper does; the runs themselves proceed on a virtual clock, so running several at "

@@ -116,7 +116,8 @@ TEST(BenchReport, RunsCsvIsSortedAndComplete) {
   std::getline(in, first);
   EXPECT_EQ(header.rfind("algorithm,field,seed,success,crops_crushed,lanes_driven,", 0), 0U);
   for (const char* column : {"mse", "points_per_scan", "time_mean_ms", "time_median_ms",
-                             "time_p99_ms", "sim_time_s", "wall_time_s", "final_state"})
+                             "time_p99_ms", "sim_time_s", "wall_time_s", "final_state",
+                             "final_reason", "distance_m", "start_x", "start_y", "start_yaw"})
     EXPECT_TRUE(contains(header, column)) << column;
   EXPECT_EQ(first.rfind("pearl,engrais1,1,1,", 0), 0U) << first;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 161);
