@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "engrais/composition/error.hpp"
 #include "engrais/experiments/sim_run.hpp"
 
 namespace engrais::experiments {
@@ -13,6 +14,7 @@ TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
   request.field = "engrais1";
   request.algorithm = "rgop";
   request.seed = 1;
+  request.profile = "perfect";  // the seed's figure was made without slip or command noise
   const SimRunResult result = run_simulation(request);
   const auto& score = result.summary.score;
   EXPECT_TRUE(score.success);
@@ -25,7 +27,9 @@ TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
 
 TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {
   SimRunRequest request;
-  request.field = "engrais3";  // weeds and lidar noise: plenty of randomness to get wrong
+  // Weeds, slip, command noise, lidar noise and dropped returns (the realistic default): plenty
+  // of randomness to get wrong.
+  request.field = "engrais3";
   request.algorithm = "rgoppn";
   request.seed = 7;
   request.max_time = 40.0;
@@ -54,6 +58,14 @@ TEST(ClosedLoop, BadRequestsAreErrors) {
   request.field = "engrais1";
   request.algorithm = "no-such-algorithm";
   EXPECT_ANY_THROW(run_simulation(request));
+  request.algorithm = "rgop";
+  request.profile = "noisy";
+  try {
+    run_simulation(request);
+    ADD_FAILURE() << "an unknown profile was accepted";
+  } catch (const composition::GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("parameter 'profile'"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(parse_pose("1,2"), std::invalid_argument);
   EXPECT_THROW(parse_pose("1,2,x"), std::invalid_argument);
   const geometry::Pose2 p = parse_pose("0.5,-0.25,0.1");

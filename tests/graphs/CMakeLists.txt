@@ -10,9 +10,10 @@ set(expect_2 ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit_2.sh)
 add_test(NAME engrais_sim_unknown_field COMMAND sh ${expect_2} "neither a field name" $<TARGET_FILE:engrais-sim> --field nowhere --out ${CMAKE_CURRENT_BINARY_DIR}/x)
 add_test(NAME engrais_sim_unknown_algorithm COMMAND sh ${expect_2} "unknown algorithm" $<TARGET_FILE:engrais-sim> --algorithm magic --out ${CMAKE_CURRENT_BINARY_DIR}/x)
 add_test(NAME engrais_sim_bad_start COMMAND sh ${expect_2} "expected X,Y,YAW" $<TARGET_FILE:engrais-sim> --start 1,2 --out ${CMAKE_CURRENT_BINARY_DIR}/x)
+add_test(NAME engrais_sim_unknown_profile COMMAND sh ${expect_2} "noisy not in" $<TARGET_FILE:engrais-sim> --profile noisy --out ${CMAKE_CURRENT_BINARY_DIR}/x)
 add_test(NAME engrais_sim_missing_out COMMAND sh ${expect_2} "out" $<TARGET_FILE:engrais-sim>)
 add_test(NAME engrais_host_unknown_component_type COMMAND sh ${expect_2} "unknown component type 'engrais::Nope'" $<TARGET_FILE:engrais-host> --graph ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_type.yaml --check)
-set_tests_properties(engrais_sim_unknown_field engrais_sim_unknown_algorithm engrais_sim_bad_start engrais_sim_missing_out
+set_tests_properties(engrais_sim_unknown_field engrais_sim_unknown_algorithm engrais_sim_bad_start engrais_sim_unknown_profile engrais_sim_missing_out
                      engrais_host_unknown_component_type PROPERTIES LABELS graphs TIMEOUT 60)
 
 # cmake --install to a scratch prefix, and the installed programs find their launch_cfg/ there.
