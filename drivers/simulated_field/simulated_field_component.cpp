@@ -208,6 +208,7 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
     summary_.extra["points_per_scan_mean"] =
         std::accumulate(points.begin(), points.end(), 0.0) / count;
   }
+  summary_.notes["profile"] = profile_;
   summary_.notes["final_state"] = final_state_;
   summary_.notes["final_reason"] = final_reason_;
 }

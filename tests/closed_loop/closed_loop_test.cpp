@@ -22,6 +22,7 @@ TEST(ClosedLoop, Engrais1WithRgopDrivesEveryLaneWithoutCrushing) {
   EXPECT_TRUE(score.crushed.empty());
   EXPECT_LE(score.mse, 6.5e-5);  // the seed's RGOP figure on this field
   EXPECT_EQ(result.summary.notes.at("final_state"), "End");
+  EXPECT_EQ(result.summary.notes.at("profile"), "perfect");
   EXPECT_GT(result.summary.extra.at("findlines_calls"), 1000.0);
 }
 
