@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "engrais/composition/error.hpp"
 #include "engrais/experiments/sim_run.hpp"
 
 namespace engrais::experiments {
@@ -27,6 +28,7 @@ void expect_clean_drive(const std::string& field, const std::string& algorithm, 
   EXPECT_GT(score.mse, 0.0);
   EXPECT_LE(score.mse, mse_bound);
   EXPECT_EQ(result.summary.notes.at("final_state"), "End");
+  EXPECT_EQ(result.summary.notes.at("profile"), "realistic");
   EXPECT_GT(result.summary.extra.at("findlines_calls"), 1000.0);
 }
 
@@ -50,7 +52,9 @@ TEST(ClosedLoop, Engrais4WithRubySeed4KeepsOutOfTheEndingRow) {
 
 TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {
   SimRunRequest request;
-  request.field = "engrais3";  // weeds and lidar noise: plenty of randomness to get wrong
+  // Weeds, slip, command noise, lidar noise and dropped returns (the realistic default): plenty
+  // of randomness to get wrong.
+  request.field = "engrais3";
   request.algorithm = "rgoppn";
   request.seed = 7;
   request.max_time = 40.0;
@@ -79,6 +83,14 @@ TEST(ClosedLoop, BadRequestsAreErrors) {
   request.field = "engrais1";
   request.algorithm = "no-such-algorithm";
   EXPECT_ANY_THROW(run_simulation(request));
+  request.algorithm = "rgop";
+  request.profile = "noisy";
+  try {
+    run_simulation(request);
+    ADD_FAILURE() << "an unknown profile was accepted";
+  } catch (const composition::GraphError& e) {
+    EXPECT_NE(std::string(e.what()).find("parameter 'profile'"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(parse_pose("1,2"), std::invalid_argument);
   EXPECT_THROW(parse_pose("1,2,x"), std::invalid_argument);
   const geometry::Pose2 p = parse_pose("0.5,-0.25,0.1");
