@@ -272,16 +272,22 @@ std::vector<std::vector<std::string>> announced_locators(const std::string& log,
   return out;
 }
 
-// Every locator the peer announced is a UDPv4 one on 127.0.0.1, and it announced some.
-void expect_peer_on_loopback(const std::string& log, const std::string& peer) {
+// Every locator that the participants named `peer` ("" for all) announced is a UDPv4 one on
+// 127.0.0.1; with `must_announce`, one was discovered and announced both kinds. (A discovery
+// server, listening on the -l address only, announces no data locator.)
+void expect_on_loopback(const std::string& log, const std::string& peer, bool must_announce) {
   for (const char* label : {"metatraffic", "data"}) {
     const auto lists = announced_locators(log, peer, label);
-    ASSERT_FALSE(lists.empty()) << "no discovery of '" << peer << "' logged:\n" << log;
+    if (must_announce) {
+      ASSERT_FALSE(lists.empty()) << "no discovery of '" << peer << "':\n" << log;
+    }
     for (const auto& list : lists) {
-      EXPECT_FALSE(list.empty()) << peer << " announced no " << label << " locator:\n" << log;
+      if (must_announce) {
+        EXPECT_FALSE(list.empty()) << peer << " announced no " << label << " locator:\n" << log;
+      }
       for (const auto& locator : list)
         EXPECT_EQ(locator.rfind("UDPv4:[127.0.0.1]:", 0), 0U)
-            << peer << " announced " << label << " locator " << locator << ":\n"
+            << "a participant announced " << label << " locator " << locator << ":\n"
             << log;
     }
   }
@@ -306,9 +312,9 @@ void run_split(const std::string& name, int domain, const std::vector<std::strin
   EXPECT_NE(sink.log().find("OK: received 200 of 200 messages in order"), std::string::npos)
       << sink.log();
   EXPECT_NE(source.log().find("sent 200 messages"), std::string::npos) << source.log();
-  expect_peer_on_loopback(sink.log(), "engrais/demo/source");
-  expect_peer_on_loopback(source.log(), "engrais/demo/sink");
-  expect_peer_on_loopback(sink.log(), "");  // a discovery server too
+  expect_on_loopback(sink.log(), "engrais/demo/source", true);
+  expect_on_loopback(source.log(), "engrais/demo/sink", true);
+  expect_on_loopback(sink.log(), "", false);  // a discovery server too
   if (sink_log) *sink_log = sink.log();
   ASSERT_TRUE(source.running()) << "source ended before SIGINT: " << source.log();
   source.signal(SIGINT);
@@ -339,39 +345,13 @@ TEST(EngraisHostIntegration, UnrestrictedParticipantIsRefusedWhenLoopbackIsRequi
       << sink.log();
 }
 
-// A Fast DDS profile that keeps the discovery server's transports on 127.0.0.1 as well (its -l
-// option places only the locator it listens on for clients).
-fs::path loopback_server_profile(const TempDir& dir) {
-  const fs::path path = dir.path() / "loopback_server.xml";
-  std::ofstream(path) << R"(<?xml version="1.0" encoding="UTF-8" ?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <profiles>
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>loopback_udp</transport_id>
-        <type>UDPv4</type>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="loopback_server" is_default_profile="true">
-      <rtps>
-        <userTransports><transport_id>loopback_udp</transport_id></userTransports>
-        <useBuiltinTransports>false</useBuiltinTransports>
-      </rtps>
-    </participant>
-  </profiles>
-</dds>
-)";
-  return path;
-}
-
 // fast-discovery-server on a free loopback port; stopped (and reaped) by its guard.
 class DiscoveryServer {
  public:
   explicit DiscoveryServer(const TempDir& dir)
       : port_(free_udp_port()),
         process_({ENGRAIS_DISCOVERY_SERVER_BIN, "-i", "0", "-l", "127.0.0.1", "-p",
-                  std::to_string(port_), "-x", loopback_server_profile(dir).string()},
+                  std::to_string(port_)},
                  dir.path() / "server.log") {}
   ~DiscoveryServer() {
     process_.signal(SIGINT);
