@@ -250,22 +250,32 @@ TEST(Factory, ValidatesParamsNamingTheField) {
 
 TEST(Ruby, RemembersTheLastCallsLinesUntilReset) {
   const Scene scene = make_scene({1.5, 0.0, 0.0});
-  // One iteration of a population of two: one call seeds at most two candidates, so the rows
-  // are found only by calls that refit the lines earlier calls left.
+  // One iteration of 12 candidates finds both nearest rows in a few calls out of a hundred, so
+  // calls that keep finding them are refitting the lines the previous call left. Counted over
+  // 40 seeds: once found, the rows are found again by each of the next five calls; after reset()
+  // the next call is as blind as a first one.
   Params p;
   p.max_iterations = 1;
-  p.population_size = 2;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+  p.population_size = 12;
+  int found = 0, kept = 0, after_reset = 0, first_call = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
     auto ex = make_line_extractor("rgop", p, seed);
-    int first = -1;
-    for (int call = 0; call < 30 && first < 0; ++call) {
-      if (finds_nearest_rows(ex->extract(scene.points), scene)) first = call;
+    bool hit = false;
+    for (int call = 0; call < 40 && !hit; ++call) {
+      hit = finds_nearest_rows(ex->extract(scene.points), scene);
+      first_call += hit && call == 0;
     }
+    if (!hit) continue;
+    ++found;
+    bool all = true;
+    for (int call = 0; call < 5; ++call)
+      all = finds_nearest_rows(ex->extract(scene.points), scene) && all;
+    kept += all;
     ex->reset();
-    const bool after = finds_nearest_rows(ex->extract(scene.points), scene);
-    auto fresh = make_line_extractor("rgop", p, seed);
-    const bool fresh_first = finds_nearest_rows(fresh->extract(scene.points), scene);
-    std::printf("seed %d first %d after-reset %d fresh-first %d\n", (int)seed, first, after,
-                fresh_first);
+    after_reset += static_cast<bool>(finds_nearest_rows(ex->extract(scene.points), scene));
   }
+  EXPECT_GE(found, 36);
+  EXPECT_GE(kept, found - 2) << "the rows found by one call are lost by the next ones";
+  EXPECT_LE(after_reset, 6) << "reset() kept the lines";
+  EXPECT_LE(first_call, 6) << "one call finds the rows too often to tell memory from luck";
 }

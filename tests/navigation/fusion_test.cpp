@@ -48,7 +48,11 @@ TEST(Fusion, ShortFarSegmentPullsALongRowLittle) {
   f.add(nav::LidarId::Front, {line(0.0, 0.6, 3.0, 3.5, 30)});
   const auto w = f.take();
   ASSERT_EQ(w.lines.size(), 1u);
-  EXPECT_LT(w.lines[0].intercept, 0.51);
+  // The inverse-variance weights give 0.5008: the segment, 3.5 m ahead and 0.5 m long, weighs
+  // under 1 % of the row. Weighting by support would give 0.55, by length 0.511; ignoring the
+  // segment, 0.5 exactly.
+  EXPECT_GT(w.lines[0].intercept, 0.5);
+  EXPECT_LT(w.lines[0].intercept, 0.505);
   EXPECT_EQ(w.lines[0].support, 60u);
 }
 
