@@ -24,11 +24,13 @@ set(ENGRAIS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 if(ENGRAIS_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
+  include(cmake/EngraisNodeTests.cmake)
 endif()
 
 # Layer order: messages, composition core, plain algorithm libraries, adapters, front ends.
 add_subdirectory(idl)
 add_subdirectory(composition)
+add_subdirectory(recording)
 add_subdirectory(sim)
 add_subdirectory(algorithms)
 add_subdirectory(components)

@@ -7,6 +7,7 @@ add_library(engrais_composition STATIC
   src/graph_loader.cpp
   src/host.cpp
   src/logger.cpp
+  src/pacer.cpp
   src/parameters.cpp
   src/registry.cpp)
 add_library(engrais::composition ALIAS engrais_composition)
@@ -23,4 +24,4 @@ set_property(SOURCE src/data_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 # The host binary links every component and driver; the composition code itself knows none.
 find_package(CLI11 REQUIRED)
 add_executable(engrais-host app/engrais_host.cpp)
-target_link_libraries(engrais-host PRIVATE engrais::composition engrais_components engrais_drivers CLI11::CLI11 engrais_warnings)
+target_link_libraries(engrais-host PRIVATE engrais::composition engrais::recording engrais_components engrais_drivers CLI11::CLI11 engrais_warnings)

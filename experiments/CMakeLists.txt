@@ -9,7 +9,7 @@ target_link_libraries(engrais_experiments
 
 find_package(CLI11 REQUIRED)
 add_executable(engrais-sim app/engrais_sim.cpp)
-target_link_libraries(engrais-sim PRIVATE engrais_experiments engrais_components engrais_drivers engrais::findlines CLI11::CLI11 engrais_warnings)
+target_link_libraries(engrais-sim PRIVATE engrais_experiments engrais::recording engrais_components engrais_drivers engrais::findlines CLI11::CLI11 engrais_warnings)
 
 # engrais-bench: the grid of runs, statistics, the paper's reference figures and the report.
 add_library(engrais_experiments_bench OBJECT

@@ -188,6 +188,13 @@ components:
     parameters: {track: 0.55, max_wheel_speed: 0.7, initial_mode: manual}
     remap: {teleop: /teleop/command, mode: /teleop/mode, auto_command: /nav/wheel_command,
             command: /wheels/command}
+  # The live view: Foxglove connects to ws://<central>:8765. It shows the topics that reach
+  # central (lines, points, selection, state, wheel commands); the scans stay on rasp3/rasp4.
+  # 0.0.0.0 listens on every interface of the robot's network, which must be a closed one.
+  - name: foxglove
+    type: engrais::FoxgloveBridge
+    host: central
+    parameters: {address: 0.0.0.0, port: 8765}
 
   # --- pc: teleoperation -------------------------------------------------------------------------
   # The PS4 controller. For the keyboard instead, swap in:

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libpcl-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libfuzzylite-dev libboost-graph-dev libcli11-dev
+  libboost-dev libjsoncpp-dev zlib1g-dev
 )
 
 missing=()
@@ -18,14 +19,25 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# Test-only: Node and npm for the tests against the Foxglove and MCAP client libraries. Checked by
+# command, not by package, so a Node installed some other way is left alone.
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-sudo_cmd=()
-[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The npm client libraries of tests/node, exactly as locked; skipped when already installed.
+node_dir="$(cd "$(dirname "$0")/.." && pwd)/tests/node"
+if [ ! -f "$node_dir/node_modules/.package-lock.json" ] ||
+   [ "$node_dir/package-lock.json" -nt "$node_dir/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in tests/node (test-only client libraries)"
+  (cd "$node_dir" && npm ci --no-audit --no-fund --loglevel=error)
+fi

@@ -13,6 +13,8 @@
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
+#include "engrais/recording/mcap_error.hpp"
+#include "engrais/recording/record_replay.hpp"
 
 namespace {
 
@@ -99,6 +101,19 @@ int main(int argc, char** argv) {
                "build every component of every host without starting any, report mistakes "
                "and exit (0: valid)");
   app.add_flag("-v,--verbose", verbose, "log debug messages");
+  engrais::recording::RecordReplayOptions record_replay;
+  app.add_option("--record", record_replay.record,
+                 "record the graph's topics to this MCAP file (ROS 2 profile: ros2msg, cdr)");
+  app.add_option("--replay", record_replay.replay,
+                 "publish the topics of this MCAP recording into the graph at their recorded "
+                 "times (the run ends 1 s after the last message unless the graph has a duration)");
+  app.add_option("--topics", record_replay.topics,
+                 "only these topics (space or comma separated) for --replay, else --record")
+      ->delimiter(',');
+  app.add_option("--rate", record_replay.rate,
+                 "replay speed on the steady clock (--clock steady); the virtual clock replays "
+                 "as fast as the CPU allows")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   if (list) {
@@ -109,6 +124,11 @@ int main(int argc, char** argv) {
   if (data_dir) {
     std::cout << engrais::composition::data_path("launch_cfg").parent_path().string() << "\n";
     return 0;
+  }
+  if (!record_replay.topics.empty() && record_replay.record.empty() &&
+      record_replay.replay.empty()) {
+    std::cerr << "engrais-host: --topics needs --record or --replay\n";
+    return 2;
   }
   if (graph_path.empty()) {
     std::cerr << "engrais-host: --graph is required (see --help)\n";
@@ -138,14 +158,23 @@ int main(int argc, char** argv) {
     options.discovery_server = discovery;
     options.log_sink = std::make_shared<StderrSink>(verbose ? LogLevel::kDebug : LogLevel::kInfo);
     StopSignals stop_signals;
-    Host host(load_graph(graph_path), options);
+    GraphSpec graph = load_graph(graph_path);
+    const ClockKind clock =
+        options.clock.value_or(host_name.empty() ? graph.clock : ClockKind::kSteady);
+    Host host(std::move(graph), options);
+    engrais::recording::RecordReplay recording(host, clock, record_replay, options.log_sink);
     stop_signals.attach(&host);
     // Detached before the host is destroyed, on every way out.
     struct Detach {
       StopSignals& signals;
       ~Detach() { signals.attach(nullptr); }
     } detach{stop_signals};
-    return host.run();
+    const int code = host.run();
+    recording.finish();
+    return code;
+  } catch (const engrais::recording::McapError& e) {
+    std::cerr << "engrais-host: " << e.what() << "\n";
+    return 2;
   } catch (const GraphError& e) {
     std::cerr << "engrais-host: " << e.what() << "\n";
     return 2;

@@ -6,8 +6,11 @@
 #include <iostream>
 
 #include "engrais/composition/error.hpp"
+#include "engrais/composition/pacer.hpp"
 #include "engrais/experiments/sim_run.hpp"
 #include "engrais/findlines/line_extractor.hpp"
+#include "engrais/recording/mcap_error.hpp"
+#include "engrais/recording/record_replay.hpp"
 #include "engrais/sim/field.hpp"
 
 int main(int argc, char** argv) {
@@ -42,6 +45,24 @@ int main(int argc, char** argv) {
                  "drive open loop from a CSV t,left,right (m/s) instead of the navigation")
       ->check(CLI::ExistingFile);
   app.add_flag("-v,--verbose", verbose, "log the graph's messages (state transitions, warnings)");
+  recording::RecordReplayOptions record;
+  app.add_option("--record", record.record,
+                 "record the run's topics to this MCAP file (ROS 2 profile: ros2msg, cdr)");
+  app.add_option("--topics", record.topics,
+                 "with --record: only these topics (space or comma separated)")
+      ->delimiter(',');
+  bool live = false;
+  double rate = 1.0;
+  int port = 8765;
+  std::string address = "127.0.0.1";
+  app.add_flag("--live", live,
+               "serve the run to Foxglove (ws://ADDRESS:PORT) and pace the virtual clock to real "
+               "time so a person can watch");
+  app.add_option("--rate", rate, "with --live: simulated seconds per wall second")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--port", port, "with --live: WebSocket port")->check(CLI::Range(0, 65535));
+  app.add_option("--address", address,
+                 "with --live: interface to listen on (0.0.0.0: every interface)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -64,6 +85,42 @@ int main(int argc, char** argv) {
     request.graph = graph;
     request.log_sink = std::make_shared<composition::StderrSink>(
         verbose ? composition::LogLevel::kInfo : composition::LogLevel::kWarn);
+    if (!record.topics.empty() && record.record.empty())
+      throw std::invalid_argument("--topics needs --record");
+    if (!live && (app.count("--rate") || app.count("--port") || app.count("--address")))
+      throw std::invalid_argument("--rate, --port and --address need --live");
+    if (live) {
+      request.extend_graph = [&](composition::GraphSpec& composed) {
+        composition::ComponentSpec bridge;
+        bridge.name = "foxglove";
+        bridge.type = "engrais::FoxgloveBridge";
+        bridge.origin = "engrais-sim --live";
+        bridge.parameters["port"] = port;
+        bridge.parameters["address"] = address;
+        composed.components.push_back(bridge);
+      };
+      // The bridge says where it listens; keep that line even without -v.
+      if (!verbose)
+        request.log_sink = std::make_shared<composition::StderrSink>(composition::LogLevel::kInfo);
+    }
+    std::unique_ptr<recording::RecordReplay> recorder;
+    std::uint64_t recorded_messages = 0, recorded_bytes = 0;
+    std::size_t recorded_topics = 0;
+    request.before_run = [&](composition::Host& host) {
+      if (live) composition::pace_to_wall_clock(host.executor(), rate);
+      if (!record.record.empty())
+        recorder = std::make_unique<recording::RecordReplay>(host, composition::ClockKind::kVirtual,
+                                                             record, request.log_sink);
+    };
+    if (!record.record.empty()) {
+      request.after_run = [&](composition::Host&) {
+        recorder->finish();
+        recorded_messages = recorder->recorder()->message_count();
+        recorded_bytes = recorder->recorder()->bytes_written();
+        recorded_topics = recorder->recorder()->topics().size();
+        recorder.reset();
+      };
+    }
     const experiments::SimRunResult result = experiments::run_simulation(request);
     const auto& s = result.summary;
     std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), s.label.c_str(),
@@ -85,10 +142,19 @@ int main(int argc, char** argv) {
                   s.extra.at("findlines_calls"), s.extra.at("findlines_time_median_s") * 1e6,
                   s.extra.at("findlines_time_p99_s") * 1e6, s.extra.at("points_per_scan_mean"));
     }
+    if (!record.record.empty()) {
+      std::printf("  recorded %llu messages on %zu topics, %.1f MB: %s\n",
+                  static_cast<unsigned long long>(recorded_messages), recorded_topics,
+                  static_cast<double>(recorded_bytes) / 1e6,
+                  std::filesystem::absolute(record.record).c_str());
+    }
     const auto out = std::filesystem::absolute(request.out_dir);
     std::printf("  plot: %s\n  trajectory: %s\n  summary: %s\n", (out / "trajectory.svg").c_str(),
                 (out / "trajectory.csv").c_str(), (out / "summary.json").c_str());
     return 0;
+  } catch (const recording::McapError& e) {
+    std::cerr << "engrais-sim: " << e.what() << "\n";
+    return 2;
   } catch (const composition::GraphError& e) {
     std::cerr << "engrais-sim: " << e.what() << "\n";
     return 2;

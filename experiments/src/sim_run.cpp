@@ -89,7 +89,9 @@ SimRunResult run_simulation(const SimRunRequest& r) {
   composition::HostOptions options;
   options.clock = composition::ClockKind::kVirtual;
   options.log_sink = r.log_sink ? r.log_sink : std::make_shared<composition::MemorySink>();
-  composition::Host host(compose_sim_graph(r), options);
+  composition::GraphSpec graph = compose_sim_graph(r);
+  if (r.extend_graph) r.extend_graph(graph);
+  composition::Host host(std::move(graph), options);
   drivers::SimulatedFieldComponent* field = nullptr;
   for (const auto& c : host.graph().components) {
     if (c.type == "engrais::SimulatedField") {
@@ -99,7 +101,9 @@ SimRunResult run_simulation(const SimRunRequest& r) {
   if (!field)
     throw composition::GraphError(host.graph().file + ": the simulated field did not start");
   SimRunResult result;
+  if (r.before_run) r.before_run(host);
   result.exit_code = host.run();
+  if (r.after_run) r.after_run(host);
   result.summary = field->summary();
   result.trajectory = field->simulation().trajectory();
   result.findlines_calls = field->findlines_calls();

@@ -72,6 +72,11 @@ class Context {
     });
   }
 
+  // Every topic of this process's share of the graph, whatever its type, for components that
+  // watch all traffic (the live view). Complete once every component is built: read it in
+  // start(). Listening through Topic::add_subscriber declares no use of the topic.
+  std::vector<Topic*> graph_topics() const { return bus_->topics(); }
+
   // Calls `callback` every `period` of graph time, first one period from now.
   TimerQueue::Id timer(Duration period, std::function<void()> callback);
   void cancel_timer(TimerQueue::Id id) { bus_->executor().cancel_timer(id); }

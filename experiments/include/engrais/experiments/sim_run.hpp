@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "engrais/composition/graph.hpp"
+#include "engrais/composition/host.hpp"
 #include "engrais/composition/logger.hpp"
 #include "engrais/geometry/types.hpp"
 #include "engrais/sim/run_outputs.hpp"
@@ -31,6 +33,11 @@ struct SimRunRequest {
   // script's last command, or at max_time).
   std::filesystem::path script;
   std::shared_ptr<composition::LogSink> log_sink;  // default: a MemorySink (quiet)
+  // Front ends' hooks: add to the composed graph (the live view), attach to the built host before
+  // it runs (a recorder, a pacer) and finish after it ran (close the recording).
+  std::function<void(composition::GraphSpec&)> extend_graph;
+  std::function<void(composition::Host&)> before_run;
+  std::function<void(composition::Host&)> after_run;
 };
 
 struct SimRunResult {

@@ -1,0 +1,127 @@
+// engrais::FoxgloveBridge: the live view. Serves the graph's topics over the Foxglove WebSocket
+// protocol (ros2msg schemas, CDR, as the ROS 2 foxglove_bridge does) and a scene channel of what
+// only Engrais knows (points, lines, rows found and predicted, the lane, the robot, the state).
+// Nothing is serialised for a channel that no client subscribes to.
+#include <algorithm>
+#include <memory>
+
+#include "engrais/composition/component.hpp"
+#include "engrais/foxglove/scene.hpp"
+#include "engrais/foxglove/server.hpp"
+#include "engrais/recording/cdr_codec.hpp"
+#include "engrais/recording/ros2_definitions.hpp"
+
+namespace engrais::drivers {
+
+using composition::Context;
+
+namespace {
+
+constexpr const char* kSceneTopic = "/foxglove/scene";
+
+std::uint64_t nanoseconds(composition::Time t) {
+  return static_cast<std::uint64_t>(std::max<std::int64_t>(0, t.count()));
+}
+
+}  // namespace
+
+class FoxgloveBridge final : public composition::Component {
+ public:
+  explicit FoxgloveBridge(Context& context) : context_(context) {
+    const auto& p = context.parameters();
+    options_.address = p.get<std::string>("address", options_.address);
+    const int port = p.get<int>("port", options_.port);
+    p.check(port >= 0 && port <= 65535, "port", "must be 0..65535 (0: any free port)");
+    options_.port = static_cast<std::uint16_t>(port);
+    const double queue_mb = p.get<double>("max_queued_mb", 8.0);
+    p.check(queue_mb > 0, "max_queued_mb", "must be positive");
+    options_.max_queued_bytes = static_cast<std::size_t>(queue_mb * 1e6);
+    topics_ = p.get<std::vector<std::string>>("topics", {});
+    scene_ = p.get<bool>("scene", true);
+    const double time_period = p.get<double>("time_period", 0.05);
+    p.check(time_period > 0, "time_period", "must be positive (s)");
+    time_period_ = composition::from_seconds(time_period);
+    const auto r = p.child("robot");
+    robot_.length = r.get<double>("length", robot_.length);
+    robot_.width = r.get<double>("width", robot_.width);
+    robot_.track = r.get<double>("track", robot_.track);
+    robot_.wheel_radius = r.get<double>("wheel_radius", robot_.wheel_radius);
+  }
+
+  void start() override {
+    std::vector<foxglove::ChannelInfo> channels;
+    std::vector<composition::Topic*> served;
+    for (composition::Topic* topic : context_.graph_topics()) {
+      if (!topic->type()) continue;
+      if (!topics_.empty() &&
+          std::find(topics_.begin(), topics_.end(), topic->name()) == topics_.end())
+        continue;
+      const std::string type(topic->type()->name);
+      channels.push_back(
+          {topic->name(), "cdr", type, recording::ros2_message_definition(type), "ros2msg"});
+      served.push_back(topic);
+    }
+    for (const auto& wanted : topics_) {
+      if (std::none_of(served.begin(), served.end(),
+                       [&](composition::Topic* t) { return t->name() == wanted; }))
+        context_.parameters().fail("topics", "the graph has no topic '" + wanted + "'");
+    }
+    const auto scene_channel = static_cast<std::uint32_t>(channels.size());
+    if (scene_)
+      channels.push_back({kSceneTopic, "json", "foxglove.SceneUpdate",
+                          foxglove::scene_update_json_schema(), "jsonschema"});
+    server_ = std::make_unique<foxglove::Server>(options_, std::move(channels));
+    context_.logger().info() << "Foxglove live view on ws://" << options_.address << ":"
+                             << server_->port() << " (" << served.size() << " topics)";
+
+    for (std::size_t i = 0; i < served.size(); ++i) {
+      composition::Topic* topic = served[i];
+      auto codec = std::make_shared<recording::CdrCodec>(*topic->type());
+      const auto maker = scene_ ? foxglove::scene_makers().find(topic->type()->name)
+                                : foxglove::scene_makers().end();
+      const foxglove::EntityMaker* draw =
+          maker == foxglove::scene_makers().end() ? nullptr : &maker->second;
+      const auto channel = static_cast<std::uint32_t>(i);
+      topic->add_subscriber([this, codec, channel, draw, scene_channel,
+                             name = topic->name()](const std::shared_ptr<const void>& message) {
+        if (server_->has_subscribers(channel)) {
+          server_->publish(channel, nanoseconds(context_.now()), codec->serialize(message.get()));
+        }
+        if (draw && server_->has_subscribers(scene_channel)) {
+          server_->publish(scene_channel, nanoseconds(context_.now()),
+                           foxglove::scene_update((*draw)(message.get(), name, robot_)));
+        }
+      });
+    }
+    timer_ = context_.timer(time_period_,
+                            [this] { server_->broadcast_time(nanoseconds(context_.now())); });
+  }
+
+  void stop() override {
+    if (!server_) return;
+    context_.cancel_timer(timer_);
+    const auto s = server_->stats();
+    context_.logger().info() << "Foxglove live view: " << s.messages_sent << " messages, "
+                             << s.bytes_sent << " bytes sent, " << s.messages_dropped
+                             << " dropped, " << s.clients_refused << " clients refused";
+    server_.reset();
+  }
+
+  const foxglove::Server* server() const { return server_.get(); }
+
+ private:
+  Context& context_;
+  foxglove::ServerOptions options_;
+  std::vector<std::string> topics_;
+  bool scene_ = true;
+  composition::Duration time_period_{};
+  foxglove::RobotShape robot_;
+  std::unique_ptr<foxglove::Server> server_;
+  composition::TimerQueue::Id timer_ = 0;
+};
+
+}  // namespace engrais::drivers
+
+ENGRAIS_REGISTER_COMPONENT(engrais::drivers::FoxgloveBridge, "engrais::FoxgloveBridge",
+                           "Foxglove WebSocket live view of the graph's topics and scene "
+                           "(port 8765 on 127.0.0.1 by default)");

@@ -1,0 +1,115 @@
+#include "engrais/recording/ros2_definitions.hpp"
+
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <vector>
+
+namespace engrais::recording {
+
+namespace {
+
+struct Definition {
+  const char* text;
+  std::vector<std::string_view> uses;  // message types named in the text
+};
+
+const std::map<std::string_view, Definition>& definitions() {
+  static const std::map<std::string_view, Definition> table = {
+      {"builtin_interfaces/msg/Time", {"int32 sec\nuint32 nanosec\n", {}}},
+      {"std_msgs/msg/Header",
+       {"builtin_interfaces/Time stamp\nstring frame_id\n", {"builtin_interfaces/msg/Time"}}},
+      {"sensor_msgs/msg/LaserScan",
+       {"std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\n"
+        "float32 time_increment\nfloat32 scan_time\nfloat32 range_min\nfloat32 range_max\n"
+        "float32[] ranges\nfloat32[] intensities\n",
+        {"std_msgs/msg/Header"}}},
+      {"geometry_msgs/msg/Pose2D", {"float64 x\nfloat64 y\nfloat64 theta\n", {}}},
+      {"engrais_msgs/msg/Point2D", {"float64 x\nfloat64 y\nfloat64 weight\n", {}}},
+      {"engrais_msgs/msg/PointSet",
+       {"std_msgs/Header header\nengrais_msgs/Point2D[] points\n",
+        {"std_msgs/msg/Header", "engrais_msgs/msg/Point2D"}}},
+      {"engrais_msgs/msg/LineModel",
+       {"float64 slope\nfloat64 intercept\nfloat64 x_min\nfloat64 x_max\nuint32 support\n"
+        "float64 energy\nbool predicted\n",
+        {}}},
+      {"engrais_msgs/msg/LineSet",
+       {"std_msgs/Header header\nengrais_msgs/LineModel[] lines\nstring algorithm\n"
+        "float64 compute_time\nuint32 input_points\n",
+        {"std_msgs/msg/Header", "engrais_msgs/msg/LineModel"}}},
+      {"engrais_msgs/msg/WheelCommand",
+       {"std_msgs/Header header\nfloat64 left\nfloat64 right\n", {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/Heartbeat",
+       {"std_msgs/Header header\nbool emergency\nstring sender\nuint32 sequence_number\n",
+        {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/DriveMode",
+       {"std_msgs/Header header\nuint8 mode\n", {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/TeleopCommand",
+       {"std_msgs/Header header\nfloat64 linear\nfloat64 angular\nbool deadman\nbool emergency\n",
+        {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/WheelStatus",
+       {"std_msgs/Header header\nstring wheel\nfloat64 speed\nfloat64 battery_voltage\n"
+        "float64 battery_percent\nuint32 status_bits\n",
+        {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/NavState",
+       {"std_msgs/Header header\nstring state\nuint32 lane_index\nfloat64 ratio\nfloat64 angle\n"
+        "float64 row_spacing\nstring reason\nengrais_msgs/LineModel[] selected\n",
+        {"std_msgs/msg/Header", "engrais_msgs/msg/LineModel"}}},
+      {"engrais_msgs/msg/SelectedLine",
+       {"engrais_msgs/LineModel line\nbool found\n", {"engrais_msgs/msg/LineModel"}}},
+      {"engrais_msgs/msg/RowSelection",
+       {"std_msgs/Header header\nengrais_msgs/SelectedLine[] lines\nfloat64 row_spacing\n"
+        "string status\nuint32 found_count\nuint32 init_samples\nuint32 missed_cycles\n"
+        "int32 lane_shifts\nfloat64 lidar_silence\nengrais_msgs/Point2D[] points\n",
+        {"std_msgs/msg/Header", "engrais_msgs/msg/SelectedLine", "engrais_msgs/msg/Point2D"}}},
+      {"engrais_msgs/msg/ControlInputs",
+       {"std_msgs/Header header\nfloat64 ratio\nfloat64 angle\n", {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/LaneShift",
+       {"std_msgs/Header header\nint32 lanes\n", {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/Pose2DStamped",
+       {"std_msgs/Header header\ngeometry_msgs/Pose2D pose\n",
+        {"std_msgs/msg/Header", "geometry_msgs/msg/Pose2D"}}},
+      {"engrais_msgs/msg/Count",
+       {"std_msgs/Header header\nuint64 value\n", {"std_msgs/msg/Header"}}},
+  };
+  return table;
+}
+
+const Definition& find(std::string_view type_name) {
+  auto it = definitions().find(type_name);
+  if (it == definitions().end())
+    throw std::invalid_argument("no ROS 2 message definition for type '" + std::string(type_name) +
+                                "'");
+  return it->second;
+}
+
+// "pkg/msg/Type" -> "pkg/Type", as the MSG: separator lines name them.
+std::string short_name(std::string_view type_name) {
+  const auto first = type_name.find('/');
+  const auto last = type_name.rfind('/');
+  return std::string(type_name.substr(0, first)) + std::string(type_name.substr(last));
+}
+
+void collect(std::string_view type_name, std::vector<std::string_view>& order,
+             std::set<std::string_view>& seen) {
+  for (std::string_view used : find(type_name).uses) {
+    if (!seen.insert(used).second) continue;
+    order.push_back(used);
+    collect(used, order, seen);
+  }
+}
+
+}  // namespace
+
+std::string ros2_message_definition(std::string_view type_name) {
+  std::string text = find(type_name).text;
+  std::vector<std::string_view> order;
+  std::set<std::string_view> seen{type_name};
+  collect(type_name, order, seen);
+  for (std::string_view used : order) {
+    text += std::string(80, '=') + "\nMSG: " + short_name(used) + "\n" + find(used).text;
+  }
+  return text;
+}
+
+}  // namespace engrais::recording
