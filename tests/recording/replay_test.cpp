@@ -30,9 +30,12 @@ HostOptions quiet(double seconds) {
 }
 
 GraphSpec only(GraphSpec graph, const std::vector<std::string>& names) {
-  std::erase_if(graph.components, [&](const composition::ComponentSpec& c) {
-    return std::find(names.begin(), names.end(), c.name) == names.end();
-  });
+  // Copies into a new vector: assigning a ComponentSpec (as erase would) assigns through its
+  // YAML::Node, which rewrites the parameters of the component it lands on.
+  std::vector<composition::ComponentSpec> kept;
+  for (const auto& c : graph.components)
+    if (std::find(names.begin(), names.end(), c.name) != names.end()) kept.push_back(c);
+  graph.components.swap(kept);
   return graph;
 }
 
@@ -101,7 +104,8 @@ TEST(Replay, RecordedSimulatedRunThroughFindlinesGivesTheSameLinesBitForBit) {
   for (const std::string topic : {"/front/lines", "/back/lines"}) {
     ASSERT_EQ(replayed[topic].size(), recorded[topic].size()) << topic;
     const auto want = bits_of(recorded[topic]);
-    EXPECT_GT(want.size(), recorded[topic].size() * 4) << topic << ": no lines found at all";
+    // One count per set plus seven values per line: more than the counts means lines were found.
+    EXPECT_GT(want.size(), recorded[topic].size() + 7 * 50) << topic << ": hardly any lines";
     EXPECT_EQ(bits_of(replayed[topic]), want) << topic;
     for (std::size_t i = 0; i < recorded[topic].size(); ++i) {
       ASSERT_EQ(replayed[topic][i]->header().stamp().sec(),
