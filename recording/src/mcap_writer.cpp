@@ -9,6 +9,9 @@ using mcap::Builder;
 
 McapWriter::McapWriter(const std::filesystem::path& path, Options options)
     : path_(path), options_(std::move(options)) {
+  // Like --out, the folder of a recording is made when missing.
+  std::error_code ignored;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ignored);
   out_.open(path, std::ios::binary | std::ios::trunc);
   if (!out_) throw McapError(path.string() + ": cannot create the recording file");
   emit(std::string_view(reinterpret_cast<const char*>(mcap::kMagic.data()), mcap::kMagic.size()),

@@ -22,8 +22,7 @@ std::string offered_qos_yaml(const composition::TopicQos& qos) {
 TopicRecorder::TopicRecorder(composition::Bus& bus, const composition::GraphSpec& graph,
                              const std::filesystem::path& file,
                              const std::vector<std::string>& topics, composition::ClockKind clock)
-    : writer_(file, McapWriter::Options{"ros2", "engrais recorder", 1 << 20}),
-      clock_(&bus.executor().clock()) {
+    : clock_(&bus.executor().clock()) {
   for (const auto& name : topics) {
     composition::Topic* t = bus.find(name);
     if (!t || !t->type()) {
@@ -34,7 +33,9 @@ TopicRecorder::TopicRecorder(composition::Bus& bus, const composition::GraphSpec
                                     "' (topics: " + known + ")");
     }
   }
-  writer_.add_metadata(
+  writer_ =
+      std::make_unique<McapWriter>(file, McapWriter::Options{"ros2", "engrais recorder", 1 << 20});
+  writer_->add_metadata(
       "engrais", {{"graph", graph.name},
                   {"graph_file", graph.file},
                   {"clock", clock == composition::ClockKind::kVirtual ? "virtual" : "steady"}});
@@ -47,11 +48,11 @@ TopicRecorder::TopicRecorder(composition::Bus& bus, const composition::GraphSpec
     auto schema = schema_ids.find(type_name);
     if (schema == schema_ids.end()) {
       schema = schema_ids
-                   .emplace(type_name, writer_.add_schema(type_name, "ros2msg",
-                                                          ros2_message_definition(type_name)))
+                   .emplace(type_name, writer_->add_schema(type_name, "ros2msg",
+                                                           ros2_message_definition(type_name)))
                    .first;
     }
-    const std::uint16_t id = writer_.add_channel(
+    const std::uint16_t id = writer_->add_channel(
         schema->second, topic->name(), "cdr",
         {{"offered_qos_profiles", offered_qos_yaml(graph.qos_of(topic->name()))}});
     channels_.push_back(std::make_unique<Channel>(Channel{id, CdrCodec(*topic->type())}));
@@ -60,8 +61,8 @@ TopicRecorder::TopicRecorder(composition::Bus& bus, const composition::GraphSpec
     topic->add_subscriber([this, channel](const std::shared_ptr<const void>& message) {
       const std::string_view bytes = channel->codec.serialize(message.get());
       const auto now = std::max<std::int64_t>(0, clock_->now().count());
-      writer_.write_message(channel->id, static_cast<std::uint64_t>(now),
-                            static_cast<std::uint64_t>(now), bytes.data(), bytes.size());
+      writer_->write_message(channel->id, static_cast<std::uint64_t>(now),
+                             static_cast<std::uint64_t>(now), bytes.data(), bytes.size());
     });
   }
 }
@@ -69,7 +70,7 @@ TopicRecorder::TopicRecorder(composition::Bus& bus, const composition::GraphSpec
 TopicRecorder::~TopicRecorder() = default;
 
 void TopicRecorder::close() {
-  writer_.close();
+  writer_->close();
 }
 
 }  // namespace engrais::recording

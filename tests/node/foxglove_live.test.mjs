@@ -11,11 +11,14 @@ import { join } from "node:path";
 import { test } from "node:test";
 
 import { parse as parseMessageDefinition } from "@foxglove/rosmsg";
-import { MessageReader } from "@foxglove/rosmsg2-serialization";
+import rosmsg2 from "@foxglove/rosmsg2-serialization";
 import wsProtocol from "@foxglove/ws-protocol";
-import { McapStreamReader } from "@mcap/core";
+import mcap from "@mcap/core";
 import WebSocket from "ws";
 
+// CommonJS packages: their exports come through the default import.
+const { MessageReader } = rosmsg2;
+const { McapIndexedReader, McapStreamReader } = mcap;
 const { FoxgloveClient } = wsProtocol.default ?? wsProtocol;
 const sim = process.env.ENGRAIS_SIM;
 const out = process.env.ENGRAIS_OUT;

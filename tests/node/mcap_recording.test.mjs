@@ -5,9 +5,12 @@ import { open, readFile } from "node:fs/promises";
 import { test } from "node:test";
 
 import { parse as parseMessageDefinition } from "@foxglove/rosmsg";
-import { MessageReader } from "@foxglove/rosmsg2-serialization";
-import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import rosmsg2 from "@foxglove/rosmsg2-serialization";
+import mcap from "@mcap/core";
 
+// CommonJS packages: their exports come through the default import.
+const { MessageReader } = rosmsg2;
+const { McapIndexedReader, McapStreamReader } = mcap;
 const file = process.env.ENGRAIS_MCAP;
 assert.ok(file, "ENGRAIS_MCAP must name the recording to read");
 

@@ -31,8 +31,8 @@ class TopicRecorder {
 
   // Writes the summary and footer; throws McapError when the disk refused.
   void close();
-  std::uint64_t message_count() const { return writer_.message_count(); }
-  std::uint64_t bytes_written() const { return writer_.bytes_written(); }
+  std::uint64_t message_count() const { return writer_->message_count(); }
+  std::uint64_t bytes_written() const { return writer_->bytes_written(); }
   const std::vector<std::string>& topics() const { return recorded_; }
 
  private:
@@ -40,7 +40,7 @@ class TopicRecorder {
     std::uint16_t id;
     CdrCodec codec;
   };
-  McapWriter writer_;
+  std::unique_ptr<McapWriter> writer_;  // opened once the topics are known to be valid
   const composition::Clock* clock_;
   std::vector<std::unique_ptr<Channel>> channels_;
   std::vector<std::string> recorded_;
