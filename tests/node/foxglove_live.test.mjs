@@ -50,6 +50,9 @@ function withTimeout(promise, ms, what) {
     setTimeout(() => reject(new Error(`timed out after ${ms} ms waiting for ${what}`)), ms))]);
 }
 
+// @foxglove/rosmsg reads builtin_interfaces/Time as its own time type: {sec, nsec}.
+const stampKey = ({ sec, nsec, nanosec }) => `${sec}.${nsec ?? nanosec}`;
+
 function readerFor(channel) {
   assert.equal(channel.schemaEncoding, "ros2msg");
   return new MessageReader(parseMessageDefinition(channel.schema, { ros2: true }));
@@ -153,11 +156,12 @@ test("a Foxglove client watches a live simulated run", { timeout: 60000 }, async
       recordedReader = new MessageReader(parseMessageDefinition(new TextDecoder().decode(record.data), { ros2: true }));
     if (record.type === "Message" && channelTopic.get(record.channelId) === "/front/scan") {
       const m = recordedReader.readMessage(record.data);
-      recorded.set(`${m.header.stamp.sec}.${m.header.stamp.nanosec}`, m);
+      recorded.set(stampKey(m.header.stamp), m);
     }
   }
+  assert.ok(recorded.size > 500, `only ${recorded.size} distinct scans in the recording`);
   for (const s of scans) {
-    const twin = recorded.get(`${s.header.stamp.sec}.${s.header.stamp.nanosec}`);
+    const twin = recorded.get(stampKey(s.header.stamp));
     assert.ok(twin, "a live scan that the recording does not hold");
     assert.equal(s.header.frame_id, "sick_front_link");
     assert.equal(s.ranges.length, 360);
