@@ -46,8 +46,11 @@ function startSim() {
 }
 
 function withTimeout(promise, ms, what) {
-  return Promise.race([promise, new Promise((_, reject) =>
-    setTimeout(() => reject(new Error(`timed out after ${ms} ms waiting for ${what}`)), ms))]);
+  let timer;
+  const expired = new Promise((_, reject) => {
+    timer = setTimeout(() => reject(new Error(`timed out after ${ms} ms waiting for ${what}`)), ms);
+  });
+  return Promise.race([promise, expired]).finally(() => clearTimeout(timer));
 }
 
 // @foxglove/rosmsg reads builtin_interfaces/Time as its own time type: {sec, nsec}.
