@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(ENGRAIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENGRAIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ENGRAIS_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz preset)" OFF)
 set(ENGRAIS_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 
 include(GNUInstallDirs)
@@ -21,8 +22,10 @@ include(cmake/EngraisDependencies.cmake)
 # project ships its own copies of what it needs under launch_cfg/ and tests/data/.
 set(ENGRAIS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
-if(ENGRAIS_BUILD_TESTS)
+if(ENGRAIS_BUILD_TESTS OR ENGRAIS_BUILD_FUZZ)
   enable_testing()
+endif()
+if(ENGRAIS_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
@@ -39,6 +42,9 @@ if(ENGRAIS_BUILD_TESTS)
 endif()
 if(ENGRAIS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ENGRAIS_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # `cmake --install build/release --prefix /opt/engrais`: the three programs and the shipped

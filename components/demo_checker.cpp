@@ -11,10 +11,9 @@ class DemoChecker final : public composition::Component {
   explicit DemoChecker(Context& context)
       : context_(context),
         expected_(context.parameters().get<std::uint64_t>("expected", 100)),
-        timeout_(context.parameters().get<double>("timeout", 30.0)),
+        timeout_(context.parameters().get_seconds("timeout", 30.0)),
         exit_when_done_(context.parameters().get<bool>("exit_when_done", true)) {
     context.parameters().check(expected_ > 0, "expected", "must be at least 1");
-    context.parameters().check(timeout_ > 0, "timeout", "must be positive (seconds)");
     context.subscribe<engrais_msgs::msg::Count>(
         "count",
         [this](const std::shared_ptr<const engrais_msgs::msg::Count>& m) { on_count(*m); });

@@ -10,9 +10,8 @@ class DemoCounter final : public composition::Component {
   explicit DemoCounter(Context& context)
       : context_(context),
         count_(context.parameters().get<std::uint64_t>("count", 100)),
-        period_(context.parameters().get<double>("period", 0.01)),
+        period_(context.parameters().get_seconds("period", 0.01)),
         publisher_(context.publisher<engrais_msgs::msg::Count>("count")) {
-    context.parameters().check(period_ > 0, "period", "must be positive (seconds)");
     timer_ = context.timer(composition::from_seconds(period_), [this] { tick(); });
   }
 

@@ -5,10 +5,12 @@ add_library(engrais_composition STATIC
   src/dds_bridge.cpp
   src/executor.cpp
   src/graph_loader.cpp
+  src/graph_writer.cpp
   src/host.cpp
   src/logger.cpp
   src/parameters.cpp
-  src/registry.cpp)
+  src/registry.cpp
+  src/repeat_limited_log.cpp)
 add_library(engrais::composition ALIAS engrais_composition)
 target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps Threads::Threads

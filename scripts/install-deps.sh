@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libpcl-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libfuzzylite-dev libboost-graph-dev libcli11-dev
+  clang-14 libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (the runtime is only recommended)
 )
 
 missing=()

@@ -99,7 +99,14 @@ int main(int argc, char** argv) {
                "build every component of every host without starting any, report mistakes "
                "and exit (0: valid)");
   app.add_flag("-v,--verbose", verbose, "log debug messages");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own codes (105 for a failed check, 106 for an extra argument, ...) would break the
+    // promise of one exit code for bad input.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
 
   if (list) {
     for (const auto& [type, summary] : Registry::global().list())
@@ -134,7 +141,14 @@ int main(int argc, char** argv) {
     options.host = host_name;
     if (!clock_name.empty())
       options.clock = clock_name == "virtual" ? ClockKind::kVirtual : ClockKind::kSteady;
-    if (duration > 0) options.duration = from_seconds(duration);
+    if (duration > 0) {
+      try {
+        options.duration = from_seconds(duration);
+      } catch (const std::out_of_range& e) {
+        std::cerr << "engrais-host: --duration: " << e.what() << "\n";
+        return 2;
+      }
+    }
     options.discovery_server = discovery;
     options.log_sink = std::make_shared<StderrSink>(verbose ? LogLevel::kDebug : LogLevel::kInfo);
     StopSignals stop_signals;
@@ -147,6 +161,9 @@ int main(int argc, char** argv) {
     } detach{stop_signals};
     return host.run();
   } catch (const GraphError& e) {
+    std::cerr << "engrais-host: " << e.what() << "\n";
+    return 2;
+  } catch (const std::logic_error& e) {  // a bad value that no graph line could be blamed for
     std::cerr << "engrais-host: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

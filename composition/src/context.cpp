@@ -1,5 +1,7 @@
 #include "engrais/composition/context.hpp"
 
+#include "engrais/composition/error.hpp"
+
 namespace engrais::composition {
 
 std::uint64_t mix_seed(std::uint64_t seed, std::string_view label) {
@@ -20,11 +22,24 @@ Context::Context(Config config, Bus& bus)
       seed_(mix_seed(config_.graph_seed, config_.name)) {}
 
 std::string Context::resolve(std::string_view port) const {
+  used_ports_.insert(std::string(port));
   if (auto it = config_.remaps.find(std::string(port)); it != config_.remaps.end()) {
     return it->second;
   }
   if (!port.empty() && port.front() == '/') return std::string(port);
   return "/" + std::string(port);
+}
+
+void Context::check_all_remaps_used() const {
+  for (const auto& [port, topic] : config_.remaps) {
+    if (used_ports_.count(port)) continue;
+    std::string ports;
+    for (const auto& p : used_ports_) ports += (ports.empty() ? "" : ", ") + p;
+    const auto at = config_.remap_origins.find(port);
+    throw GraphError((at == config_.remap_origins.end() ? config_.origin : at->second) +
+                     ": component '" + config_.name + "': remap of unknown port '" + port +
+                     "' (ports: " + (ports.empty() ? std::string("none") : ports) + ")");
+  }
 }
 
 TimerQueue::Id Context::timer(Duration period, std::function<void()> callback) {

@@ -9,6 +9,8 @@ namespace engrais::composition {
 
 namespace {
 
+constexpr int kMaxTopicDepth = 100000;
+
 std::string at(const std::string& file, const YAML::Node& node) {
   std::ostringstream out;
   out << file;
@@ -75,7 +77,10 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
   }
   if (node["depth"]) {
     t.qos.depth = scalar<int>(file, node["depth"], "depth");
-    if (t.qos.depth < 1) fail(file, node["depth"], "depth must be at least 1");
+    // A deeper history is a typo rather than a need (the deepest shipped topic keeps 1000), and a
+    // full one holds that many messages in memory per reader.
+    if (t.qos.depth < 1 || t.qos.depth > kMaxTopicDepth)
+      fail(file, node["depth"], "depth must be in 1.." + std::to_string(kMaxTopicDepth));
   }
   return t;
 }
@@ -107,7 +112,11 @@ ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
     if (!node["remap"].IsMap())
       fail(file, node["remap"], "remap of '" + c.name + "' must be a map port: /topic");
     for (const auto& kv : node["remap"]) {
-      const auto port = kv.first.as<std::string>();
+      const auto port = scalar<std::string>(file, kv.first, "remap port");
+      // yaml-cpp keeps both entries of a repeated key; the map below would keep the last one.
+      if (c.remaps.count(port))
+        fail(file, kv.first, "remap port '" + port + "' of '" + c.name + "' given twice");
+      c.remap_origins[port] = at(file, kv.first);
       const auto topic = scalar<std::string>(file, kv.second, "remap target");
       if (topic.empty() || topic.front() != '/') {
         fail(file, kv.second,
@@ -160,9 +169,18 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
     if (graph["duration"]) {
       const double d = scalar<double>(file, graph["duration"], "duration");
       if (!(d > 0)) fail(file, graph["duration"], "duration must be a positive number of seconds");
-      g.duration = from_seconds(d);
+      try {
+        g.duration = from_seconds(d);
+      } catch (const std::out_of_range& e) {
+        fail(file, graph["duration"], std::string("duration: ") + e.what());
+      }
     }
-    if (graph["domain_id"]) g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
+    if (graph["domain_id"]) {
+      g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
+      // DDS maps a domain to UDP ports; above 232 the default port mapping overflows.
+      if (g.domain_id < 0 || g.domain_id > 232)
+        fail(file, graph["domain_id"], "domain_id must be in 0..232");
+    }
     if (graph["discovery_server"]) {
       g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
     }

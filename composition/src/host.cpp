@@ -23,9 +23,29 @@ std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpe
   config.parameters = Parameters(spec.parameters, placed ? graph.file : spec.origin,
                                  "component '" + spec.name + "'");
   config.remaps = spec.remaps;
+  config.remap_origins = spec.remap_origins;
   config.graph_seed = graph.seed;
   config.log_sink = std::move(sink);
   return std::make_unique<Context>(std::move(config), bus);
+}
+
+// Builds one component and checks that it read every parameter and used every remapped port. A
+// range or conversion error that a component did not locate itself (a duration out of range, a
+// timer period that is not positive) is given the component's place in the graph file.
+std::unique_ptr<Component> create_checked(const ComponentSpec& spec, Context& context) {
+  std::unique_ptr<Component> component;
+  try {
+    component = Registry::global().create(spec.type, context, spec.origin);
+  } catch (const GraphError&) {
+    throw;
+  } catch (const std::logic_error& e) {  // std::invalid_argument, std::out_of_range, ...
+    const std::string what = e.what();
+    if (what.rfind(spec.origin, 0) == 0) throw GraphError(what);
+    throw GraphError(spec.origin + ": component '" + spec.name + "': " + what);
+  }
+  context.parameters().check_all_used();
+  context.check_all_remaps_used();
+  return component;
 }
 
 void expect_declared_types(const GraphSpec& graph, Bus& bus) {
@@ -108,8 +128,7 @@ GraphCheck check_graph(const GraphSpec& graph, bool require_hosts) {
     }
     host_of[spec.name] = spec.host;
     auto context = make_context(graph, spec, scratch, quiet);
-    auto component = Registry::global().create(spec.type, *context, spec.origin);
-    context->parameters().check_all_used();
+    auto component = create_checked(spec, *context);
   }
   GraphCheck check;
   for (Topic* t : scratch.topics()) {
@@ -137,8 +156,7 @@ void Host::build_local() {
   for (const auto& spec : graph_.components) {
     if (!on_host(spec, options_.host)) continue;
     auto context = make_context(graph_, spec, *bus_, sink_);
-    auto component = Registry::global().create(spec.type, *context, spec.origin);
-    context->parameters().check_all_used();
+    auto component = create_checked(spec, *context);
     components_.emplace_back(spec.name, std::move(component));
     contexts_.push_back(std::move(context));
   }

@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
+#include "engrais/composition/clock.hpp"
 #include "engrais/composition/error.hpp"
 
 namespace engrais::composition {
@@ -69,6 +71,17 @@ const std::string& Parameters::where() const {
 bool Parameters::has(std::string_view key) const {
   state_->used.insert(std::string(key));
   return static_cast<bool>(state_->node[std::string(key)]);
+}
+
+double Parameters::get_seconds(std::string_view key, double fallback, double max_seconds) const {
+  const double s = get<double>(key, fallback);
+  const double limit = std::min(max_seconds, kMaxDurationSeconds);
+  if (!(s > 0.0) || !(s <= limit)) {
+    std::ostringstream what;
+    what << "must be positive and at most " << limit << " seconds (got " << s << ")";
+    fail(key, what.str());
+  }
+  return s;
 }
 
 std::vector<std::string> Parameters::keys() const {

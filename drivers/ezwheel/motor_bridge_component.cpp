@@ -6,6 +6,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/ezwheel/wheel_link.hpp"
 
 namespace engrais::drivers {
@@ -16,9 +17,8 @@ using composition::Parameters;
 namespace {
 
 safety::Duration seconds_param(const Parameters& p, const char* key, safety::Duration fallback) {
-  const double s = p.get<double>(key, std::chrono::duration<double>(fallback).count());
-  p.check(s > 0.0 && std::isfinite(s), key, "must be a positive number of seconds");
-  return std::chrono::duration_cast<safety::Duration>(std::chrono::duration<double>(s));
+  return composition::from_seconds(
+      p.get_seconds(key, std::chrono::duration<double>(fallback).count()));
 }
 
 ezwheel::WheelLinkConfig read_config(const Parameters& p) {
@@ -97,8 +97,8 @@ class MotorBridgeComponent final : public composition::Component {
     } catch (const std::runtime_error& e) {
       context_.logger().error() << e.what();
     }
-    for (const auto& line : link_->take_events())
-      context_.logger().warn() << wheel_ << ": " << line;
+    for (const auto& line : link_->take_events()) repeats_.warn(wheel_ + ": " + line);
+    repeats_.flush();
     if (auto r = link_->take_reading()) publish(*r);
   }
 
@@ -127,6 +127,8 @@ class MotorBridgeComponent final : public composition::Component {
   std::unique_ptr<ezwheel::ByteChannel> channel_;
   std::unique_ptr<ezwheel::WheelLink> link_;
   composition::TimerQueue::Id timer_{};
+  // A noisy line (bad frames, a wheel that stops answering) repeats at every 5 ms tick.
+  composition::RepeatLimitedLog repeats_{context_.logger(), context_.clock()};
 };
 
 }  // namespace engrais::drivers

@@ -15,9 +15,8 @@ class HeartbeatComponent final : public composition::Component {
   explicit HeartbeatComponent(Context& context) : context_(context) {
     const auto& p = context.parameters();
     sender_ = p.get<std::string>("sender", context.name());
-    period_ = p.get<double>("period", 0.02);
-    p.check(period_ > 0.0 && period_ <= 0.25 && std::isfinite(period_), "period",
-            "must be in (0, 0.25] s: the watchdogs stop the robot after 0.5 s of silence");
+    // At most 0.25 s: the watchdogs stop the robot after 0.5 s of silence.
+    period_ = p.get_seconds("period", 0.02, 0.25);
     publisher_ = context.publisher<engrais_msgs::msg::Heartbeat>("heartbeat");
     context.subscribe<engrais_msgs::msg::TeleopCommand>(
         "teleop", [this](const std::shared_ptr<const engrais_msgs::msg::TeleopCommand>& m) {

@@ -1,5 +1,5 @@
 # SICK TiM CoLa B codec (plain library) and the SickTim component (TCP, polled from a timer).
-add_library(engrais_sick_tim STATIC src/cola_b.cpp src/tcp_client.cpp)
+add_library(engrais_sick_tim STATIC src/cola_b.cpp src/scan_clock.cpp src/tcp_client.cpp)
 add_library(engrais::sick_tim ALIAS engrais_sick_tim)
 target_include_directories(engrais_sick_tim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_sick_tim PRIVATE engrais_warnings)

@@ -1,6 +1,7 @@
 // engrais::SickTim: a SICK TiM lidar over TCP in CoLa B. start() connects and subscribes to scan
 // events; a short timer then reads the socket without blocking, reassembles frames and publishes
-// each LMDscandata telegram as a LaserScan. Corrupt frames are logged and skipped; a dropped
+// each LMDscandata telegram as a LaserScan, stamped from the scanner's clock; a scan that arrived
+// more than a scan period late is dropped. Corrupt frames are logged and skipped; a dropped
 // connection is retried every reconnect_period.
 #include <array>
 #include <cmath>
@@ -8,7 +9,9 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/sick_tim/cola_b.hpp"
+#include "engrais/sick_tim/scan_clock.hpp"
 #include "engrais/sick_tim/tcp_client.hpp"
 
 namespace engrais::drivers {
@@ -25,12 +28,9 @@ class SickTimComponent final : public composition::Component {
     p.check(port > 0 && port < 65536, "port", "must be a TCP port number");
     port_ = static_cast<std::uint16_t>(port);
     frame_id_ = p.get<std::string>("frame_id", "laser");
-    poll_period_ = p.get<double>("poll_period", 0.005);
-    p.check(poll_period_ > 0.0 && poll_period_ <= 0.05, "poll_period", "must be in (0, 0.05] s");
-    connect_timeout_ = p.get<double>("connect_timeout", 3.0);
-    p.check(connect_timeout_ > 0.0, "connect_timeout", "must be positive");
-    reconnect_period_ = p.get<double>("reconnect_period", 1.0);
-    p.check(reconnect_period_ > 0.0, "reconnect_period", "must be positive");
+    poll_period_ = p.get_seconds("poll_period", 0.005, 0.05);
+    connect_timeout_ = p.get_seconds("connect_timeout", 3.0, 60.0);
+    reconnect_period_ = p.get_seconds("reconnect_period", 1.0, 3600.0);
     conversion_.range_min = p.get<double>("range_min", conversion_.range_min);
     conversion_.range_max = p.get<double>("range_max", conversion_.range_max);
     p.check(conversion_.range_min >= 0.0 && conversion_.range_max > conversion_.range_min,
@@ -63,13 +63,15 @@ class SickTimComponent final : public composition::Component {
       }
     }
     client_.reset();
+    stale_log_.flush();
     context_.logger().info() << "published " << published_ << " scans, dropped " << dropped_
-                             << " frames";
+                             << " frames and " << stale_ << " late scans";
   }
 
  private:
   void on_connected() {
     parser_ = sick_tim::FrameParser();
+    scan_clock_.reset();
     if (send_start_) {
       for (const auto& c : sick_tim::start_commands()) client_->send(c);
     }
@@ -102,6 +104,7 @@ class SickTimComponent final : public composition::Component {
     }
     while (auto payload = parser_.next()) handle(*payload, now);
     for (const auto& e : parser_.take_errors()) drop(e);
+    stale_log_.flush();
   }
 
   void handle(const sick_tim::Bytes& payload, composition::Time now) {
@@ -111,14 +114,26 @@ class SickTimComponent final : public composition::Component {
       return;
     }
     sick_tim::Scan scan;
+    sick_tim::ScanClock::Verdict when{};
     try {
-      scan = sick_tim::to_scan(sick_tim::parse_scan(payload), conversion_);
+      const sick_tim::ScanTelegram telegram = sick_tim::parse_scan(payload);
+      scan = sick_tim::to_scan(telegram, conversion_);
+      // A TiM that does not state its frequency runs at 15 Hz.
+      const double period =
+          telegram.scan_frequency > 0 ? 100.0 / telegram.scan_frequency : 1 / 15.0;
+      when = scan_clock_.on_scan(now, telegram.time_since_startup_us,
+                                 composition::from_seconds(period));
     } catch (const sick_tim::TelegramError& e) {
       drop(e.what());
       return;
     }
+    if (when.stale) {
+      ++stale_;
+      stale_log_.warn("dropped scans that arrived more than one scan period late");
+      return;
+    }
     auto m = std::make_shared<sensor_msgs::msg::LaserScan>();
-    m->header(components::make_header(now, frame_id_));
+    m->header(components::make_header(when.stamp, frame_id_));
     m->angle_min(scan.angle_min);
     m->angle_max(scan.angle_max);
     m->angle_increment(scan.angle_increment);
@@ -157,6 +172,9 @@ class SickTimComponent final : public composition::Component {
   composition::TimerQueue::Id timer_{};
   std::uint64_t published_ = 0;
   std::uint64_t dropped_ = 0;
+  std::uint64_t stale_ = 0;
+  sick_tim::ScanClock scan_clock_;
+  composition::RepeatLimitedLog stale_log_{context_.logger(), context_.clock()};
 };
 
 }  // namespace engrais::drivers

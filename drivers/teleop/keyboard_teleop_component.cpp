@@ -18,8 +18,7 @@ teleop::KeyboardMapping read_mapping(const Parameters& p) {
   teleop::KeyboardMapping m;
   m.linear = p.get<double>("linear_speed", m.linear);
   m.angular = p.get<double>("angular_speed", m.angular);
-  m.hold =
-      std::chrono::milliseconds(static_cast<int>(1000 * positive_seconds(p, "hold", 0.6, 5.0)));
+  m.hold = std::chrono::milliseconds(static_cast<int>(1000 * p.get_seconds("hold", 0.6, 5.0)));
   try {
     m.validate();
   } catch (const std::invalid_argument& e) {
@@ -39,9 +38,9 @@ class KeyboardTeleopComponent final : public composition::Component {
         outputs_(context) {
     const Parameters& p = context.parameters();
     tty_ = p.get<std::string>("tty", "");
-    poll_period_ = positive_seconds(p, "poll_period", 0.01, 0.1);
-    publish_period_ = positive_seconds(p, "publish_period", 0.05, 0.1);
-    heartbeat_period_ = positive_seconds(p, "heartbeat_period", 0.02, 0.25);
+    poll_period_ = p.get_seconds("poll_period", 0.01, 0.1);
+    publish_period_ = p.get_seconds("publish_period", 0.05, 0.1);
+    heartbeat_period_ = p.get_seconds("heartbeat_period", 0.02, 0.25);
   }
 
   void start() override {

@@ -46,9 +46,9 @@ class Ps4TeleopComponent final : public composition::Component {
         outputs_(context) {
     const Parameters& p = context.parameters();
     device_ = p.get<std::string>("device", "/dev/input/js0");
-    poll_period_ = positive_seconds(p, "poll_period", 0.01, 0.1);
-    publish_period_ = positive_seconds(p, "publish_period", 0.05, 0.1);
-    heartbeat_period_ = positive_seconds(p, "heartbeat_period", 0.02, 0.25);
+    poll_period_ = p.get_seconds("poll_period", 0.01, 0.1);
+    publish_period_ = p.get_seconds("publish_period", 0.05, 0.1);
+    heartbeat_period_ = p.get_seconds("heartbeat_period", 0.02, 0.25);
   }
 
   void start() override {

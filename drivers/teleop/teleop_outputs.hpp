@@ -82,11 +82,4 @@ inline teleop::Mode read_mode(const composition::Parameters& p, const char* key)
   p.fail(key, "must be 'manual' or 'automatic', got '" + m + "'");
 }
 
-inline double positive_seconds(const composition::Parameters& p, const char* key, double fallback,
-                               double max) {
-  const double v = p.get<double>(key, fallback);
-  p.check(v > 0.0 && v <= max, key, "must be in (0, " + std::to_string(max) + "] s");
-  return v;
-}
-
 }  // namespace engrais::drivers

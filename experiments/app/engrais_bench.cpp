@@ -23,13 +23,17 @@ int main(int argc, char** argv) {
       return 0;
     }
     options = std::move(*parsed.options);
+    std::error_code made;
+    std::filesystem::create_directories(options.out_dir, made);
+    if (made || !std::filesystem::is_directory(options.out_dir))
+      throw BenchArgError("--out '" + options.out_dir.string() + "': cannot create the folder" +
+                          (made ? ": " + made.message() : std::string()));
   } catch (const BenchArgError& e) {
     std::cerr << "engrais-bench: " << e.what() << "\n(see engrais-bench --help)\n";
     return 2;
   }
 
   try {
-    std::filesystem::create_directories(options.out_dir);
     const auto start = std::chrono::steady_clock::now();
     const std::vector<BenchJob> jobs = plan_jobs(options);
     const double total_cost = std::accumulate(

@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   app.add_option("--algorithm", request.algorithm, "pearl|ruby|ruby-genetic|rgop|rgoppn|rgoppni")
       ->capture_default_str();
   app.add_option("--seed", request.seed, "seed of every random draw of the run")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);  // CLI11 would wrap -1 to 2^64 - 1
   app.add_option("--out", request.out_dir,
                  "folder for trajectory.csv, trajectory.svg and summary.json")
       ->required();
@@ -57,6 +58,15 @@ int main(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + std::string(name);
       throw std::invalid_argument("unknown algorithm '" + request.algorithm + "' (known: " + names +
                                   ")");
+    }
+    if (request.out_dir.empty()) throw std::invalid_argument("--out: empty folder name");
+    // Made now, so that an unwritable folder fails before the run rather than after it.
+    std::error_code made;
+    std::filesystem::create_directories(request.out_dir, made);
+    if (made || !std::filesystem::is_directory(request.out_dir)) {
+      throw std::invalid_argument("--out '" + request.out_dir.string() +
+                                  "': cannot create the folder" +
+                                  (made ? ": " + made.message() : std::string()));
     }
     if (!start.empty()) request.start = experiments::parse_pose(start);
     if (max_time > 0) request.max_time = max_time;
@@ -95,7 +105,7 @@ int main(int argc, char** argv) {
   } catch (const sim::FieldError& e) {
     std::cerr << "engrais-sim: " << e.what() << "\n";
     return 2;
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::logic_error& e) {  // std::invalid_argument, std::out_of_range
     std::cerr << "engrais-sim: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include <set>
 #include <thread>
 
+#include "engrais/composition/clock.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/findlines/line_extractor.hpp"
 
@@ -147,6 +148,10 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
 
   if (seeds < 1) throw BenchArgError("--seeds " + std::to_string(seeds) + ": must be at least 1");
   o.seeds = seeds;
+  // Each run is a job held in memory from the start; a million is weeks of CPU, so more is a typo.
+  if (o.run_count() > 1'000'000)
+    throw BenchArgError("--seeds " + std::to_string(seeds) + ": " + std::to_string(o.run_count()) +
+                        " runs in all, more than the 1000000 a grid may hold");
   if (first_seed < 0)
     throw BenchArgError("--first-seed " + std::to_string(first_seed) + ": must be >= 0");
   o.first_seed = static_cast<std::uint64_t>(first_seed);
@@ -157,12 +162,18 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
   o.jobs = jobs > 0 ? static_cast<unsigned>(std::min<long long>(jobs, 1024)) : cores;
 
   if (app.count("--max-time")) {
-    if (!(max_time > 0.0))
-      throw BenchArgError("--max-time " + std::to_string(max_time) + ": must be positive seconds");
+    if (!(max_time > 0.0) || !(max_time <= composition::kMaxDurationSeconds))
+      throw BenchArgError("--max-time " + std::to_string(max_time) +
+                          ": must be positive seconds, at most 1e9");
     o.max_time = max_time;
   }
   if (app.count("--lanes")) {
     if (lanes < 1) throw BenchArgError("--lanes " + std::to_string(lanes) + ": must be at least 1");
+    for (const auto& f : o.fields) {
+      if (lanes > f.field.layout.lane_count())
+        throw BenchArgError("--lanes " + std::to_string(lanes) + ": field '" + f.field.name +
+                            "' has " + std::to_string(f.field.layout.lane_count()) + " lanes");
+    }
     o.lanes = lanes;
   }
   if (!o.graph.empty() && !std::filesystem::exists(o.graph))

@@ -32,7 +32,11 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
   graph.seed = r.seed;
   if (r.max_time) {
     if (!(*r.max_time > 0)) throw std::invalid_argument("max-time must be positive seconds");
-    graph.duration = composition::from_seconds(*r.max_time);
+    try {
+      graph.duration = composition::from_seconds(*r.max_time);
+    } catch (const std::out_of_range& e) {
+      throw std::invalid_argument(std::string("max-time: ") + e.what());
+    }
   }
   if (r.lanes && *r.lanes < 1) throw std::invalid_argument("lanes must be at least 1");
   // A CSV path is made absolute so that the graph's fields_dir does not reinterpret it.
@@ -98,6 +102,13 @@ SimRunResult run_simulation(const SimRunRequest& r) {
   }
   if (!field)
     throw composition::GraphError(host.graph().file + ": the simulated field did not start");
+  // More lanes than the field has would end as a plain failure after the whole run.
+  const int lanes = field->simulation().field().layout.lane_count();
+  if (r.lanes && *r.lanes > lanes) {
+    throw std::invalid_argument("lanes " + std::to_string(*r.lanes) + ": field '" +
+                                field->simulation().field().name + "' has " +
+                                std::to_string(lanes) + " lanes");
+  }
   SimRunResult result;
   result.exit_code = host.run();
   result.summary = field->summary();

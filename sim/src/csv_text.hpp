@@ -14,6 +14,13 @@ inline std::string_view trim(std::string_view s) {
   return s;
 }
 
+// Spreadsheets on Windows save "CSV UTF-8" with a byte-order mark before the header; without this
+// the first column would be named "\xEF\xBB\xBFx".
+inline std::string_view strip_utf8_bom(std::string_view s) {
+  if (s.substr(0, 3) == "\xEF\xBB\xBF") s.remove_prefix(3);
+  return s;
+}
+
 // Cells of one CSV line (no quoting: the simulator's files hold numbers and plain words).
 inline std::vector<std::string_view> split_commas(std::string_view line) {
   std::vector<std::string_view> out;

@@ -127,7 +127,7 @@ Field parse_field_csv(std::istream& in, const std::string& source,
   std::size_t line_no = 0;
   if (!std::getline(in, line)) fail(source, 1, "empty file (expected header x,y,kind,radius)");
   ++line_no;
-  const auto header = split_commas(line);
+  const auto header = split_commas(detail::strip_utf8_bom(line));
   constexpr std::array<std::string_view, 4> kColumns{"x", "y", "kind", "radius"};
   std::array<std::size_t, 4> column_at{};
   for (std::size_t c = 0; c < kColumns.size(); ++c) {

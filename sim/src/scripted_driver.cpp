@@ -42,7 +42,7 @@ ScriptedDriver ScriptedDriver::from_csv(std::istream& in, const std::string& sou
   std::string line;
   std::size_t line_no = 1;
   if (!std::getline(in, line)) fail(1, "empty file (expected header t,left,right)");
-  if (trim(line) != "t,left,right") fail(1, "header must be t,left,right");
+  if (trim(detail::strip_utf8_bom(line)) != "t,left,right") fail(1, "header must be t,left,right");
   std::vector<TimedCommand> commands;
   while (std::getline(in, line)) {
     ++line_no;

@@ -5,6 +5,7 @@ add_executable(engrais_drivers_tests
   wheel_link_test.cpp
   safety_test.cpp
   sick_cola_b_test.cpp
+  sick_stale_scan_test.cpp
   sick_tim_component_test.cpp
   motor_bridge_component_test.cpp
   teleop_test.cpp

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <thread>
 
@@ -22,10 +23,11 @@ namespace {
 using sensor_msgs::msg::LaserScan;
 
 // One-connection TCP server on loopback: reads the client's commands, then sends `stream` in
-// uneven chunks and closes.
+// uneven chunks and closes. With `hold_at`, it stops after that many bytes until release().
 class ReplayServer {
  public:
-  explicit ReplayServer(std::vector<std::uint8_t> stream) : stream_(std::move(stream)) {
+  explicit ReplayServer(std::vector<std::uint8_t> stream, std::size_t hold_at = SIZE_MAX)
+      : stream_(std::move(stream)), hold_at_(hold_at) {
     listener_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
@@ -46,6 +48,7 @@ class ReplayServer {
     ::close(listener_);
   }
   std::uint16_t port() const { return port_; }
+  void release() { released_ = true; }
   std::vector<std::uint8_t> received() {
     std::lock_guard lock(mutex_);
     return received_;
@@ -74,7 +77,12 @@ class ReplayServer {
     }
     std::size_t at = 0, chunk = 700;
     while (!stop_ && at < stream_.size()) {
-      const std::size_t n = std::min(chunk, stream_.size() - at);
+      if (at >= hold_at_ && !released_) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        continue;
+      }
+      const std::size_t limit = at < hold_at_ ? hold_at_ : stream_.size();
+      const std::size_t n = std::min(chunk, limit - at);
       if (::send(fd, stream_.data() + at, n, MSG_NOSIGNAL) <= 0) break;
       at += n;
       chunk = chunk * 7 % 3001 + 1;
@@ -84,6 +92,8 @@ class ReplayServer {
   }
 
   std::vector<std::uint8_t> stream_;
+  std::size_t hold_at_;
+  std::atomic<bool> released_{false};
   int listener_ = -1;
   std::uint16_t port_ = 0;
   std::thread thread_;
@@ -149,6 +159,39 @@ TEST(SickTimComponent, PublishesTheReplayedScansAndSkipsACorruptOne) {
   EXPECT_TRUE(rig.log->contains("checksum mismatch")) << "corrupt frame not reported";
   // The scanner closing the connection is a warning, not a crash.
   rig.run_for(std::chrono::milliseconds(50));
+}
+
+TEST(SickTimComponent, ScansHeldUpOnTheWayAreDroppedNotStampedNow) {
+  // Two scans, then two seconds of silence, then the other fourteen at once: by the scanner's
+  // clock those were taken 0.13 to 1 s after the first, so each arrives at least 1 s late.
+  ReplayServer server(capture(), 2 * 3374);
+  testing::ComponentRig rig;
+  std::vector<std::shared_ptr<const LaserScan>> scans;
+  rig.context("listener")
+      .subscribe<LaserScan>("/scan",
+                            [&](const std::shared_ptr<const LaserScan>& m) { scans.push_back(m); });
+  auto lidar = rig.make("engrais::SickTim", "lidar",
+                        "{host: 127.0.0.1, port: " + std::to_string(server.port()) + "}");
+  lidar->start();
+  auto run_until = [&](auto done) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (!done() && std::chrono::steady_clock::now() < deadline) {
+      rig.run_for(std::chrono::milliseconds(5));
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  };
+  run_until([&] { return scans.size() >= 2; });
+  ASSERT_EQ(scans.size(), 2u);
+  rig.run_for(std::chrono::seconds(2));
+  server.release();
+  for (int i = 0; i < 300; ++i) {  // at least 0.3 s of real time for the rest of the stream
+    rig.run_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  lidar->stop();
+  EXPECT_EQ(scans.size(), 2u) << "late scans were published";
+  EXPECT_TRUE(rig.log->contains("dropped scans that arrived more than one scan period late"));
+  EXPECT_TRUE(rig.log->contains("and 14 late scans"));
 }
 
 TEST(SickTimComponent, ConnectionFailureNamesTheScanner) {

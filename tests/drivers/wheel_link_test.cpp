@@ -97,6 +97,30 @@ TEST(WheelLink, StopsWhenTheHeartbeatIsSilentOrInEmergency) {
   EXPECT_TRUE(rig.logged("emergency reported by 'teleop'"));
 }
 
+TEST(WheelLink, ASilentHeartbeatIsLoggedOnceNotAtEveryUpdate) {
+  // The stop reason carries the length of the silence, which changes at every 5 ms update; the
+  // event must follow the state, not the text.
+  Rig rig;
+  rig.run_to(100);
+  rig.beating = false;
+  for (int t = 100; t <= 3000; t += 100) rig.link.on_command(milliseconds(t), 0.5);
+  rig.run_to(3000);
+  const auto silent = std::count_if(rig.events.begin(), rig.events.end(), [](const auto& e) {
+    return e.find("wheel stopped: heartbeat silent") != std::string::npos;
+  });
+  EXPECT_EQ(silent, 1);
+  rig.beating = true;
+  rig.run_to(3100);
+  EXPECT_EQ(rig.events.back(), "wheel released: commands are forwarded");
+  rig.beating = false;
+  rig.run_to(4000);
+  EXPECT_EQ(std::count_if(rig.events.begin(), rig.events.end(),
+                          [](const auto& e) {
+                            return e.find("wheel stopped: heartbeat silent") != std::string::npos;
+                          }),
+            2);
+}
+
 TEST(WheelLink, StopsWhenTheCommandIsStale) {
   WheelLinkConfig c;
   c.command_timeout = milliseconds(300);

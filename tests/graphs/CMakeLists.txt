@@ -28,3 +28,4 @@ target_link_libraries(engrais_graph_tests PRIVATE engrais::composition GTest::gt
 target_compile_definitions(engrais_graph_tests PRIVATE
   ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg")
 gtest_discover_tests(engrais_graph_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS graphs)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input_exit_codes.cmake)

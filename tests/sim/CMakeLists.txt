@@ -5,6 +5,7 @@ add_executable(engrais_sim_tests
   test_robot.cpp
   test_scoring.cpp
   test_outputs.cpp
+  test_csv_bom.cpp
 )
 target_link_libraries(engrais_sim_tests PRIVATE engrais::sim engrais_warnings GTest::gtest_main)
 target_compile_definitions(engrais_sim_tests PRIVATE

@@ -59,6 +59,11 @@ std::string WheelLink::stop_reason(Time now) const {
   return {};
 }
 
+std::string WheelLink::stop_cause(Time now) const {
+  if (auto why = heartbeat_.cause(now); !why.empty()) return why;
+  return stop_reason(now);  // the command's reasons carry no figures
+}
+
 double WheelLink::target(Time now) const {
   if (!stop_reason(now).empty()) return 0.0;
   return std::clamp(command_.value(now), -config_.max_speed, config_.max_speed);
@@ -71,10 +76,12 @@ void WheelLink::update(Time now) {
     fail("no answer to session " + to_hex(std::span(&pending_->session, 1)));
     pending_.reset();
   }
-  if (auto why = stop_reason(now); why != last_stop_reason_) {
+  // Keyed on the cause, not the reason: the reason's silence length changes at every update.
+  if (auto cause = stop_cause(now); cause != last_stop_cause_) {
+    const std::string why = stop_reason(now);
     events_.push_back(why.empty() ? "wheel released: commands are forwarded"
                                   : "wheel stopped: " + why);
-    last_stop_reason_ = why;
+    last_stop_cause_ = cause;
   }
   if (send_schedule_.due(now)) {
     if (pending_) {  // the velocity write has priority over a slow answer

@@ -17,16 +17,27 @@ void HeartbeatWatchdog::on_heartbeat(Time now, const std::string& sender, bool e
   if (!last_any_ || now > *last_any_) last_any_ = now;
 }
 
-std::string HeartbeatWatchdog::reason(Time now) const {
+HeartbeatWatchdog::Verdict HeartbeatWatchdog::judge(Time now) const {
   for (const auto& [name, s] : senders_) {
-    if (s.emergency) return "emergency reported by '" + name + "'";
+    if (s.emergency) {
+      const std::string why = "emergency reported by '" + name + "'";
+      return {why, why};
+    }
   }
-  if (!last_any_) return "no heartbeat received yet";
+  if (!last_any_) return {"no heartbeat received yet", "no heartbeat received yet"};
   if (now - *last_any_ > timeout_) {
-    return "heartbeat silent for " + seconds(now - *last_any_) + " (limit " + seconds(timeout_) +
-           ")";
+    return {"heartbeat silent", "heartbeat silent for " + seconds(now - *last_any_) + " (limit " +
+                                    seconds(timeout_) + ")"};
   }
   return {};
+}
+
+std::string HeartbeatWatchdog::reason(Time now) const {
+  return judge(now).reason;
+}
+
+std::string HeartbeatWatchdog::cause(Time now) const {
+  return judge(now).cause;
 }
 
 void CommandHold::set(Time now, double value) {

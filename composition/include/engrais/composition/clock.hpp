@@ -1,7 +1,11 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "engrais/msgs/messages.hpp"
 
@@ -21,7 +25,19 @@ class Clock {
 inline double to_seconds(Duration d) {
   return std::chrono::duration<double>(d).count();
 }
+// The longest duration a graph accepts. Graph time is int64 nanoseconds from an epoch that may be
+// the Unix epoch (about 1.8e9 s ago), so "now + duration" must stay below 9.2e9 s as well.
+inline constexpr double kMaxDurationSeconds = 1e9;
+
+// Throws std::out_of_range for a value outside +-kMaxDurationSeconds or not finite: converting
+// such a double to int64 nanoseconds would be undefined behaviour.
 inline Duration from_seconds(double s) {
+  if (!std::isfinite(s) || std::abs(s) > kMaxDurationSeconds) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", s);
+    throw std::out_of_range(std::string(value) +
+                            " s is not a usable duration (finite, at most 1e9 s, about 31 years)");
+  }
   return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
 }
 

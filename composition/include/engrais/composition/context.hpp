@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -42,6 +43,7 @@ class Context {
     std::string origin;  // "graph.yaml:12" for error messages
     Parameters parameters;
     std::map<std::string, std::string> remaps;
+    std::map<std::string, std::string> remap_origins;  // port -> "file:line:col"
     std::uint64_t graph_seed = 0;
     std::shared_ptr<LogSink> log_sink;
   };
@@ -54,6 +56,9 @@ class Context {
 
   // A port name is remapped by the graph file; unmapped relative names become "/name".
   std::string resolve(std::string_view port) const;
+  // After construction: a remapped port the component never used is a misspelt port, which
+  // would otherwise leave the real port on its default topic in silence. Throws a GraphError.
+  void check_all_remaps_used() const;
 
   template <class T>
   Publisher<T> publisher(std::string_view port) {
@@ -90,6 +95,7 @@ class Context {
 
  private:
   Config config_;
+  mutable std::set<std::string> used_ports_;
   Bus* bus_;
   Logger logger_;
   std::uint64_t seed_;

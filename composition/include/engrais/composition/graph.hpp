@@ -34,6 +34,7 @@ struct ComponentSpec {
   std::string host;  // empty: every host (only allowed in single-process graphs)
   YAML::Node parameters;
   std::map<std::string, std::string> remaps;
+  std::map<std::string, std::string> remap_origins;  // port -> "file:line:col" of its key
   std::string origin;
 };
 
@@ -56,5 +57,12 @@ struct GraphSpec {
 // Parses a graph file; every structural mistake is a GraphError "file:line:col: what".
 GraphSpec load_graph(const std::filesystem::path& path);
 GraphSpec parse_graph(const std::string& yaml_text, const std::string& file_label);
+
+// The graph as a graph file (YAML) that parse_graph reads back to the same graph: for a graph
+// composed in code (engrais-sim's overrides applied), and for the loader's round-trip fuzzing.
+std::string write_graph(const GraphSpec& graph);
+// Whether two graphs say the same (origins and file name aside; parameter blocks compared as
+// YAML text); `why` names the first difference.
+bool same_graph(const GraphSpec& a, const GraphSpec& b, std::string* why = nullptr);
 
 }  // namespace engrais::composition

@@ -30,6 +30,9 @@ class Parameters {
   template <class T>
   T require(std::string_view key) const;
   bool has(std::string_view key) const;
+  // A duration in seconds: positive, finite and at most `max_seconds` (and never more than the
+  // graph clock can add to its time), or a GraphError at the key.
+  double get_seconds(std::string_view key, double fallback, double max_seconds = 1e9) const;
 
   // A nested block ("lidars: {front: {...}}"); an absent key gives an empty block.
   Parameters child(std::string_view key) const;

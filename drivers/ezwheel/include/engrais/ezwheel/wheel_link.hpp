@@ -65,6 +65,8 @@ class WheelLink {
   double target(Time now) const;
   // Empty while the wheel may move.
   std::string stop_reason(Time now) const;
+  // stop_reason without the figures that grow while the stop lasts; changes with the state only.
+  std::string stop_cause(Time now) const;
 
   std::optional<WheelReading> take_reading() { return std::exchange(reading_, std::nullopt); }
   // Log lines (state changes and first failures), oldest first.
@@ -106,7 +108,7 @@ class WheelLink {
   WheelLinkStats stats_;
   int consecutive_failures_ = 0;
   bool lost_ = false;
-  std::string last_stop_reason_ = "not started";
+  std::string last_stop_cause_ = "not started";
 };
 
 }  // namespace engrais::ezwheel

@@ -23,8 +23,11 @@ class HeartbeatWatchdog {
 
   void on_heartbeat(Time now, const std::string& sender, bool emergency);
   bool motion_allowed(Time now) const { return reason(now).empty(); }
-  // Empty when motion is allowed, otherwise why not (for logs).
+  // Empty when motion is allowed, otherwise why not (for logs), with the silence's length.
   std::string reason(Time now) const;
+  // The same state without the figures that grow while it lasts ("heartbeat silent"): it changes
+  // only when the state does, so a log keyed on it writes a state change once.
+  std::string cause(Time now) const;
   Duration timeout() const { return timeout_; }
 
  private:
@@ -32,6 +35,11 @@ class HeartbeatWatchdog {
     Time last;
     bool emergency;
   };
+  struct Verdict {
+    std::string cause;
+    std::string reason;
+  };
+  Verdict judge(Time now) const;
   Duration timeout_;
   std::map<std::string, Sender> senders_;
   std::optional<Time> last_any_;

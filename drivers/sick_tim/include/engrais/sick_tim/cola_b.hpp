@@ -31,11 +31,16 @@ Bytes encode_command(std::string_view command, std::span<const std::uint8_t> arg
 // authorised client, start measuring, run, and subscribe to scan data events.
 std::vector<Bytes> start_commands();
 
+// The longest payload a TiM sends: its largest telegram, an LMDscandata of 811 beams with distance
+// and RSSI channels, is 3,365 bytes; twice that leaves room for the optional blocks. A corrupted
+// length byte then holds the parser for at most 8 kB, about two scans, instead of a megabyte.
+inline constexpr std::size_t kMaxTimPayload = 8192;
+
 // Streaming frame extractor. Bad checksums, impossible lengths and bytes outside frames are
 // reported and skipped; the parser resynchronises on the next 02 02 02 02.
 class FrameParser {
  public:
-  explicit FrameParser(std::size_t max_payload = 1 << 20) : max_payload_(max_payload) {}
+  explicit FrameParser(std::size_t max_payload = kMaxTimPayload) : max_payload_(max_payload) {}
   void feed(std::span<const std::uint8_t> bytes);
   std::optional<Bytes> next();  // the payload of the next valid frame
   std::vector<std::string> take_errors() { return std::exchange(errors_, {}); }

@@ -1,0 +1,3 @@
+graph: {name: bad, duration: .inf}
+components:
+  - {name: counter, type: engrais::DemoCounter}
