@@ -1,7 +1,9 @@
 // The Ez-Wheel serial codec on arbitrary bytes. The frame parser must give the same frames whole or
-// in pieces, and every frame that decodes as a request or a response must encode back to the
-// same bytes (decoding loses nothing the wheel or the bridge acts on).
+// in pieces, and whatever a frame decodes to (request or response) must encode to a frame that
+// decodes to the same again. The decoder ignores the bytes the bridge does not act on (frame ids,
+// the length of an acknowledgement), so encoding does not give back the very same bytes.
 #include <cstdlib>
+#include <stdexcept>
 
 #include "engrais/ezwheel/protocol.hpp"
 #include "split_points.hpp"
@@ -44,7 +46,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const Bytes& bytes : expected) {
     const Frame frame{bytes};
     if (const auto response = decode_response(frame)) {
-      if (reencoded_response(*response) != bytes) std::abort();
+      const auto again = decode_response(Frame{reencoded_response(*response)});
+      if (!again || again->kind != response->kind || again->session != response->session ||
+          again->data != response->data)
+        std::abort();
       if (response->kind == ResponseKind::kReadData) {
         try {
           (void)decode_absolute_velocity_kmh(response->data);
@@ -61,7 +66,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
     }
     if (const auto request = decode_request(frame)) {
-      if (reencoded_request(*request) != bytes) std::abort();
+      const auto again = decode_request(Frame{reencoded_request(*request)});
+      if (!again || again->session != request->session || again->type != request->type ||
+          again->address != request->address || again->data_size != request->data_size ||
+          again->data != request->data)
+        std::abort();
     }
   }
   return 0;

@@ -3,8 +3,8 @@
 # (default 60), one after the other, on a scratch corpus seeded from fuzz/corpus/<target>.
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: cola_b ezwheel graph field_csv)
 # Without clang-14 it says so and exits 0, so that CI on a machine without it stays green.
-# New inputs the fuzzer finds stay in build/fuzz/corpus/<target>; a crash leaves its input as
-# build/fuzz/crash-* and the script exits 1.
+# New inputs the fuzzer finds stay in build/fuzz/corpus/<target> and the whole output in
+# build/fuzz/<target>.log; a crash leaves its input as build/fuzz/crash-* and the script exits 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -22,9 +22,14 @@ for t in "${targets[@]}"; do
   work="build/fuzz/corpus/$t"
   mkdir -p "$work"
   echo "fuzz: $t for $seconds s"
+  log="build/fuzz/$t.log"
   if ! (cd build/fuzz && ASAN_OPTIONS=detect_leaks=1 "bin/fuzz_$t" -max_total_time="$seconds" \
-          -print_final_stats=1 "corpus/$t" "../../fuzz/corpus/$t" 2>&1 | tail -n 25); then
+          -print_final_stats=1 "corpus/$t" "../../fuzz/corpus/$t") >"$log" 2>&1; then
     status=1
+    tail -n 40 "$log"
   fi
+  # The last coverage line (cov: edges, ft: features) and the execution count.
+  grep -E "^#[0-9]+ +(DONE|pulse|NEW|REDUCE|INITED)" "$log" | tail -n 1 || true
+  grep -E "^stat::number_of_executed_units" "$log" || true
 done
 exit "$status"

@@ -1,3 +1,5 @@
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -40,6 +42,43 @@ void only_keys(const std::string& file, const YAML::Node& map, const std::set<st
   }
 }
 
+// YAML is Unicode text, but yaml-cpp passes any byte through: a name holding a stray byte could
+// not be written back, logged or used as a DDS name faithfully. Overlong forms, surrogates and
+// code points above U+10FFFF are not UTF-8 either.
+void require_utf8(const std::string& text, const std::string& file) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[i + k]); };
+    const unsigned char c = byte(0);
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xE  ? 3
+                          : (c >> 3) == 0x1E ? 4
+                                             : 0;
+    bool ok = n > 0 && i + n <= text.size();
+    std::uint32_t code = n == 1 ? c : n == 2 ? c & 0x1Fu : n == 3 ? c & 0x0Fu : c & 0x07u;
+    for (std::size_t k = 1; ok && k < n; ++k) {
+      ok = (byte(k) & 0xC0) == 0x80;
+      code = code << 6 | (byte(k) & 0x3Fu);
+    }
+    constexpr std::uint32_t kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
+    ok = ok && code >= kLeast[n] && code <= 0x10FFFF && (code < 0xD800 || code > 0xDFFF);
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", c);
+      throw GraphError(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                       ": not UTF-8 text (byte " + hex + ")");
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += n;
+  }
+}
+
 template <class T>
 T scalar(const std::string& file, const YAML::Node& node, const std::string& what) {
   if (!node.IsScalar()) fail(file, node, what + " must be a scalar");
@@ -79,8 +118,9 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
     t.qos.depth = scalar<int>(file, node["depth"], "depth");
     // A deeper history is a typo rather than a need (the deepest shipped topic keeps 1000), and a
     // full one holds that many messages in memory per reader.
-    if (t.qos.depth < 1 || t.qos.depth > kMaxTopicDepth)
-      fail(file, node["depth"], "depth must be in 1.." + std::to_string(kMaxTopicDepth));
+    if (t.qos.depth < 1) fail(file, node["depth"], "depth must be at least 1");
+    if (t.qos.depth > kMaxTopicDepth)
+      fail(file, node["depth"], "depth must be at most " + std::to_string(kMaxTopicDepth));
   }
   return t;
 }
@@ -143,6 +183,7 @@ TopicQos GraphSpec::qos_of(const std::string& topic) const {
 }
 
 GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
+  require_utf8(yaml_text, file);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);

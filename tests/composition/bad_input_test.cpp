@@ -55,7 +55,9 @@ TEST(Durations, InfinitePeriodIsALocatedParameterError) {
   const std::string what =
       host_error(lines({"components:", "  - name: counter", "    type: engrais::DemoCounter",
                         "    parameters: {period: .inf}"}));
-  EXPECT_CONTAINS(what, "g.yaml:4:25: component 'counter': parameter 'period': must be positive");
+  EXPECT_CONTAINS(what,
+                  "g.yaml:4:26: component 'counter': parameter 'period': must be positive and at "
+                  "most 1e+09 seconds (got inf)");
 }
 
 TEST(Counts, DomainIdAndTopicDepthAreRangeChecked) {
@@ -67,7 +69,7 @@ TEST(Counts, DomainIdAndTopicDepthAreRangeChecked) {
       error_of([] {
         parse_graph(lines({"topics:", "  /x: {depth: 100000000}", "components: []"}), "g.yaml");
       }),
-      "g.yaml:2:15: depth must be in 1..100000");
+      "g.yaml:2:15: depth must be at most 100000");
 }
 
 TEST(Remaps, AMisspeltPortIsAnErrorAtItsKey) {
@@ -85,7 +87,7 @@ TEST(Remaps, ARepeatedPortIsAnError) {
                                "    remap: {count: /a, count: /b}"}),
                         "g.yaml");
                   }),
-                  "g.yaml:4:22: remap port 'count' of 'counter' given twice");
+                  "g.yaml:4:24: remap port 'count' of 'counter' given twice");
 }
 
 TEST(Remaps, TheCheckRunsForEveryHostOfASplitGraph) {
@@ -97,6 +99,28 @@ TEST(Remaps, TheCheckRunsForEveryHostOfASplitGraph) {
              "  - {name: d, type: engrais::DemoChecker, host: b}"});
   EXPECT_CONTAINS(error_of([&] { check_graph(parse_graph(text, "g.yaml"), true); }),
                   "remap of unknown port 'cont'");
+}
+
+TEST(GraphText, BytesThatAreNotUtf8AreALocatedError) {
+  EXPECT_CONTAINS(error_of([] { parse_graph("graph: {name: a\xFF}\ncomponents: []\n", "g.yaml"); }),
+                  "g.yaml:1:16: not UTF-8 text (byte 0xFF)");
+  EXPECT_CONTAINS(error_of([] { parse_graph("components: []\n# \xED\xA0\x80\n", "g.yaml"); }),
+                  "g.yaml:2:3: not UTF-8 text (byte 0xED)");  // a surrogate
+  EXPECT_NO_THROW(
+      parse_graph("graph: {name: \"champ \xC3\xA0 Angers\"}\ncomponents: []\n", "g.yaml"));
+}
+
+TEST(GraphText, AWrittenGraphLoadsToTheSameGraph) {
+  for (const char* name : {"demo", "sim", "robot"}) {
+    const GraphSpec first =
+        load_graph(std::string(ENGRAIS_SOURCE_TREE) + "/launch_cfg/" + name + ".yaml");
+    const GraphSpec second = parse_graph(write_graph(first), "written.yaml");
+    std::string why;
+    EXPECT_TRUE(same_graph(first, second, &why)) << name << ": " << why;
+    GraphSpec changed = second;
+    changed.components.back().remaps["extra"] = "/extra";
+    EXPECT_FALSE(same_graph(first, changed));
+  }
 }
 
 class ManualClock : public Clock {

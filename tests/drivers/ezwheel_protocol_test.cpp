@@ -154,5 +154,15 @@ TEST(EzWheelProtocol, RequestsRoundTripForTheSimulatedWheel) {
   EXPECT_EQ(r->data, (B{0x16, 0x00, 12, 0x00}));
 }
 
+TEST(EzWheelProtocol, ARequestWithASessionOutsideTheCycleIsNotARequest) {
+  // Found by fuzz/ezwheel_fuzz.cpp: decoding took session 0x01, which no encoder may send.
+  B frame = make_read_request(0x10, kBatteryLevel);
+  frame[3] = 0x01;
+  frame.back() = checksum(frame);
+  std::string why;
+  EXPECT_FALSE(decode_request(parse_one(frame), &why));
+  EXPECT_NE(why.find("session 01 outside 0x10..0x1F"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace engrais::ezwheel

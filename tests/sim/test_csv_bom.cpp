@@ -10,14 +10,16 @@
 namespace es = engrais::sim;
 
 TEST(CsvByteOrderMark, AFieldWithABomReadsLikeOneWithout) {
-  std::istringstream with("\xEF\xBB\xBFx,y,kind,radius\n0,0,crop,0.02\n1,0.5,weed,0.01\n");
-  std::istringstream without("x,y,kind,radius\n0,0,crop,0.02\n1,0.5,weed,0.01\n");
+  const std::string plants = "0,-0.5,crop,0.02\n0,0.5,crop,0.02\n1,0,weed,0.01\n";
+  std::istringstream with("\xEF\xBB\xBFx,y,kind,radius\n" + plants);
+  std::istringstream without("x,y,kind,radius\n" + plants);
   const es::Field a = es::parse_field_csv(with, "bom.csv");
   const es::Field b = es::parse_field_csv(without, "plain.csv");
-  ASSERT_EQ(a.plants.size(), 2u);
+  ASSERT_EQ(a.plants.size(), 3u);
   EXPECT_EQ(a.crop_count(), b.crop_count());
   EXPECT_EQ(a.weed_count(), b.weed_count());
-  EXPECT_DOUBLE_EQ(a.plants[1].x, 1.0);
+  EXPECT_DOUBLE_EQ(a.plants[2].x, 1.0);
+  EXPECT_EQ(a.layout.row_count, b.layout.row_count);
 }
 
 TEST(CsvByteOrderMark, OnlyAtTheStartOfTheHeader) {

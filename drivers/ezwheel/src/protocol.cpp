@@ -150,6 +150,10 @@ std::optional<Request> decode_request(const Frame& frame, std::string* why) {
     set(why, "not a request frame: " + to_hex(b));
     return std::nullopt;
   }
+  if (b[3] < kFirstSession || b[3] > kLastSession) {  // make_request refuses to send those
+    set(why, "request with session " + to_hex(std::span(&b[3], 1)) + " outside 0x10..0x1F");
+    return std::nullopt;
+  }
   Request r;
   r.session = b[3];
   r.type = b[9];
