@@ -25,12 +25,19 @@ std::string at(const std::string& file, const YAML::Node& node) {
   throw GraphError(at(file, node) + ": " + what);
 }
 
+// A map key as text. YAML also allows a list or a map as a key ("? [a, b]"), which yaml-cpp
+// would refuse to convert with an exception of its own instead of a located GraphError.
+std::string key_text(const std::string& file, const YAML::Node& key) {
+  if (!key.IsScalar()) fail(file, key, "a key must be a plain name, not a list, a map or null");
+  return key.Scalar();
+}
+
 void only_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
                const std::string& section) {
   if (!map.IsMap()) fail(file, map, section + " must be a map");
   std::set<std::string> seen;
   for (const auto& kv : map) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = key_text(file, kv.first);
     // yaml-cpp keeps both entries of a repeated key and node[key] returns the first one only.
     if (!seen.insert(key).second)
       fail(file, kv.first, "key '" + key + "' given twice in " + section);
@@ -239,7 +246,7 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
     if (!topics.IsMap())
       fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
     for (const auto& kv : topics) {
-      const auto name = kv.first.as<std::string>();
+      const auto name = key_text(file, kv.first);
       if (auto it = g.topics.find(name); it != g.topics.end())
         fail(file, kv.first,
              "topic '" + name + "' declared twice (first at " + it->second.origin + ")");

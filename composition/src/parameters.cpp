@@ -28,6 +28,15 @@ std::string location(const std::string& file, const YAML::Mark& mark) {
   return out.str();
 }
 
+// A parameter name; YAML also allows a list or a map as a key, which names no parameter.
+std::string key_text(const std::string& file, const std::string& where, const YAML::Node& key) {
+  if (!key.IsScalar()) {
+    throw GraphError(location(file, key.Mark()) + ": " + where +
+                     ": a parameter name must be a plain name, not a list, a map or null");
+  }
+  return key.Scalar();
+}
+
 template <class T>
 std::string_view type_name() {
   if constexpr (std::is_same_v<T, bool>) return "a boolean";
@@ -86,7 +95,8 @@ double Parameters::get_seconds(std::string_view key, double fallback, double max
 
 std::vector<std::string> Parameters::keys() const {
   std::vector<std::string> out;
-  for (const auto& kv : state_->node) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : state_->node)
+    out.push_back(key_text(state_->file, state_->where, kv.first));
   return out;
 }
 
@@ -133,7 +143,7 @@ T Parameters::require(std::string_view key) const {
   if (state_->node[std::string(key)].IsNull()) {
     YAML::Mark mark = state_->node.Mark();
     for (const auto& kv : state_->node) {
-      if (kv.first.as<std::string>() == key) mark = kv.first.Mark();
+      if (kv.first.IsScalar() && kv.first.Scalar() == key) mark = kv.first.Mark();
     }
     throw GraphError(location(state_->file, mark) + ": " + state_->where + ": parameter '" +
                      std::string(key) + "': required, but given no value");
@@ -154,7 +164,7 @@ Parameters Parameters::child(std::string_view key) const {
 void Parameters::check_all_used() const {
   std::set<std::string> seen;
   for (const auto& kv : state_->node) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = key_text(state_->file, state_->where, kv.first);
     // yaml-cpp keeps both entries of a repeated key; the second would be silently ignored.
     if (!seen.insert(key).second) {
       throw GraphError(location(state_->file, kv.first.Mark()) + ": " + state_->where +

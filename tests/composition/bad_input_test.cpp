@@ -123,6 +123,20 @@ TEST(GraphText, AWrittenGraphLoadsToTheSameGraph) {
   }
 }
 
+TEST(GraphText, AListOrMapAsAKeyIsALocatedError) {
+  // Found by fuzz/graph_fuzz.cpp: yaml-cpp's own conversion exception escaped the loader.
+  EXPECT_CONTAINS(error_of([] { parse_graph("? [a, b]\n: 1\ncomponents: []\n", "g.yaml"); }),
+                  "g.yaml:1:3: a key must be a plain name");
+  EXPECT_CONTAINS(error_of([] {
+                    parse_graph("topics:\n  ? {x: 1}\n  : {depth: 1}\ncomponents: []\n", "g.yaml");
+                  }),
+                  "g.yaml:2:5: a key must be a plain name");
+  EXPECT_CONTAINS(
+      host_error(lines({"components:", "  - name: counter", "    type: engrais::DemoCounter",
+                        "    parameters: {[1, 2]: 3}"})),
+      "g.yaml:4:18: component 'counter': a parameter name must be a plain name");
+}
+
 class ManualClock : public Clock {
  public:
   Time now() const override { return t; }
