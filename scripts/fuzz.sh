@@ -29,7 +29,7 @@ for t in "${targets[@]}"; do
     tail -n 40 "$log"
   fi
   # The last coverage line (cov: edges, ft: features) and the execution count.
-  grep -E "^#[0-9]+ +(DONE|pulse|NEW|REDUCE|INITED)" "$log" | tail -n 1 || true
+  grep -E "^#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE|INITED)" "$log" | tail -n 1 || true
   grep -E "^stat::number_of_executed_units" "$log" || true
 done
 exit "$status"
