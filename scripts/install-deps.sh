@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libfuzzylite-dev libboost-graph-dev libcli11-dev
   libboost-dev libjsoncpp-dev zlib1g-dev
+  clang-14 libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (the runtime is only recommended)
 )
 
 missing=()

@@ -1,3 +1,5 @@
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -8,6 +10,8 @@
 namespace engrais::composition {
 
 namespace {
+
+constexpr int kMaxTopicDepth = 100000;
 
 std::string at(const std::string& file, const YAML::Node& node) {
   std::ostringstream out;
@@ -21,12 +25,19 @@ std::string at(const std::string& file, const YAML::Node& node) {
   throw GraphError(at(file, node) + ": " + what);
 }
 
+// A map key as text. YAML also allows a list or a map as a key ("? [a, b]"), which yaml-cpp
+// would refuse to convert with an exception of its own instead of a located GraphError.
+std::string key_text(const std::string& file, const YAML::Node& key) {
+  if (!key.IsScalar()) fail(file, key, "a key must be a plain name, not a list, a map or null");
+  return key.Scalar();
+}
+
 void only_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
                const std::string& section) {
   if (!map.IsMap()) fail(file, map, section + " must be a map");
   std::set<std::string> seen;
   for (const auto& kv : map) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = key_text(file, kv.first);
     // yaml-cpp keeps both entries of a repeated key and node[key] returns the first one only.
     if (!seen.insert(key).second)
       fail(file, kv.first, "key '" + key + "' given twice in " + section);
@@ -35,6 +46,43 @@ void only_keys(const std::string& file, const YAML::Node& map, const std::set<st
       for (const auto& k : allowed) known += (known.empty() ? "" : ", ") + k;
       fail(file, kv.first, "unknown key '" + key + "' in " + section + " (allowed: " + known + ")");
     }
+  }
+}
+
+// YAML is Unicode text, but yaml-cpp passes any byte through: a name holding a stray byte could
+// not be written back, logged or used as a DDS name faithfully. Overlong forms, surrogates and
+// code points above U+10FFFF are not UTF-8 either.
+void require_utf8(const std::string& text, const std::string& file) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[i + k]); };
+    const unsigned char c = byte(0);
+    const std::size_t n = c < 0x80           ? 1
+                          : (c >> 5) == 0x6  ? 2
+                          : (c >> 4) == 0xE  ? 3
+                          : (c >> 3) == 0x1E ? 4
+                                             : 0;
+    bool ok = n > 0 && i + n <= text.size();
+    std::uint32_t code = n == 1 ? c : n == 2 ? c & 0x1Fu : n == 3 ? c & 0x0Fu : c & 0x07u;
+    for (std::size_t k = 1; ok && k < n; ++k) {
+      ok = (byte(k) & 0xC0) == 0x80;
+      code = code << 6 | (byte(k) & 0x3Fu);
+    }
+    constexpr std::uint32_t kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
+    ok = ok && code >= kLeast[n] && code <= 0x10FFFF && (code < 0xD800 || code > 0xDFFF);
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", c);
+      throw GraphError(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                       ": not UTF-8 text (byte " + hex + ")");
+    }
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += n;
   }
 }
 
@@ -75,7 +123,11 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
   }
   if (node["depth"]) {
     t.qos.depth = scalar<int>(file, node["depth"], "depth");
+    // A deeper history is a typo rather than a need (the deepest shipped topic keeps 1000), and a
+    // full one holds that many messages in memory per reader.
     if (t.qos.depth < 1) fail(file, node["depth"], "depth must be at least 1");
+    if (t.qos.depth > kMaxTopicDepth)
+      fail(file, node["depth"], "depth must be at most " + std::to_string(kMaxTopicDepth));
   }
   return t;
 }
@@ -107,7 +159,11 @@ ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
     if (!node["remap"].IsMap())
       fail(file, node["remap"], "remap of '" + c.name + "' must be a map port: /topic");
     for (const auto& kv : node["remap"]) {
-      const auto port = kv.first.as<std::string>();
+      const auto port = scalar<std::string>(file, kv.first, "remap port");
+      // yaml-cpp keeps both entries of a repeated key; the map below would keep the last one.
+      if (c.remaps.count(port))
+        fail(file, kv.first, "remap port '" + port + "' of '" + c.name + "' given twice");
+      c.remap_origins[port] = at(file, kv.first);
       const auto topic = scalar<std::string>(file, kv.second, "remap target");
       if (topic.empty() || topic.front() != '/') {
         fail(file, kv.second,
@@ -134,6 +190,7 @@ TopicQos GraphSpec::qos_of(const std::string& topic) const {
 }
 
 GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
+  require_utf8(yaml_text, file);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -162,9 +219,18 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
     if (graph["duration"]) {
       const double d = scalar<double>(file, graph["duration"], "duration");
       if (!(d > 0)) fail(file, graph["duration"], "duration must be a positive number of seconds");
-      g.duration = from_seconds(d);
+      try {
+        g.duration = from_seconds(d);
+      } catch (const std::out_of_range& e) {
+        fail(file, graph["duration"], std::string("duration: ") + e.what());
+      }
     }
-    if (graph["domain_id"]) g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
+    if (graph["domain_id"]) {
+      g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
+      // DDS maps a domain to UDP ports; above 232 the default port mapping overflows.
+      if (g.domain_id < 0 || g.domain_id > 232)
+        fail(file, graph["domain_id"], "domain_id must be in 0..232");
+    }
     if (graph["discovery_server"]) {
       g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
     }
@@ -184,7 +250,7 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
     if (!topics.IsMap())
       fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
     for (const auto& kv : topics) {
-      const auto name = kv.first.as<std::string>();
+      const auto name = key_text(file, kv.first);
       if (auto it = g.topics.find(name); it != g.topics.end())
         fail(file, kv.first,
              "topic '" + name + "' declared twice (first at " + it->second.origin + ")");

@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
+#include "engrais/composition/clock.hpp"
 #include "engrais/composition/error.hpp"
 
 namespace engrais::composition {
@@ -24,6 +26,15 @@ std::string location(const std::string& file, const YAML::Mark& mark) {
   out << file;
   if (!mark.is_null()) out << ':' << mark.line + 1 << ':' << mark.column + 1;
   return out.str();
+}
+
+// A parameter name; YAML also allows a list or a map as a key, which names no parameter.
+std::string key_text(const std::string& file, const std::string& where, const YAML::Node& key) {
+  if (!key.IsScalar()) {
+    throw GraphError(location(file, key.Mark()) + ": " + where +
+                     ": a parameter name must be a plain name, not a list, a map or null");
+  }
+  return key.Scalar();
 }
 
 template <class T>
@@ -71,9 +82,21 @@ bool Parameters::has(std::string_view key) const {
   return static_cast<bool>(state_->node[std::string(key)]);
 }
 
+double Parameters::get_seconds(std::string_view key, double fallback, double max_seconds) const {
+  const double s = get<double>(key, fallback);
+  const double limit = std::min(max_seconds, kMaxDurationSeconds);
+  if (!(s > 0.0) || !(s <= limit)) {
+    std::ostringstream what;
+    what << "must be positive and at most " << limit << " seconds (got " << s << ")";
+    fail(key, what.str());
+  }
+  return s;
+}
+
 std::vector<std::string> Parameters::keys() const {
   std::vector<std::string> out;
-  for (const auto& kv : state_->node) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : state_->node)
+    out.push_back(key_text(state_->file, state_->where, kv.first));
   return out;
 }
 
@@ -120,7 +143,7 @@ T Parameters::require(std::string_view key) const {
   if (state_->node[std::string(key)].IsNull()) {
     YAML::Mark mark = state_->node.Mark();
     for (const auto& kv : state_->node) {
-      if (kv.first.as<std::string>() == key) mark = kv.first.Mark();
+      if (kv.first.IsScalar() && kv.first.Scalar() == key) mark = kv.first.Mark();
     }
     throw GraphError(location(state_->file, mark) + ": " + state_->where + ": parameter '" +
                      std::string(key) + "': required, but given no value");
@@ -141,7 +164,7 @@ Parameters Parameters::child(std::string_view key) const {
 void Parameters::check_all_used() const {
   std::set<std::string> seen;
   for (const auto& kv : state_->node) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = key_text(state_->file, state_->where, kv.first);
     // yaml-cpp keeps both entries of a repeated key; the second would be silently ignored.
     if (!seen.insert(key).second) {
       throw GraphError(location(state_->file, kv.first.Mark()) + ": " + state_->where +

@@ -5,6 +5,7 @@ add_executable(engrais_sim_tests
   test_robot.cpp
   test_scoring.cpp
   test_outputs.cpp
+  test_csv_bom.cpp
   test_curved_field.cpp
   test_family.cpp
   test_realism.cpp
