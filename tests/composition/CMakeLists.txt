@@ -6,7 +6,8 @@ add_executable(engrais_composition_tests
   executor_test.cpp
   parameters_test.cpp
   graph_test.cpp
-  data_path_test.cpp)
+  data_path_test.cpp
+  dds_loopback_test.cpp)
 target_link_libraries(engrais_composition_tests PRIVATE engrais::composition engrais_components
   GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_composition_tests PRIVATE

@@ -172,6 +172,15 @@ TEST(GraphFile, NestedParameterBlock) {
                   "g.yaml:8:9: component 'l' > lidar: unknown parameter 'rang' (known: range)");
 }
 
+TEST(GraphFile, LoopbackOnlyIsReadFromTheGraphSection) {
+  EXPECT_FALSE(parse_graph(lines({"graph: {name: t}", "components: []"}), "g.yaml").loopback_only);
+  EXPECT_TRUE(
+      parse_graph(lines({"graph: {name: t, loopback_only: true}", "components: []"}), "g.yaml")
+          .loopback_only);
+  EXPECT_CONTAINS(parse_error(lines({"graph: {loopback_only: maybe}", "components: []"})),
+                  "loopback_only");
+}
+
 TEST(GraphFile, ComponentRangeCheck) {
   const std::string what = host_error(with_components(
       {"  - name: counter", "    type: engrais::DemoCounter", "    parameters: {period: -1}"}));
