@@ -29,7 +29,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", request.seed, "seed of every random draw of the run")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);  // CLI11 would wrap -1 to 2^64 - 1
+      // CLI11 would wrap -1 to 2^64 - 1 in silence.
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            return value.find('-') == std::string::npos ? std::string()
+                                                        : "'" + value + "' is negative";
+          },
+          "SEED >= 0"));
   app.add_option("--out", request.out_dir,
                  "folder for trajectory.csv, trajectory.svg and summary.json")
       ->required();

@@ -25,7 +25,7 @@ engrais_expect_2(host_remap_unknown_port "bad_remap_port.yaml:5:13: component 'c
 engrais_expect_2(host_remap_twice "bad_remap_twice.yaml:5:24: remap port 'count' of 'counter' given twice" ${host} --graph ${here}/bad_remap_twice.yaml --check)
 
 # engrais-sim
-engrais_expect_2(sim_negative_seed "--seed" ${sim} --seed -1 --out ${out})
+engrais_expect_2(sim_negative_seed "--seed: '-1' is negative" ${sim} --seed -1 --out ${out})
 engrais_expect_2(sim_empty_out "--out" ${sim} --out "")
 engrais_expect_2(sim_unwritable_out "cannot create the folder" ${sim} --out /proc/engrais-no)
 engrais_expect_2(sim_huge_max_time "max-time: 1e+300 s is not a usable duration" ${sim} --max-time 1e300 --out ${out})
