@@ -47,7 +47,11 @@ struct FieldLayout {
   double row_y(int k) const { return first_row_y + k * row_spacing; }
   double lane_y(int k) const { return first_row_y + (k + 0.5) * row_spacing; }
 
-  bool has_lines() const { return !lane_lines.empty(); }
+  // Both sets, consistent with row_count; anything else is read as the straight layout.
+  bool has_lines() const {
+    return !lane_lines.empty() && lane_lines.size() + 1 == row_lines.size() &&
+           static_cast<int>(row_lines.size()) == row_count;
+  }
   // Lane k as a line, from lane_lines or the straight nominal lane.
   LaneLine lane(int k) const;
   // The lane whose two rows enclose (x, y) (rows continued past their ends), or -1.
