@@ -13,14 +13,14 @@ add_test(NAME recording_sim_run
 set_tests_properties(recording_sim_run PROPERTIES FIXTURES_SETUP sim_mcap LABELS recording
                      PASS_REGULAR_EXPRESSION "recorded [0-9]+ messages")
 
-set(expect_2 ${PROJECT_SOURCE_DIR}/tests/graphs/expect_exit_2.sh)
+set(expect_2 ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh)
 add_test(NAME engrais_host_replay_truncated
-         COMMAND sh -c "head -c 20000 '${rec_dir}/sim.mcap' > '${rec_dir}/truncated.mcap' && sh '${expect_2}' 'truncated' '$<TARGET_FILE:engrais-host>' --graph '${PROJECT_SOURCE_DIR}/launch_cfg/demo.yaml' --replay '${rec_dir}/truncated.mcap'")
+         COMMAND sh -c "head -c 20000 '${rec_dir}/sim.mcap' > '${rec_dir}/truncated.mcap' && sh '${expect_2}' 2 'truncated' '$<TARGET_FILE:engrais-host>' --graph '${PROJECT_SOURCE_DIR}/launch_cfg/demo.yaml' --replay '${rec_dir}/truncated.mcap'")
 add_test(NAME engrais_host_replay_not_mcap
-         COMMAND sh ${expect_2} "not an MCAP file" $<TARGET_FILE:engrais-host>
+         COMMAND sh ${expect_2} 2 "not an MCAP file" $<TARGET_FILE:engrais-host>
                  --graph ${PROJECT_SOURCE_DIR}/launch_cfg/demo.yaml --replay ${PROJECT_SOURCE_DIR}/launch_cfg/demo.yaml)
 add_test(NAME engrais_host_record_unknown_topic
-         COMMAND sh ${expect_2} "has no topic '/nowhere'" $<TARGET_FILE:engrais-host>
+         COMMAND sh ${expect_2} 2 "has no topic '/nowhere'" $<TARGET_FILE:engrais-host>
                  --graph ${PROJECT_SOURCE_DIR}/launch_cfg/demo.yaml --record ${rec_dir}/x.mcap --topics /nowhere)
 # Replay of the recorded scans through findlines alone, recorded again: the command line end to end.
 add_test(NAME engrais_host_replay_findlines

@@ -1,6 +1,7 @@
 // A simulated run recorded to MCAP and replayed through the same filters and findlines gives the
 // same lines bit for bit; the replay refuses a graph that publishes a replayed topic itself.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -63,7 +64,11 @@ std::vector<std::uint64_t> bits_of(const std::vector<std::shared_ptr<const LineS
 }
 
 std::filesystem::path record_sim_run(double seconds) {
-  const auto file = std::filesystem::path(::testing::TempDir()) / "engrais_replay_sim.mcap";
+  // One file per test and process: the tests of this file run concurrently under ctest.
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto file = std::filesystem::path(::testing::TempDir()) /
+                    ("engrais_replay_" + std::string(test->name()) + "_" +
+                     std::to_string(::getpid()) + ".mcap");
   Host host(composition::load_graph(kSimGraph), quiet(seconds));
   TopicRecorder recorder(host.bus(), host.graph(), file, {}, composition::ClockKind::kVirtual);
   host.run();
