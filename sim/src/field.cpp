@@ -113,7 +113,11 @@ RowExtent extent_of(const std::vector<geometry::Point2>& crops) {
 
 // Lanes between the rows, a lane whose rows have no crop at all spanning the whole field.
 void add_lanes(FieldLayout& layout, const std::vector<RowExtent>& extents) {
-  layout.lane_lines = lanes_between(layout.row_lines, extents);
+  try {
+    layout.lane_lines = lanes_between(layout.row_lines, extents);
+  } catch (const std::invalid_argument& e) {
+    throw FieldError(std::string("field layout: ") + e.what());
+  }
   for (auto& lane : layout.lane_lines) {
     if (std::isfinite(lane.x_start) && std::isfinite(lane.x_end)) continue;
     lane.x_start = layout.crop_x_min;
@@ -210,7 +214,11 @@ FieldLayout layout_from_groups(const std::vector<std::vector<geometry::Point2>>&
   std::vector<RowExtent> extents;
   std::vector<geometry::Point2> all;
   for (const auto& row : rows) {
-    curves.push_back(fit_row_curve(row));
+    try {
+      curves.push_back(fit_row_curve(row));
+    } catch (const std::invalid_argument& e) {
+      throw FieldError(std::string("field layout: ") + e.what());
+    }
     extents.push_back(extent_of(row));
     all.insert(all.end(), row.begin(), row.end());
   }

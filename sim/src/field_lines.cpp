@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace engrais::sim {
 
@@ -91,6 +92,16 @@ double local_fit(const std::vector<geometry::Point2>& pts, std::size_t lo, std::
   return ata.ldlt().solve(atb)[0];
 }
 
+// Samples every `step` over a span: a million is a 100 km row or lane at 0.1 m, so anything more
+// is a corrupt file, and the count would not even fit the integer it is converted to.
+std::size_t sample_count(double x0, double x1, double step, const char* what, double slack) {
+  const double span = std::ceil((x1 - x0) / step - slack);
+  if (!std::isfinite(span) || !(span <= 1e6))
+    throw std::invalid_argument(std::string(what) + " spans x = " + std::to_string(x0) + " .. " +
+                                std::to_string(x1) + " m: too long for a field");
+  return std::max<std::size_t>(2, static_cast<std::size_t>(std::max(span, 0.0)) + 1);
+}
+
 }  // namespace
 
 XCurve fit_row_curve(std::vector<geometry::Point2> crops, double step, double min_half_window) {
@@ -103,8 +114,7 @@ XCurve fit_row_curve(std::vector<geometry::Point2> crops, double step, double mi
     for (const auto& p : crops) mean += p.y / static_cast<double>(crops.size());
     return XCurve::straight(mean, x_first - 0.05, x_last + 0.05);
   }
-  const auto samples = std::max<std::size_t>(
-      2, static_cast<std::size_t>(std::ceil((x_last - x_first) / step - 1e-9)) + 1);
+  const auto samples = sample_count(x_first, x_last, step, "a row", 1e-9);
   std::vector<geometry::Point2> line;
   line.reserve(samples);
   for (std::size_t j = 0; j < samples; ++j) {
@@ -150,8 +160,7 @@ std::vector<LaneLine> lanes_between(const std::vector<XCurve>& rows,
     lane.x_start = std::min(extents[k].x_first, extents[k + 1].x_first);
     lane.x_end = std::max(extents[k].x_last, extents[k + 1].x_last);
     const double x0 = lane.x_start, x1 = std::max(lane.x_end, lane.x_start + step);
-    const auto samples =
-        std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil((x1 - x0) / step)) + 1);
+    const auto samples = sample_count(x0, x1, step, "a lane", 0.0);
     std::vector<geometry::Point2> centre;
     for (std::size_t j = 0; j < samples; ++j) {
       const double x = x0 + static_cast<double>(j) * (x1 - x0) / static_cast<double>(samples - 1);
