@@ -66,9 +66,9 @@ std::vector<std::uint64_t> bits_of(const std::vector<std::shared_ptr<const LineS
 std::filesystem::path record_sim_run(double seconds) {
   // One file per test and process: the tests of this file run concurrently under ctest.
   const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto file = std::filesystem::path(::testing::TempDir()) /
-                    ("engrais_replay_" + std::string(test->name()) + "_" +
-                     std::to_string(::getpid()) + ".mcap");
+  const auto file =
+      std::filesystem::path(::testing::TempDir()) /
+      ("engrais_replay_" + std::string(test->name()) + "_" + std::to_string(::getpid()) + ".mcap");
   Host host(composition::load_graph(kSimGraph), quiet(seconds));
   TopicRecorder recorder(host.bus(), host.graph(), file, {}, composition::ClockKind::kVirtual);
   host.run();
