@@ -70,6 +70,18 @@ navigation::FsmParams read_fsm(const Parameters& fsm) {
   f.min_speed_factor = fsm.get<double>("min_speed_factor", f.min_speed_factor);
   fsm.check(f.min_speed_factor > 0 && f.min_speed_factor <= 1, "min_speed_factor",
             "must be in (0, 1]");
+  f.blind_sigma = fsm.get<double>("blind_sigma", f.blind_sigma);
+  fsm.check(f.blind_sigma >= f.stop_sigma, "blind_sigma",
+            "must be at least stop_sigma (equal: never creep on an uncertain estimate)");
+  f.approach_speed = fsm.get<double>("approach_speed", f.approach_speed);
+  fsm.check(f.approach_speed > 0, "approach_speed", "must be positive (m/s)");
+  f.approach_distance = fsm.get<double>("approach_distance", f.approach_distance);
+  fsm.check(f.approach_distance >= 0, "approach_distance", "must be >= 0 (m; 0: never creep)");
+  const Parameters path = fsm.child("path");
+  f.path.margin = path.get<double>("margin", f.path.margin);
+  path.check(f.path.margin >= 0, "margin", "must be >= 0 (m)");
+  f.path.lookahead = path.get<double>("lookahead", f.path.lookahead);
+  path.check(f.path.lookahead > 0, "lookahead", "must be positive (m)");
   f.lane_shift_side = fsm.get<int>("lane_shift_side", f.lane_shift_side);
   const std::string pattern = fsm.get<std::string>("pattern", "");
   if (!pattern.empty()) {
@@ -97,6 +109,9 @@ class RowFsmComponent final : public composition::Component {
     navigation::ControlCycleParams params;
     params.guidance = read_guidance(p);
     params.fsm = read_fsm(p.child("fsm"));
+    // One robot: the wheels' outer edges the guidance keeps clear of the rows are the ones the
+    // FSM keeps clear of plants while creeping.
+    params.fsm.path.wheel_outer = params.guidance.clearance.wheel_outer;
     silence_timeout_ = p.get<double>("lidar_silence_timeout", 0.5);
     p.check(silence_timeout_ > 0, "lidar_silence_timeout", "must be positive (seconds)");
     frame_id_ = p.get<std::string>("frame_id", "base_link");

@@ -195,6 +195,12 @@ class RowSelectorComponent final : public composition::Component {
   void close_window() {
     const composition::Time now = context_.now();
     const geometry::PointSet points = tracker_->close_window(composition::to_seconds(now));
+    if (tracker_->last_update() == navigation::LaneUpdate::Restarted) {
+      // Rare by design (a run of strong measurements against the estimate): worth a line.
+      const auto& e = tracker_->selection().estimate;
+      context_.logger().info() << "lane estimate restarted from the rows: centre " << e.centre
+                               << " m, rows at " << e.angle << " rad";
+    }
     engrais_msgs::msg::RowSelection message = to_message(tracker_->selection(), points);
     message.header(make_header(now, frame_id_));
     message.lidar_silence(composition::to_seconds(now - last_lines_));

@@ -8,6 +8,7 @@ add_library(engrais_navigation
   src/lane_guidance.cpp
   src/navigator.cpp
   src/odometry.cpp
+  src/path_clearance.cpp
   src/row_tracker.cpp
   src/selector.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)

@@ -66,9 +66,13 @@ void drive(Driver& d, S stop_at) {
   EXPECT_LT(out.command.right, 0.0);
   ASSERT_EQ(d.step(lane(-6, -2.5, 0.0, 0.71)).state, S::AngularStop);
   ASSERT_EQ(d.until_change(lane(-6, -2.5, 0.0, 0.71)).state, S::LeftTurnMid);
+  if (at(S::LeftTurnMid)) return;
   out = d.step(lane(-6, -2.5, 0.4, 0.71));
   EXPECT_LT(out.command.left, 0.0);  // reversing toward +y
-  EXPECT_DOUBLE_EQ(out.command.left, out.command.right);
+  EXPECT_LT(out.command.right, 0.0);
+  // 0.71 rad against the 0.698 planned: a slight counter-clockwise correction.
+  EXPECT_GT(out.command.right, out.command.left);
+  EXPECT_NEAR(out.command.left, out.command.right, 0.01);
   out = d.step(lane(-6, -2.5, 1.19, 0.71));
   ASSERT_EQ(out.state, S::LinearStop) << out.reason;
   EXPECT_NE(out.reason.find("centred in the target lane"), std::string::npos) << out.reason;
@@ -412,4 +416,109 @@ TEST(Fsm, LanePatternTurnsTowardTheNamedSideOfTravel) {
   two_over.lane_index = -2;
   out = d.step(two_over);
   ASSERT_EQ(out.state, S::LinearStop) << out.reason;
+}
+
+namespace {
+
+// One row-end plant `ahead` m along the robot's own axis, in the strip its wheels cover.
+engrais::geometry::PointSet plant_in_path(double ahead) {
+  return {{ahead, 0.1}};
+}
+
+}  // namespace
+
+TEST(Fsm, MidHoldsItsHeadingToTheRows) {
+  Driver d;
+  drive(d, S::LeftTurnMid);
+  ASSERT_EQ(d.fsm.state(), S::LeftTurnMid);
+  // Turned less than planned (the rows read 0.6 rad, 0.698 planned): the rows' angle rises as
+  // the robot turns clockwise, so the left wheel runs faster than the right.
+  auto out = d.step(lane(-6, -2.5, 0.4, 0.6));
+  EXPECT_GT(out.command.left, out.command.right + 0.01) << "turn clockwise while reversing";
+  // Turned more: the other way; on the planned heading: straight.
+  out = d.step(lane(-6, -2.5, 0.4, 0.8));
+  EXPECT_LT(out.command.left, out.command.right - 0.01);
+  out = d.step(lane(-6, -2.5, 0.4, d.fsm.params().turn_begin_angle));
+  EXPECT_NEAR(out.command.left, out.command.right, 1e-12);
+}
+
+TEST(Fsm, MidStopsForAPlantInItsPathAndOnOverrun) {
+  Driver d;
+  drive(d, S::LeftTurnMid);
+  ASSERT_EQ(d.fsm.state(), S::LeftTurnMid);
+  // Reversing: a plant behind the robot, in its wheels' strip, holds it.
+  const auto behind = plant_in_path(-0.4);
+  auto out = d.step(lane(-6, -2.5, 0.4, 0.71), std::nullopt, std::nullopt, &behind);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_EQ(out.command.right, 0.0);
+  EXPECT_NE(out.reason.find("in the turn's path"), std::string::npos) << out.reason;
+  // One ahead of it is not in the way.
+  const auto ahead = plant_in_path(0.4);
+  out = d.step(lane(-6, -2.5, 0.4, 0.71), std::nullopt, std::nullopt, &ahead);
+  EXPECT_LT(out.command.left, 0.0) << out.reason;
+  // Never reaching the target lane: after twice the planned diagonal the turn stops.
+  const double planned = kD / std::sin(d.fsm.params().turn_begin_angle);
+  const double speed = d.fsm.params().mid_speed * d.fsm.params().unit_speed;
+  for (int i = 0; i < static_cast<int>((2 * planned + 1.1) / speed / 0.25) + 4; ++i)
+    out = d.step(lane(-6, -2.5, 0.4, 0.71));
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_NE(out.reason.find("without reaching the target lane"), std::string::npos) << out.reason;
+}
+
+TEST(Fsm, CreepsOnAnUncertainEstimateOnlyWhileNoPlantIsInTheWay) {
+  Driver d;
+  drive(d, S::Forward);
+  const engrais::geometry::PointSet clear{{2.0, 0.6}, {2.0, -0.6}};
+  // Too uncertain to steer between rows, but nothing in the way: on, slowly.
+  auto out = d.step(unseen(0.12), std::nullopt, std::nullopt, &clear);
+  EXPECT_EQ(out.state, S::Forward);
+  EXPECT_GT(out.command.left, 0.0) << out.reason;
+  EXPECT_NE(out.reason.find("creeping"), std::string::npos) << out.reason;
+  // A plant ahead in the wheels' strip: held.
+  const auto blocked = plant_in_path(0.5);
+  out = d.step(unseen(0.12), std::nullopt, std::nullopt, &blocked);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_NE(out.reason.find("in the wheels' path"), std::string::npos) << out.reason;
+  // Beyond blind_sigma, or without points to check the way: held as before.
+  out = d.step(unseen(0.25), std::nullopt, std::nullopt, &clear);
+  EXPECT_EQ(out.command.left, 0.0);
+  out = d.step(unseen(0.12));
+  EXPECT_EQ(out.command.left, 0.0);
+}
+
+TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
+  nav::FsmParams p;
+  Driver d(p);
+  nav::Selection initialising;  // no lane yet
+  initialising.lines.resize(4);
+  const engrais::geometry::PointSet far_plants{{3.0, 0.7}, {3.5, -0.7}};
+  auto out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  EXPECT_EQ(out.state, S::Initial);
+  EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
+  EXPECT_DOUBLE_EQ(out.command.right, p.approach_speed);
+  // The selector found a pair this period: hold while it confirms.
+  initialising.init_samples = 1;
+  out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  EXPECT_EQ(out.command.left, 0.0);
+  // Nothing in view ahead, corrupt data, or a plant in the way: no creeping.
+  const engrais::geometry::PointSet behind_only{{-2.0, 0.7}};
+  out = d.step(initialising, std::nullopt, std::nullopt, &behind_only);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_NE(out.reason.find("no plant in view ahead"), std::string::npos) << out.reason;
+  initialising.rejected_inputs = 2;
+  out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  EXPECT_EQ(out.command.left, 0.0);
+  initialising.rejected_inputs = 0;
+  const engrais::geometry::PointSet in_the_way{{0.5, 0.1}, {3.0, 0.7}};
+  out = d.step(initialising, std::nullopt, std::nullopt, &in_the_way);
+  EXPECT_EQ(out.command.left, 0.0);
+  // At most approach_distance in all (measured wheel speeds count the distance).
+  const nav::WheelSpeeds creeping{p.approach_speed, p.approach_speed};
+  int moving = 0;
+  for (int i = 0; i < 400; ++i) {
+    out = d.step(initialising, creeping, std::nullopt, &far_plants);
+    if (out.command.left > 0.0) ++moving;
+  }
+  EXPECT_NEAR(moving * 0.25 * p.approach_speed, p.approach_distance, 0.05);
+  EXPECT_NE(out.reason.find("without finding a lane"), std::string::npos) << out.reason;
 }

@@ -113,12 +113,20 @@ StateMachine::StateMachine(FsmParams params) : params_(std::move(params)) {
       !(params_.min_speed_factor > 0.0 && params_.min_speed_factor <= 1.0) ||
       params_.end_of_row_hits < 1 || params_.turn_times < 1 ||
       (params_.lane_shift_side != 1 && params_.lane_shift_side != -1) ||
-      std::count(params_.pattern.begin(), params_.pattern.end(), 0) > 0)
+      std::count(params_.pattern.begin(), params_.pattern.end(), 0) > 0 ||
+      !(params_.blind_sigma >= params_.stop_sigma) || !std::isfinite(params_.blind_sigma) ||
+      !(params_.approach_distance >= 0.0) || !std::isfinite(params_.approach_distance) ||
+      (params_.approach_distance > 0.0 && !positive(params_.approach_speed)) ||
+      !positive(params_.path.wheel_outer) || !(params_.path.margin >= 0.0) ||
+      !positive(params_.path.lookahead) || !(params_.heading_gain >= 0.0) ||
+      !(params_.max_heading_rate >= 0.0) || !(params_.overrun_factor >= 1.0))
     throw std::invalid_argument(
         "fsm: inconsistent FsmParams (positive sizes and speeds, 0 <= turn_merge_angle < "
         "turn_begin_angle, stop_timeout >= stop_dwell, 0 < slow_sigma < stop_sigma, "
         "min_speed_factor in (0, 1], end_of_row_hits/turn_times >= 1, lane_shift_side = +-1, no "
-        "0 in the lane pattern)");
+        "0 in the lane pattern, blind_sigma >= stop_sigma, approach_distance >= 0 with a "
+        "positive approach_speed, positive path sizes, heading_gain and max_heading_rate >= 0, "
+        "overrun_factor >= 1)");
 }
 
 bool StateMachine::usable(const Selection& sel) const {
@@ -129,6 +137,77 @@ bool StateMachine::usable(const Selection& sel) const {
   for (const auto& s : sel.lines)
     if (s.found && (!std::isfinite(s.line.slope) || !std::isfinite(s.line.intercept))) return false;
   return true;
+}
+
+bool StateMachine::creep_allowed(const Selection& sel) const {
+  if (sel.status == TrackStatus::Initialising || !sel.estimate.valid ||
+      !(sel.estimate.centre_sigma <= params_.blind_sigma))
+    return false;
+  for (const auto& s : sel.lines)
+    if (s.found && (!std::isfinite(s.line.slope) || !std::isfinite(s.line.intercept))) return false;
+  return true;
+}
+
+bool StateMachine::creep_blocked(FsmOutput& out) const {
+  const WheelCommand& c = out.command;
+  if (!points_ || (c.left == 0.0 && c.right == 0.0)) return false;
+  const double v = 0.5 * (c.left + c.right);
+  const double turn = 0.5 * std::abs(c.right - c.left);
+  if (std::abs(v) > turn) {
+    const int direction = v > 0.0 ? +1 : -1;
+    if (const auto d = nearest_in_path(*points_, direction, params_.path)) {
+      out.reason = fmt(direction > 0 ? "a plant %.2f m ahead in the wheels' path"
+                                     : "a plant %.2f m behind in the wheels' path",
+                       *d);
+      return true;
+    }
+    return false;
+  }
+  if (const auto r = nearest_within(*points_, params_.entry_keepout)) {
+    out.reason = fmt("a plant %.2f m away, within reach of a spin", *r);
+    return true;
+  }
+  return false;
+}
+
+void StateMachine::approach(double time, const Selection& sel,
+                            const std::optional<WheelSpeeds>& measured, FsmOutput& out) {
+  if (!(params_.approach_distance > 0.0) || !points_) return;
+  if (last_step_ && time > *last_step_) {
+    const double dt = std::min(time - *last_step_, 1.0);
+    const double speed = measured && std::isfinite(measured->left) && std::isfinite(measured->right)
+                             ? 0.5 * std::abs(measured->left + measured->right)
+                             : approach_commanded_;
+    approached_ += dt * speed;
+  }
+  approach_commanded_ = 0.0;
+  if (sel.status != TrackStatus::Initialising) return;
+  if (sel.rejected_inputs > 0) {
+    out.reason += "; corrupt lidar data: not creeping on";
+    return;
+  }
+  // Creeping closer helps only when plants are in view ahead, too few or too far to make a lane:
+  // with nothing in view the robot was not put before a field.
+  if (std::none_of(points_->begin(), points_->end(), [](const auto& p) { return p.x > 0.0; })) {
+    out.reason += "; no plant in view ahead";
+    return;
+  }
+  if (sel.init_samples > last_init_samples_) {
+    out.reason += "; holding still while the lane is confirmed";
+    return;
+  }
+  if (approached_ >= params_.approach_distance) {
+    out.reason += fmt("; crept %.1f m without finding a lane", approached_);
+    return;
+  }
+  if (const auto d = nearest_in_path(*points_, +1, params_.path)) {
+    out.reason += fmt("; a plant %.2f m ahead in the wheels' path: not creeping on", *d);
+    return;
+  }
+  approach_commanded_ = params_.approach_speed;
+  out.command = WheelCommand{approach_commanded_, approach_commanded_};
+  out.reason += fmt("; creeping forward to bring the rows into view (%.1f of %.1f m)", approached_,
+                    params_.approach_distance);
 }
 
 double StateMachine::speed_factor(const Selection& sel) const {
@@ -162,6 +241,14 @@ double StateMachine::end_of_row_distance(double d) const {
 WheelCommand StateMachine::spin(int clockwise) const {
   const double v = params_.spin_speed * params_.unit_speed;
   return clockwise > 0 ? WheelCommand{v, -v} : WheelCommand{-v, v};
+}
+
+WheelCommand StateMachine::hold_heading(double v, double angle, const LaneState& e) const {
+  // The rows' angle falls as the robot turns counter-clockwise (right wheel faster).
+  const double rate = std::clamp(params_.heading_gain * (e.angle - angle),
+                                 -params_.max_heading_rate, params_.max_heading_rate);
+  const double dv = 0.5 * rate * params_.wheel_separation;
+  return WheelCommand{v - dv, v + dv};
 }
 
 void StateMachine::go(FsmState next, double time, const std::string& why, FsmOutput& out) {
@@ -253,7 +340,9 @@ std::optional<ControlInputs> StateMachine::inputs_of(
 std::optional<ControlInputs> StateMachine::controller_inputs(
     const Selection& sel, const std::optional<ControlInputs>& lane_inputs) const {
   const int motion = lane_motion();
-  if (motion == 0 || !usable(sel)) return std::nullopt;
+  // While creeping on an uncertain estimate the controller still steers; step() decides whether
+  // the way is clear.
+  if (motion == 0 || !(usable(sel) || creep_allowed(sel))) return std::nullopt;
   auto inputs = inputs_of(sel, lane_inputs);
   if (inputs) inputs->angle *= motion;
   return inputs;
@@ -291,6 +380,7 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
       if (!waiting_since_) waiting_since_ = time;
       out.reason = std::string("waiting for a lane (selector ") + to_string(sel.status) +
                    (sel.note.empty() ? std::string() : ": " + sel.note) + ")";
+      approach(time, sel, measured, out);
       if (!acquire_warned_ && time - *waiting_since_ >= params_.acquire_timeout) {
         acquire_warned_ = true;
         out.warning = fmt("no lane acquired after %.0f s: ", time - *waiting_since_) +
@@ -300,7 +390,9 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
     }
   } else {
     bool ok = false;
-    if (usable(sel)) {
+    const bool trusted = usable(sel);
+    const bool creeping = !trusted && points_ && creep_allowed(sel);
+    if (trusted || creeping) {
       switch (state_) {
         case FsmState::Forward:
         case FsmState::Backward:
@@ -331,10 +423,22 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
         case FsmState::EntryDrive:
         case FsmState::EntryBack:
           entry_state(time, sel, out);
-          ok = true;
+          ok = out.reason.empty() || out.transitioned;
           break;
         default:
           break;
+      }
+      if (creeping && ok && !out.transitioned) {
+        const std::string uncertain =
+            fmt("lane centre uncertain to %.3f m after %.1f m without rows",
+                sel.estimate.centre_sigma, sel.estimate.unobserved);
+        if (creep_blocked(out)) {
+          ok = false;
+          out.command = {};
+          out.reason += ", " + uncertain;
+        } else if (out.reason.empty()) {
+          out.reason = "creeping: " + uncertain + ", no plant in the way";
+        }
       }
     } else if (state_ == FsmState::LinearStop || state_ == FsmState::AngularStop) {
       // Already commanding zero: the stop can still end on its timeout without lines.
@@ -366,6 +470,8 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
   }
   if (state_ == FsmState::End || state_ == FsmState::Lost) out.command = {};
   points_ = nullptr;
+  last_step_ = time;
+  last_init_samples_ = sel.init_samples;
   out.state = state_;
   out.lane = lane_;
   return out;
@@ -519,8 +625,24 @@ void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) 
     return;
   }
   // Back toward the rows along the turned heading: reverse after a forward lane and vice versa.
-  const double v = -last_motion_ * params_.mid_speed * params_.unit_speed;
-  out.command = WheelCommand{v, v};
+  const double speed = params_.mid_speed * params_.unit_speed;
+  const double planned =
+      std::abs(static_cast<double>(turn_lanes_)) * d / std::sin(params_.turn_begin_angle);
+  const double driven = (time - entered_at_) * speed;
+  if (driven > params_.overrun_factor * planned + params_.body_length) {
+    out.reason =
+        fmt("the turn has driven %.1f m of a planned %.1f m without reaching the target "
+            "lane",
+            driven, planned);
+    return;
+  }
+  const int direction = -last_motion_;
+  if (points_)
+    if (const auto p = nearest_in_path(*points_, direction, params_.path)) {
+      out.reason = fmt("a plant %.2f m away in the turn's path", *p);
+      return;
+    }
+  out.command = hold_heading(direction * speed, turn_sign() * params_.turn_begin_angle, e);
 }
 
 std::string StateMachine::start_state(double time, const Selection& sel, FsmOutput& out) {
@@ -551,8 +673,14 @@ void StateMachine::entry_state(double time, const Selection& sel, FsmOutput& out
                  fmt("at the lane centre (offset %.3f m)", e.centre), out);
       return;
     }
-    const double v = -last_motion_ * params_.mid_speed * params_.unit_speed;
-    out.command = WheelCommand{v, v};
+    const int direction = -last_motion_;
+    if (points_)
+      if (const auto p = nearest_in_path(*points_, direction, params_.path)) {
+        out.reason = fmt("a plant %.2f m away in the entry's path", *p);
+        return;
+      }
+    out.command = hold_heading(direction * params_.mid_speed * params_.unit_speed,
+                               last_motion_ * entry_side_ * params_.entry_angle, e);
     return;
   }
   // Backing toward the centre, against the direction of travel: driving backward with heading

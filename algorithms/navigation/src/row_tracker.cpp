@@ -20,10 +20,16 @@ std::vector<std::string> RowTracker::add(LidarId lidar, double stamp,
                                          const geometry::LineList& lines,
                                          const geometry::PointSet& points) {
   const char* name = lidar == LidarId::Front ? "front" : "back";
-  if (!std::isfinite(stamp)) return {std::string(name) + " message: non-finite stamp, dropped"};
-  if (last_close_ && stamp < *last_close_ - params_.max_message_age)
-    return {std::string(name) + " message: stale stamp " + std::to_string(stamp) + " s, dropped"};
-  return fusion_.add(lidar, lines, points).rejected;
+  std::vector<std::string> rejected;
+  if (!std::isfinite(stamp))
+    rejected = {std::string(name) + " message: non-finite stamp, dropped"};
+  else if (last_close_ && stamp < *last_close_ - params_.max_message_age)
+    rejected = {std::string(name) + " message: stale stamp " + std::to_string(stamp) +
+                " s, dropped"};
+  else
+    rejected = fusion_.add(lidar, lines, points).rejected;
+  rejected_ += rejected.size();
+  return rejected;
 }
 
 geometry::PointSet RowTracker::close_window(double time) {
@@ -48,6 +54,8 @@ geometry::PointSet RowTracker::close_window(double time) {
   }
   selection_.estimate = estimator_.state();
   selection_.lane_index = lane_index_;
+  selection_.rejected_inputs = rejected_;
+  rejected_ = 0;
   last_close_ = time;
   return std::move(window.points);
 }

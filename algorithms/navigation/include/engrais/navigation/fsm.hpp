@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engrais/navigation/control_inputs.hpp"
+#include "engrais/navigation/path_clearance.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
@@ -76,6 +77,16 @@ struct FsmParams {
   // Commands in the original's units (1 = 1 rad/s of a 0.22 m wheel), scaled by unit_speed.
   double spin_speed = 0.2;
   double mid_speed = 0.3;
+  // The diagonal drives (the turns' MID and the entry's drive) hold their heading to the rows on
+  // the estimate: at these slow speeds uneven slip and the motors' speed noise turn a robot
+  // commanded straight by several degrees per metre, and a diagonal that slowly turns parallel
+  // to the rows never reaches the next lane. Yaw rate = heading_gain * heading error, at most
+  // max_heading_rate.
+  double heading_gain = 0.5;      // 1/s
+  double max_heading_rate = 0.1;  // rad/s
+  // A MID that has driven overrun_factor times its planned diagonal (plus one body length)
+  // without reaching the target lane stops and says so rather than drive on across the field.
+  double overrun_factor = 2.0;
   double stop_counter_speed = 0.15;  // only applied with measured wheel speeds
   double unit_speed = 0.22;          // m/s per original unit
   int turn_times = 5;                // lanes to drive
@@ -99,6 +110,22 @@ struct FsmParams {
   // enough for a person or an animal to leave the rows' view, short enough that a robot that
   // really lost its field does not wait there for hours.
   double lost_timeout = 30.0;  // s
+  // Creeping on an uncertain estimate. Where no plant is near (the headland, a long gap in both
+  // rows, the run-out before the first plants) holding still cannot bring the rows back into
+  // view, and crops cannot be touched by a robot whose path is empty: between stop_sigma and
+  // blind_sigma the robot goes on at min_speed_factor, or its spin or turn goes on, as long as
+  // every plant the lidars see keeps clear of the wheels (`path`, and entry_keepout for spins).
+  // A plant in the way stops it, as above stop_sigma. 0.2 m is less than half the narrowest
+  // lane's width (0.45 m), so the lane the estimate names is still the one the robot is in.
+  // Points are needed for it (the selector's use_points); without them the robot holds still.
+  double blind_sigma = 0.2;  // m
+  PathClearance path;
+  // Initial, while no pair of rows qualifies as the lane (the robot stands too far before the
+  // rows, or too few plants are in view yet): the robot creeps straight ahead at approach_speed
+  // with its path clear, approach_distance at most, until the selector finds its lane; it holds
+  // still while the selector gathers its samples. 0 disables it.
+  double approach_speed = 0.066;   // m/s, the headland turns' diagonal speed
+  double approach_distance = 4.0;  // m: starts up to 3 m before the plants, and a margin
   // Waiting in Initial this long without a lane, the robot says so (once, as a warning with what
   // it sees) and keeps waiting: a person may still move it or the rows may come into view.
   double acquire_timeout = 20.0;  // s
@@ -186,6 +213,12 @@ class StateMachine {
   void enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
                   FsmOutput& out);
   bool usable(const Selection& sel) const;
+  // Usable only for creeping: above stop_sigma, within blind_sigma.
+  bool creep_allowed(const Selection& sel) const;
+  // Holds still, with the reason, when a command of a creeping robot would reach a plant.
+  bool creep_blocked(FsmOutput& out) const;
+  void approach(double time, const Selection& sel, const std::optional<WheelSpeeds>& measured,
+                FsmOutput& out);
   double speed_factor(const Selection& sel) const;
   static std::optional<ControlInputs> inputs_of(const Selection& sel,
                                                 const std::optional<ControlInputs>& lane_inputs);
@@ -208,6 +241,8 @@ class StateMachine {
   int turn_sign() const { return last_motion_ * turn_side(); }
   bool last_lane() const { return lane_ + 1 >= lanes_to_drive(); }
   WheelCommand spin(int clockwise) const;
+  // Straight at v (m/s) with the yaw rate that turns the rows' angle toward `angle`.
+  WheelCommand hold_heading(double v, double angle, const LaneState& e) const;
 
   FsmParams params_;
   FsmState state_ = FsmState::Initial;
@@ -222,6 +257,10 @@ class StateMachine {
   long target_lane_ = 0;           // the selection's lane index the turn ends in
   std::optional<double> unusable_since_;
   std::optional<double> waiting_since_;  // first step in Initial
+  std::optional<double> last_step_;      // time of the previous step
+  std::size_t last_init_samples_ = 0;
+  double approached_ = 0.0;          // m crept forward in Initial
+  double approach_commanded_ = 0.0;  // m/s, the creep speed commanded by the last step
   bool acquire_warned_ = false;
   double entered_at_ = 0.0;
   std::vector<StopSample> stop_samples_;

@@ -70,6 +70,7 @@ class RowTracker {
   LaneUpdate update_ = LaneUpdate::None;
   std::optional<double> last_close_;
   long lane_index_ = 0;
+  std::size_t rejected_ = 0;  // in the open window
 };
 
 }  // namespace engrais::navigation

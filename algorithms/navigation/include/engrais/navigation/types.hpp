@@ -61,6 +61,9 @@ struct Selection {
   // Lanes toward +y (> 0) the robot has moved since the selection started: the slots and the
   // estimate are re-indexed whenever the robot crosses into another lane.
   long lane_index = 0;
+  // Lidar values (lines, points) of this period that were rejected as corrupt or stale: the
+  // sensors or the line finder are misbehaving, so nothing should move on what little is left.
+  std::size_t rejected_inputs = 0;
 
   bool has_found() const { return found_count > 0; }
 };

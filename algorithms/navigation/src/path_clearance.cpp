@@ -1,0 +1,33 @@
+#include "engrais/navigation/path_clearance.hpp"
+
+#include <cmath>
+
+namespace engrais::navigation {
+
+std::optional<double> nearest_in_path(const geometry::PointSet& points, int direction,
+                                      const PathClearance& c) {
+  const double half_width = c.wheel_outer + c.margin;
+  std::optional<double> nearest;
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const double ahead = direction >= 0 ? p.x : -p.x;
+    // Points beside the wheels (ahead <= 0 but within the strip) would be touched by the wheels
+    // now; the strip starts at the axle, which carries the wheels.
+    if (ahead < 0.0 || ahead > c.lookahead || std::abs(p.y) > half_width) continue;
+    if (!nearest || ahead < *nearest) nearest = ahead;
+  }
+  return nearest;
+}
+
+std::optional<double> nearest_within(const geometry::PointSet& points, double radius) {
+  std::optional<double> nearest;
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const double r = std::hypot(p.x, p.y);
+    if (r > radius) continue;
+    if (!nearest || r < *nearest) nearest = r;
+  }
+  return nearest;
+}
+
+}  // namespace engrais::navigation
