@@ -60,8 +60,14 @@ const std::map<std::string_view, Definition>& definitions() {
       {"engrais_msgs/msg/RowSelection",
        {"std_msgs/Header header\nengrais_msgs/SelectedLine[] lines\nfloat64 row_spacing\n"
         "string status\nuint32 found_count\nuint32 init_samples\nuint32 missed_cycles\n"
-        "int32 lane_shifts\nfloat64 lidar_silence\nengrais_msgs/Point2D[] points\n",
-        {"std_msgs/msg/Header", "engrais_msgs/msg/SelectedLine", "engrais_msgs/msg/Point2D"}}},
+        "int32 lane_shifts\nfloat64 lidar_silence\nengrais_msgs/Point2D[] points\n"
+        "engrais_msgs/LaneEstimate estimate\nstring note\nuint32 rejected_inputs\n",
+        {"std_msgs/msg/Header", "engrais_msgs/msg/SelectedLine", "engrais_msgs/msg/Point2D",
+         "engrais_msgs/msg/LaneEstimate"}}},
+      {"engrais_msgs/msg/LaneEstimate",
+       {"bool valid\nfloat64 centre\nfloat64 angle\nfloat64 centre_sigma\nfloat64 angle_sigma\n"
+        "float64 along\nfloat64 unobserved\n",
+        {}}},
       {"engrais_msgs/msg/ControlInputs",
        {"std_msgs/Header header\nfloat64 ratio\nfloat64 angle\n", {"std_msgs/msg/Header"}}},
       {"engrais_msgs/msg/LaneShift",

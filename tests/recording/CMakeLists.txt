@@ -1,6 +1,6 @@
 # MCAP recording and replay: the file format alone, a simulated run replayed through findlines,
 # the command-line front ends, and the recording read by the reference Node libraries.
-add_executable(engrais_recording_tests mcap_file_test.cpp replay_test.cpp)
+add_executable(engrais_recording_tests mcap_file_test.cpp replay_test.cpp ros2_definitions_test.cpp)
 target_link_libraries(engrais_recording_tests PRIVATE engrais::recording engrais_components
   engrais_drivers GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_recording_tests PRIVATE ENGRAIS_SOURCE_TREE="${ENGRAIS_SOURCE_DIR}")
