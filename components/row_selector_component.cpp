@@ -51,6 +51,11 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
   s.init_min_support = sel.get<double>("init_min_support", s.init_min_support);
   sel.check(s.init_min_support >= 0 && s.init_min_support <= 1, "init_min_support",
             "must be in [0, 1]");
+  s.min_row_spacing = sel.get<double>("min_row_spacing", s.min_row_spacing);
+  s.max_row_spacing = sel.get<double>("max_row_spacing", s.max_row_spacing);
+  sel.check(s.min_row_spacing > 0 && s.max_row_spacing > s.min_row_spacing &&
+                std::isfinite(s.max_row_spacing),
+            "max_row_spacing", "row spacing bounds: 0 < min_row_spacing < max_row_spacing (m)");
   s.delta_start = sel.get<double>("delta_start", s.delta_start);
   s.delta_step = sel.get<double>("delta_step", s.delta_step);
   s.delta_max = sel.get<double>("delta_max", s.delta_max);

@@ -420,9 +420,12 @@ TEST(Fsm, LanePatternTurnsTowardTheNamedSideOfTravel) {
 
 namespace {
 
-// One row-end plant `ahead` m along the robot's own axis, in the strip its wheels cover.
-engrais::geometry::PointSet plant_in_path(double ahead) {
-  return {{ahead, 0.1}};
+// A row's last plant `ahead` m along the robot's own axis, in the strip its wheels cover, and
+// the plant before it along the rows (at `row_angle` in the robot frame), farther out.
+engrais::geometry::PointSet plant_in_path(double ahead, double row_angle = 0.0) {
+  const double away = ahead >= 0.0 ? 1.0 : -1.0;
+  return {{ahead, 0.1},
+          {ahead + away * 0.5 * std::cos(row_angle), 0.1 + away * 0.5 * std::sin(row_angle)}};
 }
 
 }  // namespace
@@ -447,14 +450,17 @@ TEST(Fsm, MidStopsForAPlantInItsPathAndOnOverrun) {
   drive(d, S::LeftTurnMid);
   ASSERT_EQ(d.fsm.state(), S::LeftTurnMid);
   // Reversing: a plant behind the robot, in its wheels' strip, holds it.
-  const auto behind = plant_in_path(-0.4);
+  const auto behind = plant_in_path(-0.4, 0.71);
   auto out = d.step(lane(-6, -2.5, 0.4, 0.71), std::nullopt, std::nullopt, &behind);
   EXPECT_EQ(out.command.left, 0.0);
   EXPECT_EQ(out.command.right, 0.0);
   EXPECT_NE(out.reason.find("in the turn's path"), std::string::npos) << out.reason;
-  // One ahead of it is not in the way.
-  const auto ahead = plant_in_path(0.4);
+  // Ahead of it they are not in the way, and neither is a lone weed behind it.
+  const auto ahead = plant_in_path(0.4, 0.71);
   out = d.step(lane(-6, -2.5, 0.4, 0.71), std::nullopt, std::nullopt, &ahead);
+  EXPECT_LT(out.command.left, 0.0) << out.reason;
+  const engrais::geometry::PointSet weed{{-0.4, 0.1}};
+  out = d.step(lane(-6, -2.5, 0.4, 0.71), std::nullopt, std::nullopt, &weed);
   EXPECT_LT(out.command.left, 0.0) << out.reason;
   // Never reaching the target lane: after twice the planned diagonal the turn stops.
   const double planned = kD / std::sin(d.fsm.params().turn_begin_angle);

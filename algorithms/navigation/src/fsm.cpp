@@ -148,14 +148,16 @@ bool StateMachine::creep_allowed(const Selection& sel) const {
   return true;
 }
 
-bool StateMachine::creep_blocked(FsmOutput& out) const {
+bool StateMachine::creep_blocked(const Selection& sel, FsmOutput& out) const {
   const WheelCommand& c = out.command;
+  const std::optional<double> row_direction =
+      sel.estimate.valid ? std::optional<double>(sel.estimate.angle) : std::nullopt;
   if (!points_ || (c.left == 0.0 && c.right == 0.0)) return false;
   const double v = 0.5 * (c.left + c.right);
   const double turn = 0.5 * std::abs(c.right - c.left);
   if (std::abs(v) > turn) {
     const int direction = v > 0.0 ? +1 : -1;
-    if (const auto d = nearest_in_path(*points_, direction, params_.path)) {
+    if (const auto d = nearest_in_path(*points_, direction, params_.path, row_direction)) {
       out.reason = fmt(direction > 0 ? "a plant %.2f m ahead in the wheels' path"
                                      : "a plant %.2f m behind in the wheels' path",
                        *d);
@@ -241,6 +243,12 @@ double StateMachine::end_of_row_distance(double d) const {
 WheelCommand StateMachine::spin(int clockwise) const {
   const double v = params_.spin_speed * params_.unit_speed;
   return clockwise > 0 ? WheelCommand{v, -v} : WheelCommand{-v, v};
+}
+
+PathClearance StateMachine::path_up_to(double travel) const {
+  PathClearance c = params_.path;
+  c.lookahead = std::clamp(travel + c.margin, c.margin, c.lookahead);
+  return c;
 }
 
 WheelCommand StateMachine::hold_heading(double v, double angle, const LaneState& e) const {
@@ -432,7 +440,7 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
         const std::string uncertain =
             fmt("lane centre uncertain to %.3f m after %.1f m without rows",
                 sel.estimate.centre_sigma, sel.estimate.unobserved);
-        if (creep_blocked(out)) {
+        if (creep_blocked(sel, out)) {
           ok = false;
           out.command = {};
           out.reason += ", " + uncertain;
@@ -637,8 +645,12 @@ void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) 
     return;
   }
   const int direction = -last_motion_;
+  // Only what the wheels still cross matters: the diagonal ends next to the row ends of the
+  // target lane, turn_clearance beyond them, and those plants are in the strip behind it.
   if (points_)
-    if (const auto p = nearest_in_path(*points_, direction, params_.path)) {
+    if (const auto p =
+            nearest_in_path(*points_, direction,
+                            path_up_to(remaining / std::sin(params_.turn_begin_angle)), e.angle)) {
       out.reason = fmt("a plant %.2f m away in the turn's path", *p);
       return;
     }
@@ -675,7 +687,9 @@ void StateMachine::entry_state(double time, const Selection& sel, FsmOutput& out
     }
     const int direction = -last_motion_;
     if (points_)
-      if (const auto p = nearest_in_path(*points_, direction, params_.path)) {
+      if (const auto p = nearest_in_path(
+              *points_, direction, path_up_to(std::abs(e.centre) / std::sin(params_.entry_angle)),
+              e.angle)) {
         out.reason = fmt("a plant %.2f m away in the entry's path", *p);
         return;
       }

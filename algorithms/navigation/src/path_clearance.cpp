@@ -4,17 +4,35 @@
 
 namespace engrais::navigation {
 
+bool on_a_row(const geometry::PointSet& points, std::size_t i, double row_direction,
+              const PathClearance& c) {
+  const auto& p = points[i];
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    if (j == i) continue;
+    const double dx = points[j].x - p.x, dy = points[j].y - p.y;
+    const double gap = std::hypot(dx, dy);
+    if (gap < c.min_row_gap || gap > c.row_gap) continue;
+    // The angle between the pair and the rows, either way along them.
+    double off = std::abs(std::remainder(std::atan2(dy, dx) - row_direction, M_PI));
+    if (off <= c.row_angle) return true;
+  }
+  return false;
+}
+
 std::optional<double> nearest_in_path(const geometry::PointSet& points, int direction,
-                                      const PathClearance& c) {
+                                      const PathClearance& c, std::optional<double> row_direction) {
   const double half_width = c.wheel_outer + c.margin;
   std::optional<double> nearest;
-  for (const auto& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     const double ahead = direction >= 0 ? p.x : -p.x;
     // Points beside the wheels (ahead <= 0 but within the strip) would be touched by the wheels
     // now; the strip starts at the axle, which carries the wheels.
     if (ahead < 0.0 || ahead > c.lookahead || std::abs(p.y) > half_width) continue;
-    if (!nearest || ahead < *nearest) nearest = ahead;
+    if (nearest && ahead >= *nearest) continue;
+    if (row_direction && !on_a_row(points, i, *row_direction, c)) continue;
+    nearest = ahead;
   }
   return nearest;
 }

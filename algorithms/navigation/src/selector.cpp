@@ -41,6 +41,8 @@ Selector::Selector(SelectorParams params) : params_(params) {
   if (params_.init_samples == 0) throw std::invalid_argument("selector: init_samples must be > 0");
   if (!(params_.hold_distance > 0.0) || !(params_.hold_turn > 0.0))
     throw std::invalid_argument("selector: hold_distance and hold_turn must be positive");
+  if (!(params_.min_row_spacing > 0.0) || !(params_.max_row_spacing > params_.min_row_spacing))
+    throw std::invalid_argument("selector: need 0 < min_row_spacing < max_row_spacing");
   if (!(params_.init_min_support >= 0.0 && params_.init_min_support <= 1.0))
     throw std::invalid_argument("selector: init_min_support must be in [0, 1]");
   if (!(params_.delta_start > 0.0) || !(params_.delta_step > 0.0) ||

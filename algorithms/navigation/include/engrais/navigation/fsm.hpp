@@ -216,7 +216,7 @@ class StateMachine {
   // Usable only for creeping: above stop_sigma, within blind_sigma.
   bool creep_allowed(const Selection& sel) const;
   // Holds still, with the reason, when a command of a creeping robot would reach a plant.
-  bool creep_blocked(FsmOutput& out) const;
+  bool creep_blocked(const Selection& sel, FsmOutput& out) const;
   void approach(double time, const Selection& sel, const std::optional<WheelSpeeds>& measured,
                 FsmOutput& out);
   double speed_factor(const Selection& sel) const;
@@ -243,6 +243,9 @@ class StateMachine {
   WheelCommand spin(int clockwise) const;
   // Straight at v (m/s) with the yaw rate that turns the rows' angle toward `angle`.
   WheelCommand hold_heading(double v, double angle, const LaneState& e) const;
+  // The path to keep clear when the motion ends `travel` m ahead: no farther than that (plus the
+  // margin), no farther than path.lookahead.
+  PathClearance path_up_to(double travel) const;
 
   FsmParams params_;
   FsmState state_ = FsmState::Initial;

@@ -4,6 +4,7 @@
 // within a few metres and none lies where the wheels are about to go.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 
 #include "engrais/geometry/types.hpp"
@@ -20,13 +21,30 @@ struct PathClearance {
   // periods at creeping speed. Short enough that a robot stopped by it may still spin in
   // place (the entry's 0.5 m keep-out) to line up with the rows.
   double lookahead = 0.6;  // m
+  // With the rows' direction known, only plants that belong to a row count: a point with another
+  // plant between min_row_gap and row_gap from it in the rows' direction (to within row_angle).
+  // A lone weed, in the headland or in a lane, has none; the last plant of a row has the one
+  // before it. Plants of a row stand 0.1-0.9 m apart, with sowing scatter and the estimate's own
+  // angle error. Returns closer than min_row_gap may be the same plant: a period's window holds
+  // about ten scans of each lidar, and their range noise spreads one stem over 10 cm; a row
+  // with plants closer than that still has others within row_gap.
+  double min_row_gap = 0.2;  // m
+  double row_gap = 1.0;      // m
+  double row_angle = 0.3;    // rad
 };
 
 // Distance along the direction of motion (+1 forward, -1 backward) to the nearest point inside
 // the strip of half width wheel_outer + margin, counted from the robot centre; nullopt when the
 // strip is empty up to `lookahead`.
+// `row_direction`, when given: the rows' direction in the robot frame (rad); points that do
+// not belong to a row are then ignored.
 std::optional<double> nearest_in_path(const geometry::PointSet& points, int direction,
-                                      const PathClearance& c);
+                                      const PathClearance& c,
+                                      std::optional<double> row_direction = std::nullopt);
+
+// Whether points[i] has a neighbour along `row_direction` (see PathClearance::row_gap).
+bool on_a_row(const geometry::PointSet& points, std::size_t i, double row_direction,
+              const PathClearance& c);
 
 // Distance to the nearest point within `radius` of the robot centre (what a spin in place
 // sweeps); nullopt when none.

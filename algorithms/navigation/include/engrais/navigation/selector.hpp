@@ -35,9 +35,14 @@ struct SelectorParams {
   // 1.0 m, beyond what refine_spacing's gate can correct, and the robot followed a lane centre
   // 0.12 m off (rgoppni engrais2 seeds 14 and 17). 0 disables.
   double init_min_support = 0.25;
-  double min_row_spacing = 0.3;  // m, plausibility of an initialisation pair
-  double max_row_spacing = 4.0;
-  double delta_start = 0.05;  // Algorithm 5's expanding tolerance
+  // Plausible row spacings: a pair farther apart than max_row_spacing is not one lane. Rows of the
+  // crops this robot drives between lie 0.9-1.6 m apart; the bound sits above that and below
+  // twice the narrowest, so that a lane whose nearer row is not in view yet (ragged row ends,
+  // a hole at the start) is not taken for a lane two rows wide: the robot waits or creeps on
+  // until that row shows. Set it for fields with wider rows.
+  double min_row_spacing = 0.3;   // m
+  double max_row_spacing = 1.75;  // m
+  double delta_start = 0.05;      // Algorithm 5's expanding tolerance
   double delta_step = 0.05;
   double delta_max = 0.30;
   double intercept_factor = 1.2;  // intercept tolerance = factor * delta (m)
