@@ -528,3 +528,19 @@ TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
   EXPECT_NEAR(moving * 0.25 * p.approach_speed, p.approach_distance, 0.05);
   EXPECT_NE(out.reason.find("without finding a lane"), std::string::npos) << out.reason;
 }
+
+TEST(Fsm, ALaneEndsOnlyOnceTheTurnsDiagonalIsClearOfRowPlants) {
+  Driver d;
+  drive(d, S::Forward);
+  // The rows end behind the robot, but a row of plants lies where the coming left turn's
+  // diagonal will reverse (back and to the left of the robot, 1.2 m rows).
+  const engrais::geometry::PointSet in_the_way{{-1.2, 1.0}, {-1.7, 1.0}, {-2.2, 1.0}};
+  nav::FsmOutput out;
+  for (int i = 0; i < 6; ++i) out = d.step(lane(-6, -2.5), std::nullopt, std::nullopt, &in_the_way);
+  EXPECT_EQ(out.state, S::Forward) << out.reason;
+  EXPECT_GT(out.command.left, 0.0);
+  // A lone weed there does not hold it, and once the way is clear the lane ends.
+  const engrais::geometry::PointSet weed{{-1.2, 1.0}};
+  for (int i = 0; i < 3; ++i) out = d.step(lane(-6, -2.5), std::nullopt, std::nullopt, &weed);
+  EXPECT_EQ(out.state, S::LinearStop) << out.reason;
+}

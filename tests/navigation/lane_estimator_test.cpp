@@ -125,6 +125,25 @@ TEST(LaneEstimator, PersistentStrongDisagreementRestarts) {
   EXPECT_NEAR(est.state().centre, 0.3, 1e-12);
 }
 
+TEST(LaneEstimator, StrongDisagreementsThatDisagreeWithEachOtherNeverRestart) {
+  nav::LaneEstimator est;
+  est.correct(0.0, 0.0, 200.0, 400.0);
+  // A sparse weedy row: a strong but different wrong line each period (0.4 m left, 0.4 m right,
+  // turned), for many periods; the estimate stays where it was.
+  const double offsets[] = {0.4, -0.4, 0.25, -0.3};
+  const double angles[] = {0.0, 0.3, -0.3, 0.1};
+  for (int k = 0; k < 40; ++k)
+    EXPECT_EQ(est.correct(offsets[k % 4], angles[k % 4], 200.0, 400.0), nav::LaneUpdate::Rejected);
+  EXPECT_DOUBLE_EQ(est.state().centre, 0.0);
+  // The same wrong line a few times, interrupted by another one, starts the count anew.
+  for (int k = 0; k < est.params().max_rejects; ++k) est.correct(0.4, 0.0, 200.0, 400.0);
+  EXPECT_EQ(est.correct(-0.4, 0.0, 200.0, 400.0), nav::LaneUpdate::Rejected);
+  for (int k = 0; k < est.params().max_rejects; ++k)
+    EXPECT_EQ(est.correct(0.4, 0.0, 200.0, 400.0), nav::LaneUpdate::Rejected);
+  EXPECT_EQ(est.correct(0.4, 0.0, 200.0, 400.0), nav::LaneUpdate::Restarted);
+  EXPECT_NEAR(est.state().centre, 0.4, 1e-9);
+}
+
 TEST(LaneEstimator, AfterAGapRowsThatAgreeWithinTheGrownUncertaintyAreAccepted) {
   nav::LaneEstimator est;
   est.correct(0.0, 0.0, 200.0, 400.0);

@@ -328,7 +328,36 @@ bool StateMachine::end_of_row(const Selection& sel, double d, double& extreme) {
       if (near >= params_.end_of_row_points) return false;
     }
   }
+  if (const auto blocking = turn_path_blocked(sel, d)) {
+    extreme = *blocking;
+    return false;
+  }
   return true;
+}
+
+std::optional<double> StateMachine::turn_path_blocked(const Selection& sel, double d) const {
+  const int turn = next_turn();
+  if (turn == 0 || !points_ || !sel.estimate.valid || !(d > 0.0)) return std::nullopt;
+  // The coming turn from here: spin until the rows read g * turn_begin_angle, then drive
+  // against the direction of travel for the planned diagonal, then spin back. Ragged row ends
+  // put plants of a longer row there: the lane goes on until none is in the way.
+  const int g = last_motion_ * (turn > 0 ? +1 : -1);
+  const double heading = sel.estimate.angle - g * params_.turn_begin_angle;
+  const double length =
+      std::abs(static_cast<double>(turn)) * d / std::sin(params_.turn_begin_angle);
+  const double mx = -last_motion_ * std::cos(heading), my = -last_motion_ * std::sin(heading);
+  const double half_width = params_.path.wheel_outer + params_.path.margin;
+  const double end_x = length * mx, end_y = length * my;
+  for (std::size_t i = 0; i < points_->size(); ++i) {
+    const auto& p = (*points_)[i];
+    const double along = p.x * mx + p.y * my;
+    const double across = -p.x * my + p.y * mx;
+    const bool in_strip = along >= 0.0 && along <= length && std::abs(across) <= half_width;
+    const bool in_merge = std::hypot(p.x - end_x, p.y - end_y) < params_.entry_keepout;
+    if ((in_strip || in_merge) && on_a_row(*points_, i, sel.estimate.angle, params_.path))
+      return p.x;
+  }
+  return std::nullopt;
 }
 
 std::optional<ControlInputs> StateMachine::inputs_of(

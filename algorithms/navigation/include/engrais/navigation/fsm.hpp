@@ -236,6 +236,9 @@ class StateMachine {
     return last_motion_ > 0 ? FsmState::Forward : FsmState::Backward;
   }
   bool end_of_row(const Selection& sel, double d, double& extreme);
+  // x of a row plant (robot frame) that the coming turn's diagonal or its merge spin would reach,
+  // from where the robot stands; nullopt when the way is clear.
+  std::optional<double> turn_path_blocked(const Selection& sel, double d) const;
   std::vector<std::size_t> end_of_row_slots(const Selection& sel) const;
   int turn_side() const { return turn_lanes_ > 0 ? +1 : -1; }  // toward +y or -y
   int turn_sign() const { return last_motion_ * turn_side(); }

@@ -42,10 +42,14 @@ struct LaneEstimatorParams {
   // Gate on the squared Mahalanobis distance of the innovation: 13.8 is chi-square with two
   // degrees of freedom at 99.9 %, so a consistent measurement is almost never refused.
   double gate = 13.8;
-  // A run of this many rejected measurements in a row, each about as informative as the ones
-  // accepted so far (restart_min_information times their running mean), means the estimate is
-  // what is wrong: it restarts from the measurement. Weak ones (a row end joined to a weed, a
-  // few plants far behind) never restart it.
+  // A run of more than this many rejected measurements in a row, each about as informative as
+  // the ones accepted so far (restart_min_information times their running mean), and all
+  // agreeing with one another, means the estimate is what is wrong: it restarts from them. The
+  // rejected measurements are followed as a second, challenging estimate (predicted with the
+  // same motion, gated the same way); one that disagrees with it starts the challenge anew, so
+  // scattered junk (weed lines, a sparse row fitted badly, a different one each period) never
+  // restarts the estimate. Weak ones (a row end joined to a weed, a few plants far behind) are
+  // not counted.
   int max_rejects = 4;
   double restart_min_information = 0.25;
 };
@@ -78,10 +82,28 @@ class LaneEstimator {
   const LaneEstimatorParams& params() const { return params_; }
 
  private:
+  // A Gaussian over (centre, angle).
+  struct Belief {
+    double x[2] = {0.0, 0.0};           // centre, angle
+    double p[2][2] = {{0, 0}, {0, 0}};  // covariance
+  };
+  struct Measurement {
+    bool has_c = false, has_a = false;
+    double c = 0.0, a = 0.0;    // centre, angle
+    double rc = 0.0, ra = 0.0;  // their variances
+  };
+  // Moves `b` with the robot's motion; returns the distance driven along the rows.
+  double predict(Belief& b, const Motion& m) const;
+  // Squared Mahalanobis distance of `z` from `b`; NaN when it cannot be computed.
+  static double distance(const Belief& b, const Measurement& z);
+  static void update(Belief& b, const Measurement& z);
+  static Belief start_from(const Measurement& z);
+
   LaneEstimatorParams params_;
   bool valid_ = false;
-  double x_[2] = {0.0, 0.0};           // centre, angle
-  double p_[2][2] = {{0, 0}, {0, 0}};  // covariance
+  Belief belief_;
+  bool challenged_ = false;
+  Belief challenger_;  // what the rejected measurements say, while they agree
   double along_ = 0.0;
   double unobserved_ = 0.0;
   int rejects_ = 0;
