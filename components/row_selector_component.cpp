@@ -98,6 +98,7 @@ navigation::LaneEstimatorParams read_estimator(const Parameters& p) {
   e.max_rejects = p.get<int>("max_rejects", e.max_rejects);
   p.check(e.max_rejects >= 0, "max_rejects", "must be >= 0");
   non_negative("restart_min_information", e.restart_min_information);
+  positive("restart_max_angle", e.restart_max_angle);
   return e;
 }
 

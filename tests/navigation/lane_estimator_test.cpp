@@ -144,6 +144,15 @@ TEST(LaneEstimator, StrongDisagreementsThatDisagreeWithEachOtherNeverRestart) {
   EXPECT_NEAR(est.state().centre, 0.4, 1e-9);
 }
 
+TEST(LaneEstimator, NoRestartWhileTheRowsRunSteeplyAcrossTheRobot) {
+  nav::LaneEstimator est;
+  est.correct(0.0, 0.5, 200.0, 400.0);
+  // In a headland turn: the same strong stub, steeply across, for many periods.
+  for (int k = 0; k < 20; ++k)
+    EXPECT_EQ(est.correct(0.4, 0.7, 200.0, 400.0), nav::LaneUpdate::Rejected);
+  EXPECT_DOUBLE_EQ(est.state().centre, 0.0);
+}
+
 TEST(LaneEstimator, AfterAGapRowsThatAgreeWithinTheGrownUncertaintyAreAccepted) {
   nav::LaneEstimator est;
   est.correct(0.0, 0.0, 200.0, 400.0);

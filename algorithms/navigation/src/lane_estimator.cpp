@@ -31,10 +31,10 @@ LaneEstimator::LaneEstimator(LaneEstimatorParams params) : params_(params) {
       !non_negative(params_.unknown_motion_angle) || !positive(params_.row_scatter) ||
       !positive(params_.min_offset_sigma) || !positive(params_.min_angle_sigma) ||
       !positive(params_.gate) || params_.max_rejects < 0 ||
-      !non_negative(params_.restart_min_information))
+      !non_negative(params_.restart_min_information) || !positive(params_.restart_max_angle))
     throw std::invalid_argument(
         "lane estimator: noises must be >= 0, row_scatter, minimum sigmas and gate > 0, "
-        "max_rejects and restart_min_information >= 0");
+        "max_rejects and restart_min_information >= 0, restart_max_angle > 0");
   reset();
 }
 
@@ -192,7 +192,7 @@ LaneUpdate LaneEstimator::correct(const std::optional<double>& centre,
       challenged_ = true;
       rejects_ = 1;
     }
-    if (rejects_ > params_.max_rejects) {
+    if (rejects_ > params_.max_rejects && std::abs(challenger_.x[1]) <= params_.restart_max_angle) {
       start(challenger_);
       return LaneUpdate::Restarted;
     }
