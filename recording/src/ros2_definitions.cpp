@@ -61,7 +61,8 @@ const std::map<std::string_view, Definition>& definitions() {
        {"std_msgs/Header header\nengrais_msgs/SelectedLine[] lines\nfloat64 row_spacing\n"
         "string status\nuint32 found_count\nuint32 init_samples\nuint32 missed_cycles\n"
         "int32 lane_shifts\nfloat64 lidar_silence\nengrais_msgs/Point2D[] points\n"
-        "engrais_msgs/LaneEstimate estimate\nstring note\nuint32 rejected_inputs\n",
+        "engrais_msgs/LaneEstimate estimate\nstring note\nuint32 rejected_inputs\n"
+        "float64 init_heading\n",
         {"std_msgs/msg/Header", "engrais_msgs/msg/SelectedLine", "engrais_msgs/msg/Point2D",
          "engrais_msgs/msg/LaneEstimate"}}},
       {"engrais_msgs/msg/LaneEstimate",

@@ -518,6 +518,15 @@ TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
   const engrais::geometry::PointSet in_the_way{{0.5, 0.1}, {3.0, 0.7}};
   out = d.step(initialising, std::nullopt, std::nullopt, &in_the_way);
   EXPECT_EQ(out.command.left, 0.0);
+  // Rows in view turned from the robot's heading: it turns along them before creeping
+  // (counter-clockwise for rows pointing left).
+  initialising.init_heading = 0.3;
+  out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  EXPECT_LT(out.command.left, 0.0) << out.reason;
+  EXPECT_GT(out.command.right, 0.0);
+  initialising.init_heading = 0.02;
+  out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
   // At most approach_distance in all (measured wheel speeds count the distance).
   const nav::WheelSpeeds creeping{p.approach_speed, p.approach_speed};
   int moving = 0;

@@ -119,12 +119,16 @@ void Selector::initialise(const geometry::LineList& c) {
            std::abs(std::atan(l.slope)) <= params_.init_max_angle;
   };
   std::size_t max_left = 0, max_right = 0, aligned = 0;
+  std::vector<std::pair<double, double>> headings;  // (angle, support)
   for (const auto& l : c) {
     if (!along(l)) continue;
     ++aligned;
     auto& m = l.perpendicular_offset() > 0.0 ? max_left : max_right;
     m = std::max(m, l.support);
+    headings.emplace_back(std::atan(l.slope), static_cast<double>(std::max<std::size_t>(l.support, 1)));
   }
+  sel_.init_heading =
+      headings.empty() ? std::numeric_limits<double>::quiet_NaN() : weighted_median(headings);
   const auto weak = [&](const geometry::Line& l) {
     const std::size_t m = l.perpendicular_offset() > 0.0 ? max_left : max_right;
     return static_cast<double>(l.support) < params_.init_min_support * static_cast<double>(m);
@@ -209,6 +213,7 @@ void Selector::initialise(const geometry::LineList& c) {
   sel_.found_count = 2;
   sel_.missed_cycles = 0;
   sel_.status = TrackStatus::Tracking;
+  sel_.init_heading = std::numeric_limits<double>::quiet_NaN();
   last_centre_ = lane_centre(sel_);
   last_angle_ = field_angle(sel_);
   spacing_info_ = params_.spacing_prior_weight;

@@ -46,6 +46,7 @@ inline engrais_msgs::msg::RowSelection to_message(const navigation::Selection& s
   out.along(e.along);
   out.unobserved(e.unobserved);
   m.note(sel.note);
+  m.init_heading(sel.init_heading);
   m.rejected_inputs(static_cast<std::uint32_t>(sel.rejected_inputs));
   m.lane_shifts(static_cast<std::int32_t>(sel.lane_index));
   return m;
@@ -70,6 +71,7 @@ inline std::optional<navigation::Selection> to_selection(const engrais_msgs::msg
   if (!std::isfinite(e.centre()) || !std::isfinite(e.angle()) || !std::isfinite(e.centre_sigma()))
     sel.estimate.valid = false;
   sel.note = m.note();
+  sel.init_heading = m.init_heading();
   sel.rejected_inputs = m.rejected_inputs();
   sel.lane_index = m.lane_shifts();
   return sel;

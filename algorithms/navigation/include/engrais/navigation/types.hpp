@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct Selection {
   std::size_t missed_cycles = 0;  // consecutive cycles without any match
   LaneState estimate;             // the lane estimate after this period's rows
   std::string note;               // while initialising: what is seen and why no lane yet
+  // While initialising: the direction (rad, robot frame) of the rows in view, the
+  // support-weighted median of the lines within the heading limit; NaN when none is seen.
+  double init_heading = std::numeric_limits<double>::quiet_NaN();
   // Lanes toward +y (> 0) the robot has moved since the selection started: the slots and the
   // estimate are re-indexed whenever the robot crosses into another lane.
   long lane_index = 0;
