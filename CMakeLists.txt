@@ -51,5 +51,5 @@ endif()
 
 # `cmake --install build/release --prefix /opt/engrais`: the three programs and the shipped
 # configuration, which they find relative to themselves (composition/data_path.hpp).
-install(TARGETS engrais-host engrais-sim engrais-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS engrais-host engrais-sim engrais-bench engrais-calibrate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY launch_cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/engrais)

@@ -1,10 +1,15 @@
 // engrais::RowSelector: the line sets (and optionally points) of both lidars fused in the robot
 // frame over each control period (seed 5.1), then row selection and prediction (seed 3.1-3.2);
 // publishes the selection at the close of every period for the row FSM.
+#include <chrono>
 #include <cmath>
+#include <utility>
 
+#include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/navigation_conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/repeat_limited_log.hpp"
+#include "engrais/navigation/fusion_consistency.hpp"
 #include "engrais/navigation/row_tracker.hpp"
 
 namespace engrais::components {
@@ -14,15 +19,11 @@ using composition::Parameters;
 
 namespace {
 
-geometry::Pose2 read_pose(const Parameters& p, geometry::Pose2 pose) {
-  return {p.get<double>("x", pose.x), p.get<double>("y", pose.y), p.get<double>("yaw", pose.yaw)};
-}
-
 navigation::FusionParams read_fusion(const Parameters& p) {
   navigation::FusionParams f;
   const Parameters mounts = p.child("lidars");
-  f.front_pose = read_pose(mounts.child("front"), f.front_pose);
-  f.back_pose = read_pose(mounts.child("back"), f.back_pose);
+  f.front_pose = read_mount(mounts.child("front"), f.front_pose);
+  f.back_pose = read_mount(mounts.child("back"), f.back_pose);
   const Parameters fusion = p.child("fusion");
   f.same_slope_tolerance = fusion.get<double>("same_slope_tolerance", f.same_slope_tolerance);
   f.same_intercept_tolerance =
@@ -96,13 +97,26 @@ navigation::LaneEstimatorParams read_estimator(const Parameters& p) {
   return e;
 }
 
+navigation::MountCheckParams read_mount_check(const Parameters& p) {
+  navigation::MountCheckParams m;
+  for (const auto& [key, value] : {std::pair{"angle_threshold", &m.angle_threshold},
+                                   std::pair{"offset_threshold", &m.offset_threshold},
+                                   std::pair{"time_constant", &m.time_constant},
+                                   std::pair{"max_turn_rate", &m.max_turn_rate}}) {
+    *value = p.get<double>(key, *value);
+    p.check(*value > 0 && std::isfinite(*value), key, "must be finite and positive");
+  }
+  return m;
+}
+
 }  // namespace
 
 class RowSelectorComponent final : public composition::Component {
  public:
   explicit RowSelectorComponent(Context& context)
       : context_(context),
-        selection_publisher_(context.publisher<engrais_msgs::msg::RowSelection>("selection")) {
+        selection_publisher_(context.publisher<engrais_msgs::msg::RowSelection>("selection")),
+        mount_log_(context.logger(), context.clock(), std::chrono::seconds(60)) {
     const Parameters& p = context.parameters();
     const double period = p.get<double>("period", 0.25);
     p.check(period > 0, "period", "must be positive (seconds)");
@@ -128,6 +142,13 @@ class RowSelectorComponent final : public composition::Component {
     frame_id_ = p.get<std::string>("frame_id", "base_link");
     last_lines_ = context.now();  // silence counts from start-up until the first line set
     tracker_ = std::make_unique<navigation::RowTracker>(params);
+    // The lidars' agreement on shared rows (fusion_consistency.hpp), on the mount_check port.
+    const Parameters check = p.child("mount_check");
+    if (check.get<bool>("enabled", true)) {
+      mount_check_ =
+          std::make_unique<navigation::MountConsistency>(params.fusion, read_mount_check(check));
+      mount_check_publisher_ = context.publisher<engrais_msgs::msg::MountCheck>("mount_check");
+    }
 
     context.subscribe<engrais_msgs::msg::LineSet>(
         "front_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
@@ -180,7 +201,9 @@ class RowSelectorComponent final : public composition::Component {
 
   void on_lines(navigation::LidarId lidar, const engrais_msgs::msg::LineSet& message) {
     last_lines_ = context_.now();
-    log_rejected(tracker_->add(lidar, stamp_of(message.header()), to_lines(message)));
+    const geometry::LineList lines = to_lines(message);
+    if (mount_check_) mount_check_->add(lidar, stamp_of(message.header()), lines);
+    log_rejected(tracker_->add(lidar, stamp_of(message.header()), lines));
   }
 
   void on_wheel(navigation::Wheel wheel, double stamp, double speed) {
@@ -199,11 +222,41 @@ class RowSelectorComponent final : public composition::Component {
     message.header(make_header(now, frame_id_));
     message.lidar_silence(composition::to_seconds(now - last_lines_));
     selection_publisher_.publish(std::move(message));
+    if (mount_check_) publish_mount_check(now);
+  }
+
+  void publish_mount_check(composition::Time now) {
+    const navigation::MountCheck& c =
+        mount_check_->close_window(composition::to_seconds(now), tracker_->last_motion());
+    const navigation::MountCheckParams& limits = mount_check_->params();
+    engrais_msgs::msg::MountCheck m;
+    m.header(make_header(now, frame_id_));
+    m.valid(c.valid);
+    m.angle(c.angle);
+    m.offset(c.offset);
+    m.angle_threshold(limits.angle_threshold);
+    m.offset_threshold(limits.offset_threshold);
+    m.exceeded(c.exceeded);
+    m.observed(c.observed);
+    m.pairs(static_cast<std::uint32_t>(c.pairs));
+    mount_check_publisher_.publish(std::move(m));
+    // One line per minute at most (the values are on the topic); the text is fixed so that the
+    // log can count its repeats.
+    if (c.exceeded)
+      mount_log_.warn("the front and back lidars disagree on the rows beyond " +
+                      std::to_string(limits.angle_threshold) + " rad or " +
+                      std::to_string(limits.offset_threshold) +
+                      " m: a lidar mount is not where the graph says (see the mount_check "
+                      "topic; engrais-calibrate measures the mounts)");
+    mount_log_.flush();
   }
 
   Context& context_;
   composition::Publisher<engrais_msgs::msg::RowSelection> selection_publisher_;
   std::unique_ptr<navigation::RowTracker> tracker_;
+  std::unique_ptr<navigation::MountConsistency> mount_check_;
+  composition::Publisher<engrais_msgs::msg::MountCheck> mount_check_publisher_;
+  composition::RepeatLimitedLog mount_log_;
   composition::Time last_lines_{};
   std::string frame_id_;
 };

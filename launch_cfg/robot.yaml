@@ -40,6 +40,7 @@ topics:
   /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10}
   # Between the navigation stages: reliable, a lost lane shift would misplace every row slot.
   /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10}
+  /nav/mount_check: {type: engrais_msgs/msg/MountCheck, reliability: reliable, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, reliability: reliable, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
   /teleop/command: {type: engrais_msgs/msg/TeleopCommand, reliability: reliable, depth: 10}
@@ -159,7 +160,7 @@ components:
                   min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
             back_points: /back/points, selection: /nav/selection,
-            left_status: /wheels/left/status,
+            mount_check: /nav/mount_check, left_status: /wheels/left/status,
             right_status: /wheels/right/status}
   - name: fuzzy
     type: engrais::FuzzyController

@@ -20,6 +20,7 @@ topics:
   /wheels/left/status: {type: engrais_msgs/msg/WheelStatus, reliability: best_effort, depth: 5}
   /nav/state: {type: engrais_msgs/msg/NavState, depth: 10}
   /nav/selection: {type: engrais_msgs/msg/RowSelection, depth: 10}
+  /nav/mount_check: {type: engrais_msgs/msg/MountCheck, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
   /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
@@ -93,7 +94,7 @@ components:
       estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
                   min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
-            back_points: /back/points, selection: /nav/selection,
+            back_points: /back/points, selection: /nav/selection, mount_check: /nav/mount_check,
             left_status: /wheels/left/status, right_status: /wheels/right/status}
 
   - name: fuzzy

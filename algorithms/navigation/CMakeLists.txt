@@ -3,6 +3,7 @@ add_library(engrais_navigation
   src/control_inputs.cpp
   src/fsm.cpp
   src/fusion.cpp
+  src/fusion_consistency.cpp
   src/fuzzy_controller.cpp
   src/lane_estimator.cpp
   src/lane_guidance.cpp

@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-time", max_time, "seconds of simulated time at most (default: the graph's)")
       ->check(CLI::PositiveNumber);
   app.add_option("--graph", graph, "simulation graph (default: launch_cfg/sim.yaml)");
+  app.add_option("--overlay", request.overlays,
+                 "graph overlay applied to the graph (repeatable, in order): e.g. the lidar "
+                 "mounts engrais-calibrate wrote, or the simulated lidars' mount_error")
+      ->check(CLI::ExistingFile);
   app.add_option("--script", request.script,
                  "drive open loop from a CSV t,left,right (m/s) instead of the navigation")
       ->check(CLI::ExistingFile);

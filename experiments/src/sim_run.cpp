@@ -8,6 +8,7 @@
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
 #include "engrais/drivers/simulated_field.hpp"
+#include "engrais/experiments/graph_overlay.hpp"
 #include "engrais/navigation/fsm.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
@@ -30,6 +31,7 @@ geometry::Pose2 parse_pose(const std::string& text) {
 composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
   composition::GraphSpec graph =
       composition::load_graph(r.graph.empty() ? default_sim_graph() : r.graph);
+  for (const auto& overlay : r.overlays) apply_overlay(graph, overlay);
   graph.seed = r.seed;
   if (r.max_time) {
     if (!(*r.max_time > 0)) throw std::invalid_argument("max-time must be positive seconds");

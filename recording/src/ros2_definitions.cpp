@@ -69,6 +69,11 @@ const std::map<std::string_view, Definition>& definitions() {
       {"engrais_msgs/msg/Pose2DStamped",
        {"std_msgs/Header header\ngeometry_msgs/Pose2D pose\n",
         {"std_msgs/msg/Header", "geometry_msgs/msg/Pose2D"}}},
+      {"engrais_msgs/msg/MountCheck",
+       {"std_msgs/Header header\nbool valid\nfloat64 angle\nfloat64 offset\n"
+        "float64 angle_threshold\nfloat64 offset_threshold\nbool exceeded\nfloat64 observed\n"
+        "uint32 pairs\n",
+        {"std_msgs/msg/Header"}}},
       {"engrais_msgs/msg/Count",
        {"std_msgs/Header header\nuint64 value\n", {"std_msgs/msg/Header"}}},
   };

@@ -21,7 +21,10 @@
 namespace engrais::experiments {
 
 struct SimRunRequest {
-  std::filesystem::path graph;     // empty: launch_cfg/sim.yaml
+  std::filesystem::path graph;  // empty: launch_cfg/sim.yaml
+  // Applied to the graph in order before the request's own overrides (graph_overlay.hpp): a
+  // calibration, the simulated lidars' mount errors.
+  std::vector<std::filesystem::path> overlays;
   std::string field = "engrais1";  // engrais1..4 or a CSV path
   std::string algorithm = "rgop";
   std::uint64_t seed = 1;
