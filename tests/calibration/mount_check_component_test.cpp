@@ -63,22 +63,22 @@ CheckRun drive(const geometry::Pose2& back_mount, double seconds) {
 }
 
 TEST(MountCheckComponent, ALidarOffItsMountIsPublishedAndWarnedOnce) {
-  const auto run = drive({-0.5, 0.03, std::numbers::pi}, 30.0);
-  ASSERT_EQ(run.checks.size(), 120u);  // one per period
+  const auto run = drive({-0.5, 0.05, std::numbers::pi}, 60.0);
+  ASSERT_EQ(run.checks.size(), 240u);  // one per period
   const MountCheck& last = run.checks.back();
   EXPECT_TRUE(last.valid());
   EXPECT_TRUE(last.exceeded());
-  EXPECT_NEAR(last.offset(), 0.03, 1e-6);  // front minus back at the robot centre
+  EXPECT_NEAR(last.offset(), 0.05, 1e-6);  // front minus back at the robot centre
   EXPECT_NEAR(last.angle(), 0.0, 1e-6);
-  EXPECT_DOUBLE_EQ(last.offset_threshold(), 0.02);
+  EXPECT_DOUBLE_EQ(last.offset_threshold(), 0.03);
   EXPECT_EQ(last.pairs(), 40u);
   EXPECT_FALSE(run.checks.front().valid());
-  // Exceeded for 20 s of the 30: one line, its repeats counted, not one line per period.
+  // Exceeded for the last 30 s: one line, its repeats counted, not one line per period.
   EXPECT_EQ(run.warnings, 1u);
 }
 
 TEST(MountCheckComponent, TrueMountsRaiseNothing) {
-  const auto run = drive({-0.5, 0.0, std::numbers::pi}, 15.0);
+  const auto run = drive({-0.5, 0.0, std::numbers::pi}, 40.0);
   ASSERT_FALSE(run.checks.empty());
   EXPECT_TRUE(run.checks.back().valid());
   EXPECT_FALSE(run.checks.back().exceeded());

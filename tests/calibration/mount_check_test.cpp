@@ -13,14 +13,17 @@ namespace {
 
 // The rows y = Y of the robot frame (straight, along the heading) as a lidar truly mounted at
 // `mount` sees them, in its own frame.
-geo::LineList seen_from(const geo::Pose2& mount, std::mt19937_64* rng = nullptr) {
+// `tilt`: each row's line turned toward the lidar at short range (the stems' near faces), by the
+// same angle in every lidar's own frame, opposite for rows left and right of it.
+geo::LineList seen_from(const geo::Pose2& mount, std::mt19937_64* rng = nullptr,
+                        double tilt = 0.0) {
   std::normal_distribution<double> noise(0.0, 0.005);
   geo::LineList lines;
   for (const double row : {-1.5, -0.5, 0.5, 1.5}) {
     const double qx = (row - mount.y) * std::sin(mount.yaw);
     const double qy = (row - mount.y) * std::cos(mount.yaw);
     geo::Line l;
-    l.slope = std::tan(-mount.yaw) + (rng ? noise(*rng) : 0.0);
+    l.slope = std::tan(-mount.yaw) + (qy > 0 ? tilt : -tilt) + (rng ? noise(*rng) : 0.0);
     l.intercept = qy - l.slope * qx + (rng ? noise(*rng) : 0.0);
     l.x_min = 0.3;
     l.x_max = 3.5;
@@ -61,12 +64,33 @@ const geo::Pose2 kBack{-0.5, 0.0, kPi};
 
 TEST(MountCheck, TrueMountsAgree) {
   nav::MountConsistency check;
-  const auto c = drive(check, kFront, kBack, 20.0);
+  const auto c = drive(check, kFront, kBack, 40.0);
   EXPECT_TRUE(c.valid);
   EXPECT_FALSE(c.exceeded);
   EXPECT_NEAR(c.angle, 0.0, 0.002);
   EXPECT_NEAR(c.offset, 0.0, 0.002);
   EXPECT_EQ(c.pairs, 40u);  // ten set pairs of four rows
+}
+
+TEST(MountCheck, TheStemsNearFacesDoNotRaiseIt) {
+  // 13 mrad of near-face tilt: front minus back is +26 mrad on one side and -26 on the other,
+  // beyond the threshold either way; only the two sides together say the mounts agree. Rows are
+  // missing on one side now and then (holes), which must not bias it either.
+  nav::MountConsistency check;
+  nav::MountCheck c;
+  for (int period = 0; period < 160; ++period) {
+    for (int k = 0; k < 10; ++k) {
+      const double t = period * 0.25 + k * 0.025;
+      auto front = seen_from(kFront, nullptr, 0.013);
+      if (period % 3 == 0) front.erase(front.begin());  // the right outer row unseen
+      check.add(nav::LidarId::Front, t, front);
+      check.add(nav::LidarId::Back, t, seen_from(kBack, nullptr, 0.013));
+    }
+    c = check.close_window((period + 1) * 0.25, straight(0.05));
+  }
+  EXPECT_TRUE(c.valid);
+  EXPECT_FALSE(c.exceeded);
+  EXPECT_NEAR(c.angle, 0.0, 0.002);
 }
 
 TEST(MountCheck, ATurnedAndShiftedFrontLidarIsReported) {
@@ -75,7 +99,7 @@ TEST(MountCheck, ATurnedAndShiftedFrontLidarIsReported) {
   // about the lidar (+0.5 m x sin 2 deg) nearly cancel, so the angle is what tells.
   nav::MountConsistency check;
   const double d = 0.035;
-  const auto c = drive(check, {0.5, 0.02, d}, kBack, 20.0);
+  const auto c = drive(check, {0.5, 0.02, d}, kBack, 40.0);
   EXPECT_TRUE(c.valid);
   EXPECT_TRUE(c.exceeded);
   EXPECT_NEAR(c.angle, -d, 0.002);
@@ -84,10 +108,10 @@ TEST(MountCheck, ATurnedAndShiftedFrontLidarIsReported) {
 
 TEST(MountCheck, AShiftedBackLidarIsReportedByItsOffset) {
   nav::MountConsistency check;
-  const auto c = drive(check, kFront, {-0.5, 0.03, kPi}, 20.0);
+  const auto c = drive(check, kFront, {-0.5, 0.05, kPi}, 40.0);
   EXPECT_TRUE(c.exceeded);
   EXPECT_NEAR(c.angle, 0.0, 0.002);
-  EXPECT_NEAR(c.offset, 0.03, 0.002);
+  EXPECT_NEAR(c.offset, 0.05, 0.002);
 }
 
 TEST(MountCheck, NothingIsReportedBeforeOneTimeConstant) {
@@ -108,19 +132,19 @@ TEST(MountCheck, TurningPeriodsAreLeftOut) {
   nav::Motion spin;
   spin.dyaw = 0.2;  // 0.8 rad/s over a 0.25 s period
   spin.valid = true;
-  const auto c = drive(check, kFront, {-0.5, 0.05, kPi}, 20.0, 0.0, spin);
+  const auto c = drive(check, kFront, {-0.5, 0.05, kPi}, 40.0, 0.0, spin);
   EXPECT_EQ(c.pairs, 0u);
   EXPECT_EQ(c.observed, 0.0);
   EXPECT_FALSE(c.valid);
 }
 
 TEST(MountCheck, TheFilterFollowsAMountThatMoves) {
-  // A bump moves the back lidar by 3 cm: after three time constants the filter says so.
+  // A bump moves the back lidar by 5 cm: after three time constants the filter says so.
   nav::MountConsistency check;
-  drive(check, kFront, kBack, 20.0);
-  const auto c = drive(check, kFront, {-0.5, 0.03, kPi}, 30.0, 20.0);
+  drive(check, kFront, kBack, 40.0);
+  const auto c = drive(check, kFront, {-0.5, 0.05, kPi}, 90.0, 40.0);
   EXPECT_TRUE(c.exceeded);
-  EXPECT_NEAR(c.offset, 0.03, 0.03 * std::exp(-3.0) + 0.002);
+  EXPECT_NEAR(c.offset, 0.05, 0.05 * std::exp(-3.0) + 0.002);
 }
 
 }  // namespace

@@ -38,6 +38,7 @@ void MountConsistency::add(LidarId lidar, double stamp, const geometry::LineList
     geometry::Line robot;
     if (!LineFusion::transform(pose, in, fusion_.max_abs_slope, robot)) continue;
     if (std::abs(std::atan(robot.slope)) > params_.max_row_angle) continue;
+    if (robot.x_max - robot.x_min < params_.min_extent) continue;
     set.lines.push_back(robot);
   }
   sets_[static_cast<int>(lidar)].push_back(std::move(set));
@@ -47,7 +48,11 @@ const MountCheck& MountConsistency::close_window(double time, const Motion& moti
   const double dt = closed_once_ ? std::max(0.0, time - last_close_) : 0.0;
   last_close_ = time;
   closed_once_ = true;
-  std::vector<double> angles, offsets;
+  // Angles per side of the robot: each lidar sees the near face of the stems, which tilts a row's
+  // line toward the lidar at short range, by opposite angles for the front and the back lidar
+  // and for a row on the left and on the right (about 2 r / 3 m, 13 mrad for 2 cm stems). Only
+  // the mean of the two sides is free of it.
+  std::vector<double> left, right, offsets;
   const bool turning = motion.valid && dt > 0 && std::abs(motion.dyaw) > params_.max_turn_rate * dt;
   if (!turning) {
     for (const Set& front : sets_[0]) {
@@ -80,17 +85,17 @@ const MountCheck& MountConsistency::close_window(double time, const Motion& moti
         }
         if (best == back->lines.size()) continue;
         used[best] = 1;
-        angles.push_back(fa - std::atan(back->lines[best].slope));
+        (fo > 0 ? left : right).push_back(fa - std::atan(back->lines[best].slope));
         offsets.push_back(fo - back->lines[best].perpendicular_offset());
       }
     }
   }
   sets_[0].clear();
   sets_[1].clear();
-  state_.pairs = angles.size();
-  if (!angles.empty() && dt > 0) {
-    // The period's median: a weed line paired with a row now and then does not move it.
-    const double a = median(angles), o = median(offsets);
+  state_.pairs = offsets.size();
+  if (!left.empty() && !right.empty() && dt > 0) {
+    // Medians: a weed line paired with a row now and then does not move them.
+    const double a = 0.5 * (median(left) + median(right)), o = median(offsets);
     if (state_.observed == 0.0) {
       state_.angle = a;
       state_.offset = o;

@@ -19,15 +19,18 @@
 namespace engrais::navigation {
 
 struct MountCheckParams {
-  // Beyond these the disagreement is reported as exceeded. One degree between the lines of a
-  // row moves the fused row by 0.5 m x 1 deg = 9 mm at the robot centre and turns it by half a
-  // degree; two centimetres is about what made the robot run 1.2 cm off its lane centre and
-  // crush crops on engrais2 (a front lidar 2 cm and 2 deg off). Row noise after filtering is
-  // a few tenths of either.
-  double angle_threshold = 0.0175;  // rad, 1 deg
-  double offset_threshold = 0.02;   // m, at the robot centre
-  // The filter's time constant, counted over periods with shared rows only.
-  double time_constant = 10.0;  // s
+  // Beyond these the disagreement is reported as exceeded. Two centimetres and two degrees of a
+  // front lidar (the case) made the robot run 1.2 cm off its lane centre and crush crops
+  // on engrais2; with true mounts the filtered values wander by up to about 0.02 rad and 0.02 m
+  // on the paper fields (rows of jittered stems, a lidar seeing a row's first metres only).
+  double angle_threshold = 0.03;   // rad, 1.7 deg
+  double offset_threshold = 0.03;  // m, at the robot centre
+  // The filter's time constant, counted over periods with shared rows only (a 10 m lane gives
+  // about 40 s of them).
+  double time_constant = 30.0;  // s
+  // Lines shorter than this in the robot frame (a row's first or last metre) are not compared:
+  // their direction is poorly known.
+  double min_extent = 1.5;  // m
   // Periods that turn faster than this are left out: the two lidars' scans are not taken at
   // the same instant, and the rows' directions change between them.
   double max_turn_rate = 0.2;  // rad/s
