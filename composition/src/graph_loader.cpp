@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -189,7 +190,210 @@ TopicQos GraphSpec::qos_of(const std::string& topic) const {
   return it == topics.end() ? TopicQos{} : it->second.qos;
 }
 
-GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
+namespace {
+
+// A chain of overlays deeper than this is a loop or a mistake rather than a layout.
+constexpr std::size_t kMaxExtendsDepth = 8;
+
+void parse_graph_section(const std::string& file, const YAML::Node& graph, GraphSpec& g) {
+  only_keys(file, graph,
+            {"name", "seed", "clock", "duration", "domain_id", "discovery_server", "loopback_only"},
+            "'graph'");
+  if (graph["name"]) g.name = scalar<std::string>(file, graph["name"], "name");
+  if (graph["seed"]) g.seed = scalar<std::uint64_t>(file, graph["seed"], "seed");
+  if (graph["clock"]) {
+    const auto c = scalar<std::string>(file, graph["clock"], "clock");
+    if (c != "virtual" && c != "steady")
+      fail(file, graph["clock"], "clock must be 'virtual' or 'steady', got '" + c + "'");
+    g.clock = c == "virtual" ? ClockKind::kVirtual : ClockKind::kSteady;
+  }
+  if (graph["duration"]) {
+    const double d = scalar<double>(file, graph["duration"], "duration");
+    if (!(d > 0)) fail(file, graph["duration"], "duration must be a positive number of seconds");
+    try {
+      g.duration = from_seconds(d);
+    } catch (const std::out_of_range& e) {
+      fail(file, graph["duration"], std::string("duration: ") + e.what());
+    }
+  }
+  if (graph["domain_id"]) {
+    g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
+    // DDS maps a domain to UDP ports; above 232 the default port mapping overflows.
+    if (g.domain_id < 0 || g.domain_id > 232)
+      fail(file, graph["domain_id"], "domain_id must be in 0..232");
+  }
+  if (graph["discovery_server"]) {
+    g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
+  }
+  if (graph["loopback_only"])
+    g.loopback_only = scalar<bool>(file, graph["loopback_only"], "loopback_only");
+}
+
+std::vector<std::string> parse_hosts(const std::string& file, const YAML::Node& hosts) {
+  if (!hosts.IsSequence()) fail(file, hosts, "hosts must be a list of host names");
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (const auto& h : hosts) {
+    const auto name = scalar<std::string>(file, h, "host name");
+    if (!seen.insert(name).second) fail(file, h, "host '" + name + "' listed twice");
+    out.push_back(name);
+  }
+  return out;
+}
+
+void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& g,
+                  bool may_replace) {
+  if (!topics.IsMap())
+    fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
+  std::set<std::string> here;
+  for (const auto& kv : topics) {
+    const auto name = key_text(file, kv.first);
+    auto it = g.topics.find(name);
+    if (it != g.topics.end() && (!may_replace || here.count(name)))
+      fail(file, kv.first,
+           "topic '" + name + "' declared twice (first at " + it->second.origin + ")");
+    here.insert(name);
+    g.topics[name] = parse_topic(file, name, kv.second);
+  }
+}
+
+void append_components(const std::string& file, const YAML::Node& components, GraphSpec& g) {
+  if (!components.IsSequence()) fail(file, components, "components must be a list");
+  const std::set<std::string> host_set(g.hosts.begin(), g.hosts.end());
+  std::set<std::string> names;
+  for (const auto& c : g.components) names.insert(c.name);
+  for (const auto& node : components) {
+    ComponentSpec c = parse_component(file, node, host_set);
+    if (!names.insert(c.name).second)
+      fail(file, node["name"], "component name '" + c.name + "' used twice");
+    g.components.push_back(std::move(c));
+  }
+}
+
+std::string component_names(const GraphSpec& g) {
+  std::string out;
+  for (const auto& c : g.components) out += (out.empty() ? "" : ", ") + c.name;
+  return out;
+}
+
+// Merges an overlay's parameter values into a component's block: a map merges key by key into a
+// map of the base, anything else replaces the base's value. Every value taken from the overlay
+// is recorded with its file, so that a parameter error points into the file that set it.
+void merge_parameters(const std::string& file, YAML::Node base, const YAML::Node& overlay,
+                      const std::string& path, std::map<std::string, std::string>& files) {
+  std::set<std::string> seen;
+  for (const auto& kv : overlay) {
+    const auto key = key_text(file, kv.first);
+    if (!seen.insert(key).second) fail(file, kv.first, "parameter '" + key + "' given twice");
+    const std::string at_path = path.empty() ? key : path + "." + key;
+    // Looked up through a const node: yaml-cpp's non-const operator[] would add the key.
+    const YAML::Node existing = static_cast<const YAML::Node&>(base)[key];
+    if (kv.second.IsMap() && existing && existing.IsMap()) {
+      merge_parameters(file, existing, kv.second, at_path, files);
+    } else {
+      base[key] = kv.second;
+      files[at_path] = file;
+    }
+  }
+}
+
+GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
+                     std::vector<std::string>& chain);
+
+// An overlay: a base graph (`extends`, a path relative to the overlay) with its graph settings,
+// hosts, topics, component hosts (`place`) and parameter values changed, and components added,
+// so that a layout such as the simulation split over the robot's boards is written once, beside
+// the graph it splits, and follows every change of it.
+GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
+                        std::vector<std::string>& chain) {
+  only_keys(file, root,
+            {"extends", "graph", "hosts", "topics", "place", "parameters", "components"},
+            "a graph overlay");
+  const auto extends = scalar<std::string>(file, root["extends"], "extends");
+  if (extends.empty()) fail(file, root["extends"], "extends must name the base graph file");
+  namespace fs = std::filesystem;
+  fs::path base_path(extends);
+  if (base_path.is_relative()) base_path = fs::path(file).parent_path() / base_path;
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(base_path, ec);
+  const std::string key = ec ? base_path.lexically_normal().string() : canonical.string();
+  if (std::find(chain.begin(), chain.end(), key) != chain.end())
+    fail(file, root["extends"], "extends '" + extends + "' loops back to a graph being loaded");
+  if (chain.size() >= kMaxExtendsDepth)
+    fail(file, root["extends"],
+         "more than " + std::to_string(kMaxExtendsDepth) + " graphs extend one another");
+  std::ifstream in(base_path);
+  if (!in) fail(file, root["extends"], "cannot open base graph '" + base_path.string() + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  chain.push_back(key);
+  GraphSpec g = parse_text(text.str(), base_path.string(), chain);
+  chain.pop_back();
+  for (auto& c : g.components) {
+    if (c.parameters_file.empty()) c.parameters_file = g.file;
+  }
+  g.file = file;
+
+  if (root["graph"]) parse_graph_section(file, root["graph"], g);
+  if (root["hosts"]) g.hosts = parse_hosts(file, root["hosts"]);
+  const std::set<std::string> host_set(g.hosts.begin(), g.hosts.end());
+  const auto host_list = [&] {
+    std::string known;
+    for (const auto& h : g.hosts) known += (known.empty() ? "" : ", ") + h;
+    return known.empty() ? std::string("none declared") : known;
+  };
+  if (root["topics"]) parse_topics(file, root["topics"], g, true);
+  if (const auto place = root["place"]) {
+    if (!place.IsMap()) fail(file, place, "place must be a map component: host");
+    std::set<std::string> seen;
+    for (const auto& kv : place) {
+      const auto name = key_text(file, kv.first);
+      if (!seen.insert(name).second) fail(file, kv.first, "component '" + name + "' placed twice");
+      ComponentSpec* c = g.find_component(name);
+      if (!c)
+        fail(file, kv.first,
+             "place: the base graph has no component '" + name +
+                 "' (components: " + component_names(g) + ")");
+      const auto host = scalar<std::string>(file, kv.second, "host");
+      if (!host_set.count(host))
+        fail(file, kv.second,
+             "component '" + name + "' placed on unknown host '" + host +
+                 "' (hosts: " + host_list() + ")");
+      c->host = host;
+    }
+  }
+  // A host list given or changed here must still hold every host the base's components name.
+  for (const auto& c : g.components) {
+    if (!c.host.empty() && !host_set.count(c.host))
+      throw GraphError(file + ": component '" + c.name + "' (" + c.origin + ") is on host '" +
+                       c.host + "', which is not a host of this graph (hosts: " + host_list() +
+                       "); place it on one");
+  }
+  if (const auto parameters = root["parameters"]) {
+    if (!parameters.IsMap())
+      fail(file, parameters, "parameters must be a map component: {parameter: value}");
+    std::set<std::string> seen;
+    for (const auto& kv : parameters) {
+      const auto name = key_text(file, kv.first);
+      if (!seen.insert(name).second)
+        fail(file, kv.first, "parameters of component '" + name + "' given twice");
+      ComponentSpec* c = g.find_component(name);
+      if (!c)
+        fail(file, kv.first,
+             "parameters: the base graph has no component '" + name +
+                 "' (components: " + component_names(g) + ")");
+      if (kv.second.IsNull()) continue;
+      if (!kv.second.IsMap()) fail(file, kv.second, "parameters of '" + name + "' must be a map");
+      if (!c->parameters || !c->parameters.IsMap()) c->parameters = YAML::Node(YAML::NodeType::Map);
+      merge_parameters(file, c->parameters, kv.second, "", c->parameter_files);
+    }
+  }
+  if (root["components"]) append_components(file, root["components"], g);
+  return g;
+}
+
+GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
+                     std::vector<std::string>& chain) {
   require_utf8(yaml_text, file);
   YAML::Node root;
   try {
@@ -199,75 +403,28 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root || !root.IsMap()) throw GraphError(file + ": a graph file must be a YAML map");
+  if (root["extends"]) return parse_overlay(file, root, chain);
   only_keys(file, root, {"graph", "hosts", "topics", "components"}, "the graph file");
 
   GraphSpec g;
   g.file = file;
-  if (const auto graph = root["graph"]) {
-    only_keys(
-        file, graph,
-        {"name", "seed", "clock", "duration", "domain_id", "discovery_server", "loopback_only"},
-        "'graph'");
-    if (graph["name"]) g.name = scalar<std::string>(file, graph["name"], "name");
-    if (graph["seed"]) g.seed = scalar<std::uint64_t>(file, graph["seed"], "seed");
-    if (graph["clock"]) {
-      const auto c = scalar<std::string>(file, graph["clock"], "clock");
-      if (c != "virtual" && c != "steady")
-        fail(file, graph["clock"], "clock must be 'virtual' or 'steady', got '" + c + "'");
-      g.clock = c == "virtual" ? ClockKind::kVirtual : ClockKind::kSteady;
-    }
-    if (graph["duration"]) {
-      const double d = scalar<double>(file, graph["duration"], "duration");
-      if (!(d > 0)) fail(file, graph["duration"], "duration must be a positive number of seconds");
-      try {
-        g.duration = from_seconds(d);
-      } catch (const std::out_of_range& e) {
-        fail(file, graph["duration"], std::string("duration: ") + e.what());
-      }
-    }
-    if (graph["domain_id"]) {
-      g.domain_id = scalar<int>(file, graph["domain_id"], "domain_id");
-      // DDS maps a domain to UDP ports; above 232 the default port mapping overflows.
-      if (g.domain_id < 0 || g.domain_id > 232)
-        fail(file, graph["domain_id"], "domain_id must be in 0..232");
-    }
-    if (graph["discovery_server"]) {
-      g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
-    }
-    if (graph["loopback_only"])
-      g.loopback_only = scalar<bool>(file, graph["loopback_only"], "loopback_only");
-  }
-  std::set<std::string> host_set;
-  if (const auto hosts = root["hosts"]) {
-    if (!hosts.IsSequence()) fail(file, hosts, "hosts must be a list of host names");
-    for (const auto& h : hosts) {
-      const auto name = scalar<std::string>(file, h, "host name");
-      if (!host_set.insert(name).second) fail(file, h, "host '" + name + "' listed twice");
-      g.hosts.push_back(name);
-    }
-  }
-  if (const auto topics = root["topics"]) {
-    if (!topics.IsMap())
-      fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
-    for (const auto& kv : topics) {
-      const auto name = key_text(file, kv.first);
-      if (auto it = g.topics.find(name); it != g.topics.end())
-        fail(file, kv.first,
-             "topic '" + name + "' declared twice (first at " + it->second.origin + ")");
-      g.topics[name] = parse_topic(file, name, kv.second);
-    }
-  }
+  if (const auto graph = root["graph"]) parse_graph_section(file, graph, g);
+  if (const auto hosts = root["hosts"]) g.hosts = parse_hosts(file, hosts);
+  if (const auto topics = root["topics"]) parse_topics(file, topics, g, false);
   const auto components = root["components"];
   if (!components) throw GraphError(file + ": the graph has no 'components' list");
-  if (!components.IsSequence()) fail(file, components, "components must be a list");
-  std::set<std::string> names;
-  for (const auto& node : components) {
-    ComponentSpec c = parse_component(file, node, host_set);
-    if (!names.insert(c.name).second)
-      fail(file, node["name"], "component name '" + c.name + "' used twice");
-    g.components.push_back(std::move(c));
-  }
+  append_components(file, components, g);
   return g;
+}
+
+}  // namespace
+
+GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
+  std::vector<std::string> chain;
+  std::error_code ec;
+  const auto canonical = std::filesystem::weakly_canonical(file, ec);
+  chain.push_back(ec ? file : canonical.string());
+  return parse_text(yaml_text, file, chain);
 }
 
 GraphSpec load_graph(const std::filesystem::path& path) {

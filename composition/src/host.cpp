@@ -20,8 +20,9 @@ std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpe
   // A component without a parameters block has no position of its own in the file; its
   // messages then point at the component ("file:line:col" of its name) instead.
   const bool placed = spec.parameters && !spec.parameters.Mark().is_null();
-  config.parameters = Parameters(spec.parameters, placed ? graph.file : spec.origin,
-                                 "component '" + spec.name + "'");
+  const std::string& file = spec.parameters_file.empty() ? graph.file : spec.parameters_file;
+  config.parameters = Parameters(spec.parameters, placed ? file : spec.origin,
+                                 "component '" + spec.name + "'", spec.parameter_files);
   config.remaps = spec.remaps;
   config.remap_origins = spec.remap_origins;
   config.graph_seed = graph.seed;

@@ -15,6 +15,9 @@ struct Parameters::State {
   YAML::Node node;
   std::string file;
   std::string where;
+  // Files of values set elsewhere, by dotted path from the component's block; shared by children.
+  std::shared_ptr<const std::map<std::string, std::string>> value_files;
+  std::string path;  // this block's dotted path, "" for the component's block
   mutable std::set<std::string> used;
   mutable std::vector<Parameters> children;
 };
@@ -69,6 +72,26 @@ Parameters::Parameters(const YAML::Node& node, std::string file, std::string whe
   }
 }
 
+Parameters::Parameters(const YAML::Node& node, std::string file, std::string where,
+                       std::map<std::string, std::string> value_files)
+    : Parameters(node, std::move(file), std::move(where)) {
+  if (!value_files.empty())
+    state_->value_files =
+        std::make_shared<const std::map<std::string, std::string>>(std::move(value_files));
+}
+
+std::string Parameters::file_of(std::string_view key) const {
+  if (!state_->value_files) return state_->file;
+  std::string path = state_->path + std::string(key);
+  for (;;) {
+    if (auto it = state_->value_files->find(path); it != state_->value_files->end())
+      return it->second;
+    const auto dot = path.rfind('.');
+    if (dot == std::string::npos) return state_->file;
+    path.resize(dot);
+  }
+}
+
 Parameters::~Parameters() = default;
 Parameters::Parameters(const Parameters&) = default;
 Parameters& Parameters::operator=(const Parameters&) = default;
@@ -103,8 +126,8 @@ std::vector<std::string> Parameters::keys() const {
 void Parameters::fail(std::string_view key, std::string_view what) const {
   const YAML::Node value = state_->node[std::string(key)];
   const YAML::Mark mark = value ? value.Mark() : state_->node.Mark();
-  throw GraphError(location(state_->file, mark) + ": " + state_->where + ": parameter '" +
-                   std::string(key) + "': " + std::string(what));
+  throw GraphError(location(value ? file_of(key) : state_->file, mark) + ": " + state_->where +
+                   ": parameter '" + std::string(key) + "': " + std::string(what));
 }
 
 template <class T>
@@ -155,8 +178,10 @@ Parameters Parameters::child(std::string_view key) const {
   state_->used.insert(std::string(key));
   const YAML::Node value = state_->node[std::string(key)];
   if (value && !value.IsNull() && !value.IsMap()) fail(key, "expected a map of key: value");
-  Parameters sub(value ? value : YAML::Node(YAML::NodeType::Map), state_->file,
+  Parameters sub(value ? value : YAML::Node(YAML::NodeType::Map), file_of(key),
                  state_->where + " > " + std::string(key));
+  sub.state_->value_files = state_->value_files;
+  sub.state_->path = state_->path + std::string(key) + ".";
   state_->children.push_back(sub);
   return sub;
 }
@@ -167,13 +192,15 @@ void Parameters::check_all_used() const {
     const auto key = key_text(state_->file, state_->where, kv.first);
     // yaml-cpp keeps both entries of a repeated key; the second would be silently ignored.
     if (!seen.insert(key).second) {
-      throw GraphError(location(state_->file, kv.first.Mark()) + ": " + state_->where +
+      throw GraphError(location(file_of(key), kv.first.Mark()) + ": " + state_->where +
                        ": parameter '" + key + "' given twice");
     }
     if (!state_->used.count(key)) {
       std::string known;
       for (const auto& k : state_->used) known += (known.empty() ? "" : ", ") + k;
-      throw GraphError(location(state_->file, kv.first.Mark()) + ": " + state_->where +
+      // A key that a graph overlay added has no position of its own; its value has.
+      const YAML::Mark mark = kv.first.Mark().is_null() ? kv.second.Mark() : kv.first.Mark();
+      throw GraphError(location(file_of(key), mark) + ": " + state_->where +
                        ": unknown parameter '" + key + "'" +
                        (known.empty() ? std::string(" (this component takes no parameters)")
                                       : " (known: " + known + ")"));

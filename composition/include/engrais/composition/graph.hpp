@@ -33,6 +33,11 @@ struct ComponentSpec {
   std::string type;
   std::string host;  // empty: every host (only allowed in single-process graphs)
   YAML::Node parameters;
+  // The file that the parameter block's positions refer to when it is not the graph's own (a
+  // component of an overlay's base graph); empty: GraphSpec::file.
+  std::string parameters_file;
+  // Parameter values that an overlay set, by dotted path ("fsm.lanes"), with the overlay's file.
+  std::map<std::string, std::string> parameter_files;
   std::map<std::string, std::string> remaps;
   std::map<std::string, std::string> remap_origins;  // port -> "file:line:col" of its key
   std::string origin;
@@ -56,6 +61,11 @@ struct GraphSpec {
 };
 
 // Parses a graph file; every structural mistake is a GraphError "file:line:col: what".
+// A file with an `extends: BASE.yaml` key is an overlay of that graph (a path relative to the
+// overlay): its `graph` keys, `hosts` list and `topics` entries replace the base's, `place`
+// (component: host) moves components to hosts, `parameters` (component: {key: value}) merges
+// values into the components' blocks (maps key by key), and `components` adds components. The
+// result's `file` is the overlay; the base's components keep their own origins.
 GraphSpec load_graph(const std::filesystem::path& path);
 GraphSpec parse_graph(const std::string& yaml_text, const std::string& file_label);
 

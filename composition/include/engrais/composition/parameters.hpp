@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -21,6 +22,10 @@ class Parameters {
   Parameters();  // an empty block
   // `where` names the block in messages, e.g. "graph.yaml: component 'filter_front'".
   Parameters(const YAML::Node& node, std::string file, std::string where);
+  // As above, with values that came from other files (a graph overlay's), by dotted path
+  // ("fsm.lanes"); a path also covers the values nested under it.
+  Parameters(const YAML::Node& node, std::string file, std::string where,
+             std::map<std::string, std::string> value_files);
   ~Parameters();
   Parameters(const Parameters&);
   Parameters& operator=(const Parameters&);
@@ -49,6 +54,8 @@ class Parameters {
   const std::string& where() const;
 
  private:
+  std::string file_of(std::string_view key) const;  // the file that set this key's value
+
   struct State;
   std::shared_ptr<State> state_;
 };
