@@ -16,12 +16,19 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <mutex>
 #include <vector>
 
+#include "engrais/composition/clock_offset.hpp"
 #include "engrais/composition/dds_loopback.hpp"
 #include "engrais/composition/error.hpp"
+#include "engrais/composition/stamp_shift.hpp"
 
 namespace engrais::composition {
 
@@ -39,38 +46,6 @@ void apply_qos(Qos& q, const TopicQos& qos) {
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = qos.depth;
 }
-
-class ReaderListener final : public dds::DataReaderListener {
- public:
-  ReaderListener(Topic& topic, dds::TypeSupport type, rtps::GuidPrefix_t own_prefix)
-      : topic_(&topic), type_(std::move(type)), own_prefix_(own_prefix) {}
-
-  void on_data_available(dds::DataReader* reader) override {
-    dds::SampleInfo info;
-    void* data = type_->createData();
-    while (reader->take_next_sample(data, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == own_prefix_)
-        continue;
-      auto type = type_;
-      std::shared_ptr<const void> message(
-          data, [type](const void* p) { type->deleteData(const_cast<void*>(p)); });
-      topic_->deliver_local(message);
-      data = type_->createData();
-    }
-    type_->deleteData(data);
-  }
-
-  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
-    matched.store(static_cast<std::size_t>(s.current_count));
-  }
-
-  std::atomic<std::size_t> matched{0};
-
- private:
-  Topic* topic_;
-  dds::TypeSupport type_;
-  rtps::GuidPrefix_t own_prefix_;
-};
 
 class WriterListener final : public dds::DataWriterListener {
  public:
@@ -100,13 +75,161 @@ class DiscoveryLogger final : public dds::DomainParticipantListener {
   void on_participant_discovery(dds::DomainParticipant*,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
     if (info.status != rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    {
+      std::lock_guard lock(mutex_);
+      names_[info.info.m_guid.guidPrefix] = info.info.m_participantName.c_str();
+    }
     logger_.info("discovered participant '" + std::string(info.info.m_participantName.c_str()) +
                  "'; metatraffic locators: " + describe(info.info.metatraffic_locators) +
                  "; data locators: " + describe(info.info.default_locators));
   }
 
+  std::string name_of(const rtps::GuidPrefix_t& prefix) const {
+    std::lock_guard lock(mutex_);
+    const auto it = names_.find(prefix);
+    return it == names_.end() ? std::string("an undiscovered participant") : "'" + it->second + "'";
+  }
+
  private:
   Logger logger_;
+  mutable std::mutex mutex_;
+  std::map<rtps::GuidPrefix_t, std::string> names_;
+};
+
+Time to_time(const rtps::Time_t& t) {
+  return Time(t.to_ns());
+}
+
+// The clock of each remote participant against this host's, from its samples' source stamps
+// (clock_offset.hpp). Beyond the budget it is logged as a warning with the offset measured, and
+// the stamps of its messages are moved into this host's clock, so that staleness checks (the
+// selector's max_message_age) judge the data's age rather than the boards' disagreement. Called
+// on Fast DDS threads: its logger reads no graph clock.
+class ClockWatch {
+ public:
+  ClockWatch(std::shared_ptr<LogSink> sink, const DiscoveryLogger& names)
+      : logger_("dds", nullptr, std::move(sink)), names_(names) {}
+
+  // The shift that carries the stamps of this sample into this host's clock: zero within the
+  // budget.
+  Duration observe(const rtps::GuidPrefix_t& writer, Time source, Time reception,
+                   const std::string& topic) {
+    std::lock_guard lock(mutex_);
+    Entry& e = entries_[writer];
+    e.estimator.add(source, reception);
+    const Duration min_delay = *e.estimator.min_delay();
+    const bool over = min_delay > kClockOffsetBudget || min_delay < -kClockOffsetBudget;
+    const auto seconds = [](Duration d) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%.3f", std::abs(to_seconds(d)));
+      return std::string(text);
+    };
+    if (over && (!e.warned || min_delay - e.reported > kClockOffsetBudget ||
+                 e.reported - min_delay > kClockOffsetBudget)) {
+      logger_.warn("the clock of " + names_.name_of(writer) + " is " + seconds(min_delay) + " s " +
+                   (min_delay > Duration{0} ? "behind" : "ahead of") +
+                   " this host's (smallest delay of its samples on " + topic + ", budget " +
+                   seconds(kClockOffsetBudget) +
+                   " s); its stamps are moved into this host's clock. Keep the boards' clocks "
+                   "together (chrony or NTP)");
+      e.warned = true;
+      e.reported = min_delay;
+    } else if (!over && e.warned) {
+      logger_.info("the clock of " + names_.name_of(writer) + " is back within " +
+                   seconds(kClockOffsetBudget) + " s of this host's (" + seconds(min_delay) +
+                   " s)");
+      e.warned = false;
+    }
+    return over ? min_delay : Duration{0};
+  }
+
+ private:
+  struct Entry {
+    ClockOffsetEstimator estimator;
+    bool warned = false;
+    Duration reported{0};
+  };
+  Logger logger_;
+  const DiscoveryLogger& names_;
+  std::mutex mutex_;
+  std::map<rtps::GuidPrefix_t, Entry> entries_;
+};
+
+class ReaderListener final : public dds::DataReaderListener {
+ public:
+  ReaderListener(Topic& topic, dds::TypeSupport type, rtps::GuidPrefix_t own_prefix,
+                 ClockWatch& clocks)
+      : topic_(&topic),
+        type_(std::move(type)),
+        own_prefix_(own_prefix),
+        clocks_(&clocks),
+        shift_(stamp_shift_for(topic.type_name())) {}
+
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    void* data = type_->createData();
+    while (reader->take_next_sample(data, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == own_prefix_)
+        continue;
+      record_delay(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns());
+      const Duration shift = clocks_->observe(info.sample_identity.writer_guid().guidPrefix,
+                                              to_time(info.source_timestamp),
+                                              to_time(info.reception_timestamp), topic_->name());
+      if (shift != Duration{0} && shift_) shift_(data, shift);
+      auto type = type_;
+      std::shared_ptr<const void> message(
+          data, [type](const void* p) { type->deleteData(const_cast<void*>(p)); });
+      topic_->deliver_local(message);
+      data = type_->createData();
+    }
+    type_->deleteData(data);
+  }
+
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
+    matched.store(static_cast<std::size_t>(s.current_count));
+  }
+
+  std::atomic<std::size_t> matched{0};
+
+  const std::string& topic_name() const { return topic_->name(); }
+
+  // "N samples, p50 ..., p99 ..., max ..." of the delays recorded so far, or "" when none.
+  std::string delay_summary() const {
+    std::vector<std::int64_t> d;
+    {
+      std::lock_guard lock(mutex_);
+      d = delays_ns_;
+    }
+    if (d.empty()) return {};
+    std::sort(d.begin(), d.end());
+    const auto at = [&](double q) {
+      return static_cast<double>(
+                 d[static_cast<std::size_t>(q * static_cast<double>(d.size() - 1))]) *
+             1e-6;
+    };
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "%zu samples, p50 %.3f ms, p99 %.3f ms, min %.3f ms, max %.3f ms", d.size(),
+                  at(0.5), at(0.99), at(0.0), at(1.0));
+    return text;
+  }
+
+ private:
+  // Writer's source stamp to this reader's reception stamp: both are the hosts' real-time clocks,
+  // so this is the hop's latency when the clocks agree (always within one machine).
+  void record_delay(std::int64_t ns) {
+    constexpr std::size_t kMaxKept = 1u << 18;  // a bound on memory for a long run
+    std::lock_guard lock(mutex_);
+    if (delays_ns_.size() < kMaxKept) delays_ns_.push_back(ns);
+  }
+
+  mutable std::mutex mutex_;
+  std::vector<std::int64_t> delays_ns_;
+  Topic* topic_;
+  dds::TypeSupport type_;
+  rtps::GuidPrefix_t own_prefix_;
+  ClockWatch* clocks_;
+  StampShift shift_;
 };
 
 rtps::Locator_t parse_server(const std::string& text) {
@@ -133,6 +256,7 @@ rtps::Locator_t parse_server(const std::string& text) {
 struct DdsBridge::Impl {
   Logger logger;
   DiscoveryLogger discovery_logger;
+  ClockWatch clocks;
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
@@ -144,7 +268,7 @@ struct DdsBridge::Impl {
   std::vector<dds::DataReader*> readers;
 
   Impl(const DdsSettings& s, std::shared_ptr<LogSink> sink, const Clock& clock)
-      : logger("dds", &clock, sink), discovery_logger(sink) {
+      : logger("dds", &clock, sink), discovery_logger(sink), clocks(sink, discovery_logger) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     // The default QoS honours FASTRTPS_DEFAULT_PROFILES_FILE and ROS_DISCOVERY_SERVER.
     factory->load_profiles();
@@ -164,6 +288,12 @@ struct DdsBridge::Impl {
     if (s.loopback_only || env_flag(kLoopbackEnv)) {
       restrict_to_loopback(pqos);
       logger.info("loopback only: UDPv4 on 127.0.0.1, unicast discovery");
+    } else if (const char* address = std::getenv(kInterfaceEnv); address && *address) {
+      restrict_to_address(pqos, address);
+      logger.info(std::string("interface only: UDPv4 on ") + address + ", no multicast" +
+                  (s.discovery_server.empty() && !std::getenv("ROS_DISCOVERY_SERVER")
+                       ? "; without a discovery server no peer is found"
+                       : ""));
     }
     check_loopback_requirement(pqos, s.participant_name);
     // Participant discovery is reported whatever the mask; the mask keeps the endpoints' own
@@ -179,6 +309,12 @@ struct DdsBridge::Impl {
 
   ~Impl() {
     if (!participant) return;
+    for (const auto& l : reader_listeners) {
+      const std::string summary = l->delay_summary();
+      if (!summary.empty())
+        logger.info("hop delay of " + l->topic_name() +
+                    " (writer's source stamp to reception): " + summary);
+    }
     participant->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   }
@@ -229,8 +365,8 @@ void DdsBridge::import_topic(Topic& topic, const TopicQos& qos) {
   auto [dds_topic, type] = impl_->topic_for(topic);
   dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
   apply_qos(rq, qos);
-  auto listener =
-      std::make_unique<ReaderListener>(topic, type, impl_->participant->guid().guidPrefix);
+  auto listener = std::make_unique<ReaderListener>(
+      topic, type, impl_->participant->guid().guidPrefix, impl_->clocks);
   dds::DataReader* reader = impl_->subscriber->create_datareader(dds_topic, rq, listener.get());
   if (!reader) throw std::runtime_error("Fast DDS: cannot create a reader for " + topic.name());
   impl_->readers.push_back(reader);

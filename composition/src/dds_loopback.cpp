@@ -60,6 +60,26 @@ void restrict_to_loopback(dds::DomainParticipantQos& qos) {
   wire.default_unicast_locator_list.push_back(loopback_locator());
 }
 
+void restrict_to_address(dds::DomainParticipantQos& qos, const std::string& ipv4) {
+  rtps::Locator_t locator;
+  if (!rtps::IPLocator::setIPv4(locator, ipv4) || !rtps::IPLocator::isIPv4(ipv4))
+    throw GraphError(std::string(kInterfaceEnv) + "='" + ipv4 + "' is not an IPv4 address");
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  // Fast DDS sends to a peer on one of this machine's own addresses (a discovery server beside
+  // the host) through 127.0.0.1, so loopback must stay allowed; nothing announces it.
+  udp->interfaceWhiteList = {ipv4, kLoopback};
+  qos.transport().use_builtin_transports = false;
+  qos.transport().user_transports = {udp};
+  auto& wire = qos.wire_protocol();
+  wire.builtin.metatrafficMulticastLocatorList.clear();
+  wire.builtin.metatrafficUnicastLocatorList.clear();
+  wire.builtin.metatrafficUnicastLocatorList.push_back(locator);
+  wire.builtin.initialPeersList.clear();
+  wire.default_multicast_locator_list.clear();
+  wire.default_unicast_locator_list.clear();
+  wire.default_unicast_locator_list.push_back(locator);
+}
+
 std::vector<std::string> loopback_violations(const dds::DomainParticipantQos& qos) {
   std::vector<std::string> out;
   if (qos.transport().use_builtin_transports) out.push_back("the built-in transports are on");

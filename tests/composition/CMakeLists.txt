@@ -6,6 +6,8 @@ add_executable(engrais_composition_tests
   executor_test.cpp
   parameters_test.cpp
   graph_test.cpp
+  graph_overlay_test.cpp
+  clock_offset_test.cpp
   data_path_test.cpp
   bad_input_test.cpp
   dds_loopback_test.cpp)
@@ -39,3 +41,17 @@ elseif(ENGRAIS_SANITIZE MATCHES "address")
 endif()
 gtest_discover_tests(engrais_composition_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 60 LABELS integration ENVIRONMENT "${integration_env}")
+
+# The navigation graph split as on the robot (launch_cfg/sim_split.yaml), one process per host, in
+# network namespaces of its own when run as root with `ip` (else on loopback); then the same with
+# two boards' clocks 2 s off (libfaketime). About a minute of real driving each.
+if(ENGRAIS_FAST_DISCOVERY_SERVER)
+  foreach(variant plain skew)
+    add_test(NAME split_navigation_${variant}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/split_navigation.sh $<TARGET_FILE:engrais-host>
+                     ${ENGRAIS_FAST_DISCOVERY_SERVER} ${ENGRAIS_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/split_navigation_${variant} auto ${variant})
+    set_tests_properties(split_navigation_${variant} PROPERTIES LABELS "integration;split"
+                         TIMEOUT 180 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()

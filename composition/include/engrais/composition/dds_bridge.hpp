@@ -9,6 +9,12 @@
 
 namespace engrais::composition {
 
+// A remote host's clock further than this from this host's (estimated from its samples' source
+// stamps, clock_offset.hpp) is logged as a warning with the offset, and its messages' header
+// stamps are moved into this host's clock. An NTP-kept LAN is within milliseconds; the
+// selector's staleness limit (max_message_age) is 0.5 s.
+inline constexpr Duration kClockOffsetBudget = std::chrono::milliseconds(50);
+
 struct DdsSettings {
   int domain_id = 0;
   std::string participant_name;

@@ -17,12 +17,25 @@ inline constexpr const char* kLoopbackEnv = "ENGRAIS_DDS_LOOPBACK";
 // suite sets it, so that a test that forgets the restriction fails instead of reaching the LAN).
 inline constexpr const char* kRequireLoopbackEnv = "ENGRAIS_DDS_REQUIRE_LOOPBACK";
 
+// Set to an IPv4 address of this machine, every participant is restricted to it: UDPv4 through
+// that interface (and loopback, for peers on this machine), no multicast, no shared memory (which
+// would cross network namespaces), so discovery needs a discovery server. For a board on several
+// networks, and for the tests that run each host in a network namespace of its own.
+// ENGRAIS_DDS_LOOPBACK wins when both are set.
+inline constexpr const char* kInterfaceEnv = "ENGRAIS_DDS_INTERFACE";
+
 // Whether `name` is set to a value other than empty or "0".
 bool env_flag(const char* name);
 
 // Replaces the participant's transports and locators by UDPv4 on 127.0.0.1 with unicast
 // discovery (initial peer 127.0.0.1). Discovery-server settings already in `qos` are kept.
 void restrict_to_loopback(eprosima::fastdds::dds::DomainParticipantQos& qos);
+
+// Replaces the participant's transports and locators by UDPv4 on `ipv4` (announced) and
+// 127.0.0.1 (for peers on this machine), without multicast and without initial peers. Throws
+// GraphError when `ipv4` is not an IPv4 address.
+void restrict_to_address(eprosima::fastdds::dds::DomainParticipantQos& qos,
+                         const std::string& ipv4);
 
 // What in `qos` could reach beyond loopback (empty: nothing).
 std::vector<std::string> loopback_violations(

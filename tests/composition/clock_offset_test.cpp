@@ -1,0 +1,56 @@
+// The clock offset estimate that the DDS bridge warns about and corrects stamps with.
+#include <gtest/gtest.h>
+
+#include "engrais/composition/clock_offset.hpp"
+#include "engrais/composition/stamp_shift.hpp"
+#include "engrais/msgs/messages.hpp"
+
+namespace engrais::composition {
+namespace {
+
+Time at(double s) {
+  return Time(from_seconds(s));
+}
+
+TEST(ClockOffsetEstimator, SmallestDelayOfTheWindowIsTheOffset) {
+  ClockOffsetEstimator e(from_seconds(5.0));
+  EXPECT_FALSE(e.min_delay().has_value());
+  // The sender's clock 2 s behind: every delay is 2 s plus a latency of 1 to 9 ms.
+  for (int i = 0; i < 100; ++i) {
+    const double sent = 1000.0 + 0.04 * i;
+    e.add(at(sent - 2.0), at(sent + 0.001 + 0.008 * ((i * 7) % 10) / 9.0));
+  }
+  ASSERT_TRUE(e.min_delay().has_value());
+  EXPECT_NEAR(to_seconds(*e.min_delay()), 2.001, 1e-6);
+  EXPECT_EQ(e.samples(), 100u);
+}
+
+TEST(ClockOffsetEstimator, FollowsAClockSteppedEitherWay) {
+  ClockOffsetEstimator e(from_seconds(5.0));
+  for (int i = 0; i <= 50; ++i) e.add(at(100.0 + 0.1 * i + 2.0), at(100.0 + 0.1 * i));
+  EXPECT_NEAR(to_seconds(*e.min_delay()), -2.0, 1e-9);  // the sender 2 s ahead
+  // Stepped back to agree: the delays grow, so the old minimum holds for one window...
+  for (int i = 1; i <= 40; ++i) e.add(at(105.0 + 0.1 * i), at(105.0 + 0.1 * i + 0.001));
+  EXPECT_NEAR(to_seconds(*e.min_delay()), -2.0, 1e-9);
+  // ...and is forgotten after it.
+  for (int i = 41; i <= 60; ++i) e.add(at(105.0 + 0.1 * i), at(105.0 + 0.1 * i + 0.001));
+  EXPECT_NEAR(to_seconds(*e.min_delay()), 0.001, 1e-9);
+  // Stepped forward again: followed at once.
+  e.add(at(111.1 + 3.0), at(111.1));
+  EXPECT_NEAR(to_seconds(*e.min_delay()), -3.0, 1e-9);
+}
+
+TEST(StampShift, MovesTheHeaderStampOfTypesWithAHeader) {
+  const StampShift shift = stamp_shift_for("engrais_msgs/msg/LineSet");
+  ASSERT_NE(shift, nullptr);
+  engrais_msgs::msg::LineSet lines;
+  lines.header().stamp(to_stamp(at(10.25)));
+  shift(&lines, from_seconds(-2.5));
+  EXPECT_EQ(from_stamp(lines.header().stamp()), at(7.75));
+  EXPECT_NE(stamp_shift_for("sensor_msgs/msg/LaserScan"), nullptr);
+  EXPECT_EQ(stamp_shift_for("geometry_msgs/msg/Pose2D"), nullptr);  // no header
+  EXPECT_EQ(stamp_shift_for("no/msg/Such"), nullptr);
+}
+
+}  // namespace
+}  // namespace engrais::composition
