@@ -117,7 +117,10 @@ class ClockWatch {
     std::lock_guard lock(mutex_);
     Entry& e = entries_[writer];
     e.estimator.add(source, reception);
-    const Duration min_delay = *e.estimator.min_delay();
+    // Until it has an estimate (at start, after a gap) the last correction stands.
+    const std::optional<Duration> estimate = e.estimator.min_delay();
+    if (!estimate) return e.correction;
+    const Duration min_delay = *estimate;
     const bool over = min_delay > kClockOffsetBudget || min_delay < -kClockOffsetBudget;
     const auto seconds = [](Duration d) {
       char text[32];
@@ -140,7 +143,8 @@ class ClockWatch {
                    " s)");
       e.warned = false;
     }
-    return over ? min_delay : Duration{0};
+    e.correction = over ? min_delay : Duration{0};
+    return e.correction;
   }
 
  private:
@@ -148,6 +152,7 @@ class ClockWatch {
     ClockOffsetEstimator estimator;
     bool warned = false;
     Duration reported{0};
+    Duration correction{0};
   };
   Logger logger_;
   const DiscoveryLogger& names_;

@@ -16,13 +16,13 @@ TEST(ClockOffsetEstimator, SmallestDelayOfTheWindowIsTheOffset) {
   ClockOffsetEstimator e(from_seconds(5.0));
   EXPECT_FALSE(e.min_delay().has_value());
   // The sender's clock 2 s behind: every delay is 2 s plus a latency of 1 to 9 ms.
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 200; ++i) {
     const double sent = 1000.0 + 0.04 * i;
     e.add(at(sent - 2.0), at(sent + 0.001 + 0.008 * ((i * 7) % 10) / 9.0));
   }
   ASSERT_TRUE(e.min_delay().has_value());
   EXPECT_NEAR(to_seconds(*e.min_delay()), 2.001, 1e-6);
-  EXPECT_EQ(e.samples(), 100u);
+  EXPECT_EQ(e.samples(), 200u);
 }
 
 TEST(ClockOffsetEstimator, FollowsAClockSteppedEitherWay) {
@@ -38,6 +38,20 @@ TEST(ClockOffsetEstimator, FollowsAClockSteppedEitherWay) {
   // Stepped forward again: followed at once.
   e.add(at(111.1 + 3.0), at(111.1));
   EXPECT_NEAR(to_seconds(*e.min_delay()), -3.0, 1e-9);
+}
+
+// A writer replaying its history to a reader that just matched, or after an outage: late samples
+// that no clock explains. No estimate comes of them, only of a whole window of steady samples.
+TEST(ClockOffsetEstimator, AReplayedBacklogIsNotTakenForAClockOffset) {
+  ClockOffsetEstimator e(from_seconds(5.0), from_seconds(1.0));
+  for (int i = 0; i < 100; ++i) e.add(at(10.0 + 0.01 * i), at(12.0 + 0.001 * i));  // 2 s late
+  EXPECT_FALSE(e.min_delay().has_value());
+  for (int i = 0; i <= 60; ++i) e.add(at(12.2 + 0.1 * i - 0.001), at(12.2 + 0.1 * i));
+  ASSERT_TRUE(e.min_delay().has_value());
+  EXPECT_NEAR(to_seconds(*e.min_delay()), 0.001, 1e-6);
+  // An outage of 3 s, then the backlog again: no estimate until a window has passed anew.
+  for (int i = 0; i < 30; ++i) e.add(at(18.3 + 0.1 * i), at(21.3 + 0.001 * i));
+  EXPECT_FALSE(e.min_delay().has_value());
 }
 
 TEST(StampShift, MovesTheHeaderStampOfTypesWithAHeader) {

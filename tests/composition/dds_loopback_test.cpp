@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "engrais/composition/error.hpp"
@@ -28,6 +29,25 @@ TEST(DdsLoopback, DefaultQosReachesBeyondLoopbackAndTheRestrictionFixesIt) {
   EXPECT_TRUE(left.empty()) << left.front();
   EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficMulticastLocatorList.empty());
   EXPECT_FALSE(qos.wire_protocol().builtin.initialPeersList.empty());
+}
+
+// ENGRAIS_DDS_INTERFACE: one address announced, UDPv4 only (no shared memory across network
+// namespaces), no multicast, no initial peer; loopback allowed for a peer on the same machine.
+TEST(DdsInterface, RestrictsToOneAddressWithoutMulticastOrSharedMemory) {
+  dds::DomainParticipantQos qos = default_qos();
+  restrict_to_address(qos, "10.213.77.4");
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  ASSERT_EQ(qos.transport().user_transports.size(), 1u);
+  const auto& wire = qos.wire_protocol();
+  EXPECT_TRUE(wire.builtin.metatrafficMulticastLocatorList.empty());
+  EXPECT_TRUE(wire.default_multicast_locator_list.empty());
+  EXPECT_TRUE(wire.builtin.initialPeersList.empty());
+  ASSERT_EQ(wire.default_unicast_locator_list.size(), 1u);
+  EXPECT_EQ(
+      eprosima::fastrtps::rtps::IPLocator::toIPv4string(*wire.default_unicast_locator_list.begin()),
+      "10.213.77.4");
+  EXPECT_THROW(restrict_to_address(qos, "central"), GraphError);
+  EXPECT_THROW(restrict_to_address(qos, "10.1.2"), GraphError);
 }
 
 TEST(DdsLoopback, RequirementRefusesAnUnrestrictedQosNamingIt) {
