@@ -1,6 +1,10 @@
 // engrais::MotorBridge: one Ez-Wheel on a serial port (seed 6.2/6.3). Takes the wheel's share of
 // /wheels/command, holds it (zero-order hold) and resends it every 20 ms, stops the wheel when the
 // heartbeat is silent or in emergency or the command is stale, and publishes the wheel's status.
+// A serial port that is absent at start (a board boots before its USB adapter) or fails later is
+// reopened without ending the host, first after reopen_period, then twice as long each time up to
+// reopen_max_period; meanwhile no command reaches the wheel, which stops by its own timeout.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -52,6 +56,10 @@ class MotorBridgeComponent final : public composition::Component {
     p.check(ezwheel::is_supported_baud(baud_), "baud", "unsupported baud rate");
     frame_id_ = p.get<std::string>("frame_id", wheel_ + "_wheel");
     io_period_ = seconds_param(p, "io_period", std::chrono::milliseconds(5));
+    reopen_period_ = p.get_seconds("reopen_period", 1.0, 3600.0);
+    reopen_max_period_ = p.get_seconds("reopen_max_period", 8.0, 3600.0);
+    p.check(reopen_max_period_ >= reopen_period_, "reopen_max_period",
+            "must be at least reopen_period");
     p.check(io_period_ <= config_.response_timeout, "io_period",
             "must not exceed response_timeout");
     status_ = context.publisher<engrais_msgs::msg::WheelStatus>("status");
@@ -66,20 +74,14 @@ class MotorBridgeComponent final : public composition::Component {
   }
 
   void start() override {
-    try {
-      channel_ = std::make_unique<ezwheel::PosixSerial>(device_, baud_);
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(context_.origin() + ": component '" + context_.name() + "' (" +
-                               wheel_ + " wheel): " + e.what());
-    }
-    link_ = std::make_unique<ezwheel::WheelLink>(*channel_, config_);
+    retry_delay_ = reopen_period_;
+    open(context_.now());
     timer_ = context_.timer(io_period_, [this] { tick(); });
-    context_.logger().info() << wheel_ << " wheel on " << device_ << " at " << baud_ << " baud";
   }
 
   void stop() override {
-    if (!link_) return;
     context_.cancel_timer(timer_);
+    if (!link_) return;
     try {  // leave the wheel at rest rather than at its last speed until its own 100 ms timeout
       channel_->write(ezwheel::make_velocity_request(link_->session(), 0.0, true));
     } catch (const std::runtime_error& e) {
@@ -90,12 +92,53 @@ class MotorBridgeComponent final : public composition::Component {
   }
 
  private:
+  // Opens the port and starts a session; on failure schedules the next attempt. The first failure
+  // of a run is a warning, then a reminder every tenth, so that an absent port does not flood.
+  void open(composition::Time now) {
+    try {
+      channel_ = std::make_unique<ezwheel::PosixSerial>(device_, baud_);
+    } catch (const std::runtime_error& e) {
+      closed(now, std::string("cannot open the serial port: ") + e.what(), false);
+      return;
+    }
+    link_ = std::make_unique<ezwheel::WheelLink>(*channel_, config_);
+    context_.logger().info() << wheel_ << " wheel on " << device_ << " at " << baud_ << " baud"
+                             << (failures_ > 0
+                                     ? " after " + std::to_string(failures_) + " failed attempts"
+                                     : std::string());
+    failures_ = 0;
+    retry_delay_ = reopen_period_;
+  }
+
+  void closed(composition::Time now, const std::string& why, bool was_open) {
+    link_.reset();
+    channel_.reset();
+    ++failures_;
+    if (was_open || failures_ == 1) {
+      context_.logger().warn() << wheel_ << " wheel " << (was_open ? "lost" : "unavailable") << ": "
+                               << why << "; retrying in " << retry_delay_
+                               << " s, then backing off to every " << reopen_max_period_ << " s";
+    } else if (failures_ % 10 == 0) {
+      context_.logger().warn() << wheel_ << " wheel still unavailable after " << failures_
+                               << " attempts: " << why;
+    }
+    next_open_ = now + composition::from_seconds(retry_delay_);
+    retry_delay_ = std::min(2 * retry_delay_, reopen_max_period_);
+  }
+
   void tick() {
     const auto now = context_.now();
+    if (!link_) {
+      if (now >= next_open_) open(now);
+      if (!link_) return;
+    }
     try {
       link_->update(now);
     } catch (const std::runtime_error& e) {
-      context_.logger().error() << e.what();
+      // Only the serial port throws here (the protocol's own failures are events): the adapter
+      // is gone or broken, so it is closed and reopened.
+      closed(now, e.what(), true);
+      return;
     }
     for (const auto& line : link_->take_events()) repeats_.warn(wheel_ + ": " + line);
     repeats_.flush();
@@ -123,6 +166,11 @@ class MotorBridgeComponent final : public composition::Component {
   int baud_ = 115200;
   std::string frame_id_;
   safety::Duration io_period_{};
+  double reopen_period_ = 1.0;
+  double reopen_max_period_ = 8.0;
+  double retry_delay_ = 1.0;
+  std::uint64_t failures_ = 0;  // since the port was last opened
+  composition::Time next_open_{};
   composition::Publisher<engrais_msgs::msg::WheelStatus> status_;
   std::unique_ptr<ezwheel::ByteChannel> channel_;
   std::unique_ptr<ezwheel::WheelLink> link_;

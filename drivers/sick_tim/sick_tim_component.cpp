@@ -1,8 +1,11 @@
 // engrais::SickTim: a SICK TiM lidar over TCP in CoLa B. start() connects and subscribes to scan
 // events; a short timer then reads the socket without blocking, reassembles frames and publishes
 // each LMDscandata telegram as a LaserScan, stamped from the scanner's clock; a scan that arrived
-// more than a scan period late is dropped. Corrupt frames are logged and skipped; a dropped
-// connection is retried every reconnect_period.
+// more than a scan period late is dropped. Corrupt frames are logged and skipped. A scanner that is
+// not there at start (a board boots before its sensors) or that drops later is retried without
+// blocking, first after reconnect_period, then twice as long each time up to reconnect_max_period;
+// the component never fails on it, and logs each change of the link's state.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -31,6 +34,9 @@ class SickTimComponent final : public composition::Component {
     poll_period_ = p.get_seconds("poll_period", 0.005, 0.05);
     connect_timeout_ = p.get_seconds("connect_timeout", 3.0, 60.0);
     reconnect_period_ = p.get_seconds("reconnect_period", 1.0, 3600.0);
+    reconnect_max_period_ = p.get_seconds("reconnect_max_period", 8.0, 3600.0);
+    p.check(reconnect_max_period_ >= reconnect_period_, "reconnect_max_period",
+            "must be at least reconnect_period");
     conversion_.range_min = p.get<double>("range_min", conversion_.range_min);
     conversion_.range_max = p.get<double>("range_max", conversion_.range_max);
     p.check(conversion_.range_min >= 0.0 && conversion_.range_max > conversion_.range_min,
@@ -42,13 +48,9 @@ class SickTimComponent final : public composition::Component {
 
   void start() override {
     client_ = std::make_unique<sick_tim::TcpClient>(host_, port_);
-    try {
-      client_->connect(std::chrono::milliseconds(static_cast<int>(connect_timeout_ * 1000)));
-      on_connected();
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(context_.origin() + ": component '" + context_.name() +
-                               "': SICK TiM at " + e.what());
-    }
+    retry_delay_ = reconnect_period_;
+    next_reconnect_ = context_.now();  // the first attempt at the first poll
+    context_.logger().info() << "connecting to the SICK TiM at " << client_->endpoint();
     timer_ = context_.timer(composition::from_seconds(poll_period_), [this] { poll(); });
   }
 
@@ -75,7 +77,32 @@ class SickTimComponent final : public composition::Component {
     if (send_start_) {
       for (const auto& c : sick_tim::start_commands()) client_->send(c);
     }
-    context_.logger().info() << "connected to " << client_->endpoint();
+    context_.logger().info() << "connected to " << client_->endpoint()
+                             << (failures_ > 0
+                                     ? " after " + std::to_string(failures_) + " failed attempts"
+                                     : std::string());
+    failures_ = 0;
+    retry_delay_ = reconnect_period_;
+  }
+
+  // Closes the link and schedules the next attempt: the first failure of a run of them is a
+  // warning, the others are counted (a reminder every tenth) so that an absent scanner does not
+  // flood the log.
+  void on_failure(const std::string& why, composition::Time now) {
+    const bool was_connected = client_->state() == sick_tim::TcpClient::State::kConnected;
+    client_->close();
+    ++failures_;
+    if (was_connected || failures_ == 1) {
+      context_.logger().warn() << "SICK TiM " << (was_connected ? "lost" : "unreachable") << ": "
+                               << why << "; retrying in " << retry_delay_
+                               << " s, then backing off to every " << reconnect_max_period_
+                               << " s (no scans meanwhile)";
+    } else if (failures_ % 10 == 0) {
+      context_.logger().warn() << "SICK TiM still unreachable after " << failures_
+                               << " attempts: " << why;
+    }
+    next_reconnect_ = now + composition::from_seconds(retry_delay_);
+    retry_delay_ = std::min(2 * retry_delay_, reconnect_max_period_);
   }
 
   void poll() {
@@ -84,11 +111,17 @@ class SickTimComponent final : public composition::Component {
       using State = sick_tim::TcpClient::State;
       if (client_->state() == State::kClosed) {
         if (now < next_reconnect_) return;
-        next_reconnect_ = now + composition::from_seconds(reconnect_period_);
+        connect_started_ = now;
         client_->begin_connect();
       }
       if (client_->state() == State::kConnecting) {
-        if (!client_->finish_connect(std::chrono::milliseconds(0))) return;
+        if (!client_->finish_connect(std::chrono::milliseconds(0))) {
+          // An absent host answers nothing at all: give up this attempt after connect_timeout.
+          if (now - connect_started_ > composition::from_seconds(connect_timeout_))
+            throw std::runtime_error(client_->endpoint() + ": no answer within " +
+                                     std::to_string(connect_timeout_) + " s");
+          return;
+        }
         on_connected();
       }
       // Bounded per tick so a flood cannot starve the executor's other callbacks.
@@ -98,9 +131,7 @@ class SickTimComponent final : public composition::Component {
         parser_.feed(std::span(buffer_.data(), n));
       }
     } catch (const std::runtime_error& e) {
-      context_.logger().warn() << e.what() << "; retrying every " << reconnect_period_ << " s";
-      client_->close();
-      next_reconnect_ = now + composition::from_seconds(reconnect_period_);
+      on_failure(e.what(), now);
     }
     while (auto payload = parser_.next()) handle(*payload, now);
     for (const auto& e : parser_.take_errors()) drop(e);
@@ -162,6 +193,10 @@ class SickTimComponent final : public composition::Component {
   double poll_period_ = 0.005;
   double connect_timeout_ = 3.0;
   double reconnect_period_ = 1.0;
+  double reconnect_max_period_ = 8.0;
+  double retry_delay_ = 1.0;
+  std::uint64_t failures_ = 0;  // since the last connection
+  composition::Time connect_started_{};
   bool send_start_ = true;
   sick_tim::ScanConversion conversion_;
   composition::Publisher<sensor_msgs::msg::LaserScan> publisher_;

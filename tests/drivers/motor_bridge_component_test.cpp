@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <thread>
 
@@ -119,19 +121,40 @@ TEST(MotorBridgeComponent, DrivesTheSimulatedWheelThroughASerialPort) {
   EXPECT_EQ(wheel.last_velocity(), 0);
 }
 
-TEST(MotorBridgeComponent, MissingDeviceIsAClearError) {
+// A board boots before its USB serial adapter: start() does not fail, the missing port is named in
+// a warning and reopened with a growing delay, and the wheel is driven once the port appears.
+TEST(MotorBridgeComponent, MissingDeviceIsRetriedUntilItAppears) {
+  Pty pty;
+  testing::FakeEzWheel wheel;
+  const std::filesystem::path device =
+      std::filesystem::temp_directory_path() / ("engrais_ttyUSB_" + std::to_string(::getpid()));
+  std::filesystem::remove(device);
   testing::ComponentRig rig;
-  auto bridge =
-      rig.make("engrais::MotorBridge", "motor_right",
-               "{wheel: right, forward_is_clockwise: true, device: /nonexistent/ttyUSB7}");
-  try {
-    bridge->start();
-    FAIL() << "no throw";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'/nonexistent/ttyUSB7'"), std::string::npos) << what;
-    EXPECT_NE(what.find("motor_right"), std::string::npos) << what;
+  std::vector<WheelStatus> statuses;
+  rig.context("central").subscribe<WheelStatus>(
+      "/wheels/right/status",
+      [&](const std::shared_ptr<const WheelStatus>& m) { statuses.push_back(*m); });
+  auto bridge = rig.make("engrais::MotorBridge", "motor_right",
+                         "{wheel: right, forward_is_clockwise: true, device: " + device.string() +
+                             ", reopen_period: 0.05, reopen_max_period: 0.2}",
+                         {{"status", "/wheels/right/status"}});
+  ASSERT_NO_THROW(bridge->start());
+  rig.run_for(milliseconds(700));
+  EXPECT_TRUE(rig.log->contains("right wheel unavailable: cannot open the serial port: "));
+  EXPECT_TRUE(rig.log->contains(device.string()));
+  EXPECT_TRUE(rig.log->contains("retrying in 0.05 s, then backing off to every 0.2 s"));
+  EXPECT_TRUE(statuses.empty());
+
+  std::filesystem::create_symlink(pty.slave, device);  // the adapter is plugged in
+  for (int i = 0; i < 400 && statuses.empty(); ++i) {
+    rig.run_for(milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
+    pty.serve(wheel);
   }
+  bridge->stop();
+  std::filesystem::remove(device);
+  EXPECT_FALSE(statuses.empty());
+  EXPECT_TRUE(rig.log->contains("right wheel on " + device.string() + " at 115200 baud after "));
 }
 
 TEST(MotorBridgeComponent, ParametersAreChecked) {

@@ -26,13 +26,16 @@ using sensor_msgs::msg::LaserScan;
 // uneven chunks and closes. With `hold_at`, it stops after that many bytes until release().
 class ReplayServer {
  public:
-  explicit ReplayServer(std::vector<std::uint8_t> stream, std::size_t hold_at = SIZE_MAX)
+  explicit ReplayServer(std::vector<std::uint8_t> stream, std::size_t hold_at = SIZE_MAX,
+                        std::uint16_t port = 0)
       : stream_(std::move(stream)), hold_at_(hold_at) {
     listener_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const int yes = 1;
+    ::setsockopt(listener_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = 0;  // any free port
+    a.sin_port = htons(port);  // 0: any free port
     if (::bind(listener_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
         ::listen(listener_, 1) != 0) {
       throw std::runtime_error("replay server: cannot listen on 127.0.0.1");
@@ -194,8 +197,16 @@ TEST(SickTimComponent, ScansHeldUpOnTheWayAreDroppedNotStampedNow) {
   EXPECT_TRUE(rig.log->contains("and 14 late scans"));
 }
 
-TEST(SickTimComponent, ConnectionFailureNamesTheScanner) {
-  // A port nobody listens on: bind one, then close it.
+std::string log_text(const composition::MemorySink& log) {
+  std::string text;
+  for (const auto& e : log.entries()) text += e.source + ": " + e.text + "\n";
+  return text;
+}
+
+// A board boots before its scanner: start() does not fail, the absent scanner is named once in a
+// warning and retried with a growing delay, and its scans flow as soon as it answers.
+TEST(SickTimComponent, AbsentScannerIsRetriedUntilItAppears) {
+  // A port nobody listens on yet: bind one, then close it.
   const int s = ::socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
@@ -203,21 +214,38 @@ TEST(SickTimComponent, ConnectionFailureNamesTheScanner) {
   ::bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
   socklen_t len = sizeof a;
   ::getsockname(s, reinterpret_cast<sockaddr*>(&a), &len);
-  const int port = ntohs(a.sin_port);
+  const std::uint16_t port = ntohs(a.sin_port);
   ::close(s);
 
   testing::ComponentRig rig;
-  auto lidar =
-      rig.make("engrais::SickTim", "lidar_front",
-               "{host: 127.0.0.1, port: " + std::to_string(port) + ", connect_timeout: 0.5}");
-  try {
-    lidar->start();
-    FAIL() << "no throw";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("lidar_front"), std::string::npos) << what;
-    EXPECT_NE(what.find("127.0.0.1:" + std::to_string(port)), std::string::npos) << what;
+  std::vector<std::shared_ptr<const LaserScan>> scans;
+  rig.context("listener")
+      .subscribe<LaserScan>("/front/scan",
+                            [&](const std::shared_ptr<const LaserScan>& m) { scans.push_back(m); });
+  auto lidar = rig.make("engrais::SickTim", "lidar_front",
+                        "{host: 127.0.0.1, port: " + std::to_string(port) +
+                            ", connect_timeout: 0.5, reconnect_period: 0.05, "
+                            "reconnect_max_period: 0.2}",
+                        {{"scan", "/front/scan"}});
+  ASSERT_NO_THROW(lidar->start());
+  rig.run_for(std::chrono::milliseconds(700));  // attempts at 0, 0.05, 0.15, 0.35, 0.55 s
+  EXPECT_TRUE(rig.log->contains("SICK TiM unreachable: 127.0.0.1:" + std::to_string(port)))
+      << log_text(*rig.log);
+  EXPECT_TRUE(rig.log->contains("retrying in 0.05 s, then backing off to every 0.2 s"));
+  EXPECT_TRUE(scans.empty());
+
+  auto stream = capture();
+  const auto ack = sick_tim::encode_command("sEA LMDscandata \x01");
+  stream.insert(stream.begin(), ack.begin(), ack.end());
+  ReplayServer server(stream, SIZE_MAX, port);  // the scanner comes up
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (scans.empty() && std::chrono::steady_clock::now() < deadline) {
+    rig.run_for(std::chrono::milliseconds(5));
   }
+  lidar->stop();
+  EXPECT_FALSE(scans.empty()) << log_text(*rig.log);
+  EXPECT_TRUE(rig.log->contains("connected to 127.0.0.1:" + std::to_string(port) + " after "))
+      << log_text(*rig.log);
 }
 
 TEST(SickTimComponent, RequiresAHost) {
