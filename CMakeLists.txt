@@ -53,3 +53,20 @@ endif()
 # configuration, which they find relative to themselves (composition/data_path.hpp).
 install(TARGETS engrais-host engrais-sim engrais-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY launch_cfg DESTINATION ${CMAKE_INSTALL_DATADIR}/engrais)
+install(PROGRAMS composition/app/engrais-launch DESTINATION ${CMAKE_INSTALL_BINDIR})
+# systemd units in lib/systemd/system of the prefix (`systemctl link` them, or copy them to
+# /etc/systemd/system), written at install time so that they name the prefix actually used.
+find_program(ENGRAIS_DISCOVERY_SERVER_PROGRAM fast-discovery-server)
+if(NOT ENGRAIS_DISCOVERY_SERVER_PROGRAM)
+  set(ENGRAIS_DISCOVERY_SERVER_PROGRAM /usr/bin/fast-discovery-server)
+endif()
+install(CODE "
+  set(ENGRAIS_INSTALL_BIN \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}\")
+  set(ENGRAIS_INSTALL_DATA \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/engrais\")
+  set(ENGRAIS_DISCOVERY_SERVER \"${ENGRAIS_DISCOVERY_SERVER_PROGRAM}\")
+  foreach(unit engrais@.service engrais-discovery-server.service)
+    set(to \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/\${unit}\")
+    message(STATUS \"Installing: \${to}\")
+    configure_file(\"${PROJECT_SOURCE_DIR}/systemd/\${unit}.in\" \"\${to}\" @ONLY)
+  endforeach()
+")

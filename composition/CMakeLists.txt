@@ -29,3 +29,6 @@ set_property(SOURCE src/data_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 find_package(CLI11 REQUIRED)
 add_executable(engrais-host app/engrais_host.cpp)
 target_link_libraries(engrais-host PRIVATE engrais::composition engrais::recording engrais_components engrais_drivers CLI11::CLI11 engrais_warnings)
+
+# engrais-launch (a script): every host of a graph as its own engrais-host, beside it in bin/.
+configure_file(app/engrais-launch ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/engrais-launch COPYONLY)

@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
   bool list = false;
   bool data_dir = false;
   bool check = false;
+  bool list_hosts = false;
   bool verbose = false;
   app.add_option("-g,--graph", graph_path, "graph file (YAML)");
   app.add_option("--host", host_name, "run only the components of this host");
@@ -100,6 +101,8 @@ int main(int argc, char** argv) {
   app.add_flag("--check", check,
                "build every component of every host without starting any, report mistakes "
                "and exit (0: valid)");
+  app.add_flag("--list-hosts", list_hosts,
+               "print the graph's hosts, one a line, and exit (for engrais-launch and scripts)");
   app.add_flag("-v,--verbose", verbose, "log debug messages");
   engrais::recording::RecordReplayOptions record_replay;
   app.add_option("--record", record_replay.record,
@@ -142,6 +145,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (list_hosts) {
+      for (const auto& h : load_graph(graph_path).hosts) std::cout << h << "\n";
+      return 0;
+    }
     if (check) {
       const GraphSpec graph = load_graph(graph_path);
       const GraphCheck result = check_graph(graph, !graph.hosts.empty());

@@ -55,3 +55,10 @@ if(ENGRAIS_FAST_DISCOVERY_SERVER)
                          TIMEOUT 180 SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+
+# engrais-launch on the demo graph: bad input, prefixed output, every host stopped on SIGTERM.
+add_test(NAME engrais_launch
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh
+                 ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/engrais-launch ${ENGRAIS_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/engrais_launch)
+set_tests_properties(engrais_launch PROPERTIES LABELS integration TIMEOUT 90)
