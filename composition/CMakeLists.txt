@@ -12,7 +12,8 @@ add_library(engrais_composition STATIC
   src/pacer.cpp
   src/parameters.cpp
   src/registry.cpp
-  src/repeat_limited_log.cpp)
+  src/repeat_limited_log.cpp
+  src/stamp_shift.cpp)
 add_library(engrais::composition ALIAS engrais_composition)
 target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps Threads::Threads
@@ -28,3 +29,6 @@ set_property(SOURCE src/data_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 find_package(CLI11 REQUIRED)
 add_executable(engrais-host app/engrais_host.cpp)
 target_link_libraries(engrais-host PRIVATE engrais::composition engrais::recording engrais_components engrais_drivers CLI11::CLI11 engrais_warnings)
+
+# engrais-launch (a script): every host of a graph as its own engrais-host, beside it in bin/.
+configure_file(app/engrais-launch ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/engrais-launch COPYONLY)
