@@ -1,7 +1,6 @@
 add_library(engrais_navigation
   src/control_cycle.cpp
   src/control_inputs.cpp
-  src/drive_guard.cpp
   src/fsm.cpp
   src/fusion.cpp
   src/fusion_consistency.cpp
@@ -16,5 +15,5 @@ add_library(engrais_navigation
 add_library(engrais::navigation ALIAS engrais_navigation)
 target_include_directories(engrais_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_navigation
-  PUBLIC engrais::geometry engrais::obstacle
+  PUBLIC engrais::geometry
   PRIVATE PkgConfig::FUZZYLITE engrais_warnings)
