@@ -23,4 +23,3 @@ place:
   selector: central
   fuzzy: central
   fsm: central
-  obstacles: central
