@@ -129,9 +129,9 @@ StateMachine::StateMachine(FsmParams params) : params_(std::move(params)) {
         "overrun_factor >= 1)");
 }
 
-bool StateMachine::usable(const Selection& sel) const {
+bool StateMachine::estimate_within(const Selection& sel, double sigma) {
   if (sel.status == TrackStatus::Initialising || !sel.estimate.valid ||
-      !(sel.estimate.centre_sigma <= params_.stop_sigma))
+      !(sel.estimate.centre_sigma <= sigma))
     return false;
   // A corrupt row makes the whole selection suspect: hold still rather than trust the rest.
   for (const auto& s : sel.lines)
@@ -139,13 +139,12 @@ bool StateMachine::usable(const Selection& sel) const {
   return true;
 }
 
+bool StateMachine::usable(const Selection& sel) const {
+  return estimate_within(sel, params_.stop_sigma);
+}
+
 bool StateMachine::creep_allowed(const Selection& sel) const {
-  if (sel.status == TrackStatus::Initialising || !sel.estimate.valid ||
-      !(sel.estimate.centre_sigma <= params_.blind_sigma))
-    return false;
-  for (const auto& s : sel.lines)
-    if (s.found && (!std::isfinite(s.line.slope) || !std::isfinite(s.line.intercept))) return false;
-  return true;
+  return estimate_within(sel, params_.blind_sigma);
 }
 
 bool StateMachine::creep_blocked(const Selection& sel, FsmOutput& out) const {

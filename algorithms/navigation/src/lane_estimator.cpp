@@ -55,10 +55,9 @@ double LaneEstimator::predict(Belief& b, const Motion& m) const {
     b.p[1][1] += params_.unknown_motion_angle * params_.unknown_motion_angle;
     return 0.0;
   }
-  const double ca = std::cos(b.x[1]), sa = std::sin(b.x[1]);
   // Jacobian of c' with respect to alpha; c' does not depend on c otherwise than 1:1.
-  const double j = ca * m.dx + sa * m.dy;
-  b.x[0] += sa * m.dx - ca * m.dy;
+  const double j = std::cos(b.x[1]) * m.dx + std::sin(b.x[1]) * m.dy;
+  b.x[0] = offset_after(b.x[0], b.x[1], m);
   b.x[1] -= m.dyaw;
   // P' = F P F^T + Q with F = [[1, j], [0, 1]].
   const double p00 = b.p[0][0] + 2.0 * j * b.p[0][1] + j * j * b.p[1][1];

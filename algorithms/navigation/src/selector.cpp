@@ -92,10 +92,7 @@ void Selector::apply_motion(const Motion& m) {
     slot.line = moved;
   }
   // The lane centre and field angle the continuity gate compares against move the same way.
-  if (last_angle_ && last_centre_) {
-    const double ca = std::cos(*last_angle_), sa = std::sin(*last_angle_);
-    *last_centre_ += sa * m.dx - ca * m.dy;
-  }
+  if (last_angle_ && last_centre_) *last_centre_ = offset_after(*last_centre_, *last_angle_, m);
   if (last_angle_) *last_angle_ -= m.dyaw;
   unmatched_distance_ += m.distance;
   unmatched_turn_ += std::abs(m.dyaw);
@@ -125,7 +122,8 @@ void Selector::initialise(const geometry::LineList& c) {
     ++aligned;
     auto& m = l.perpendicular_offset() > 0.0 ? max_left : max_right;
     m = std::max(m, l.support);
-    headings.emplace_back(std::atan(l.slope), static_cast<double>(std::max<std::size_t>(l.support, 1)));
+    headings.emplace_back(std::atan(l.slope),
+                          static_cast<double>(std::max<std::size_t>(l.support, 1)));
   }
   sel_.init_heading =
       headings.empty() ? std::numeric_limits<double>::quiet_NaN() : weighted_median(headings);

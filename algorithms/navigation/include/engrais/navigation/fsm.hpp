@@ -212,6 +212,8 @@ class StateMachine {
   void go(FsmState next, double time, const std::string& why, FsmOutput& out);
   void enter_stop(FsmState stop, FsmState pending, double time, const std::string& why,
                   FsmOutput& out);
+  // A tracking selection with a valid estimate within `sigma` and no corrupt row.
+  static bool estimate_within(const Selection& sel, double sigma);
   bool usable(const Selection& sel) const;
   // Usable only for creeping: above stop_sigma, within blind_sigma.
   bool creep_allowed(const Selection& sel) const;

@@ -5,6 +5,7 @@
 // where they were, and the lane estimate knows how much it drifts meanwhile.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <deque>
 #include <optional>
@@ -24,6 +25,13 @@ struct Motion {
 
 // Composition: `a` followed by `b` (b expressed in the frame reached after a).
 Motion compose(const Motion& a, const Motion& b);
+
+// A line's perpendicular offset `centre` (robot frame, rows at `angle`) seen after the robot
+// moved by m's translation: c' = c + sin(angle) dx - cos(angle) dy (the turn changes the angle,
+// angle' = angle - dyaw, not the offset).
+inline double offset_after(double centre, double angle, const Motion& m) {
+  return centre + std::sin(angle) * m.dx - std::cos(angle) * m.dy;
+}
 
 struct OdometryParams {
   double wheel_separation = 0.55;  // m, between the two contact points
