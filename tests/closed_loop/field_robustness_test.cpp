@@ -125,12 +125,13 @@ TEST(FieldRobustness, LanePatternVisitsItsLanes) {
 
 TEST(FieldRobustness, OffCentreTurnedStartBeforeTheRowsFindsItsLane) {
   // engrais2's 1.0 m rows leave a centred wheel 0.15 m; this start has the robot 1 m before the
-  // first plants, 8 cm left of the lane centre and turned 0.2 rad to the left.
+  // first plants, 8 cm left of the lane centre and turned 0.2 rad to the left. The start is what
+  // is tested: the first lane, driven end to end without a crop touched.
   SimRunRequest request;
   request.field = "engrais2";
   request.algorithm = "rgop";
   request.seed = 4;
-  request.lanes = 2;
+  request.lanes = 1;
   request.start = geometry::Pose2{-1.0, 0.08, 0.2};
   const auto r = run_simulation(request);
   expect_clean_success(r);

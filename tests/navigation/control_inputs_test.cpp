@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_helpers.hpp"
 
 namespace nav = engrais::navigation;
@@ -48,6 +50,25 @@ TEST(ControlInputs, ShortFarSegmentsWeighLess) {
   EXPECT_GT(nav::offset_weight(through), 50.0 * nav::offset_weight(far));
   EXPECT_GT(nav::slope_weight(through), 100.0 * nav::slope_weight(far));
   EXPECT_GT(nav::slope_weight(far), 0.0);
+}
+
+TEST(ControlInputs, RowsSeenOnlyAheadAreExtrapolatedWithTheCommonSlope) {
+  // Before the rows: a lane row seen 2-4 m ahead, truly at +0.5 m and parallel to the robot
+  // (slope 0), fitted 0.05 rad off. Its own slope carries that error back to the robot (0.15 m
+  // from the segment's centre); the common slope of the rows in view carries less.
+  const auto left = navtest::line(std::tan(0.05), 0.5 - 3.0 * std::tan(0.05), 2.0, 4.0, 20);
+  EXPECT_NEAR(left.perpendicular_offset(), 0.35, 0.01);
+  const double common = std::tan(0.0125);  // what the support weights give: 1 part in 4
+  // Through the segment's centre (3 m, 0.5 m) with the common slope: 3 * 0.0125 m off.
+  EXPECT_NEAR(nav::offset_with_slope(left, common), 0.5 - 3.0 * common, 1e-3);
+  EXPECT_LT(std::abs(nav::offset_with_slope(left, common) - 0.5),
+            0.3 * std::abs(left.perpendicular_offset() - 0.5));
+  // A line through the robot keeps its own offset, whatever the slope given.
+  const auto through = navtest::line(0.1, 0.4, -2.0, 2.0);
+  EXPECT_DOUBLE_EQ(nav::offset_with_slope(through, 0.0), through.perpendicular_offset());
+  // So does one without extent (a predicted line).
+  EXPECT_DOUBLE_EQ(nav::offset_with_slope(navtest::line(0.1, 0.4, 0.0, 0.0), 0.0),
+                   navtest::line(0.1, 0.4).perpendicular_offset());
 }
 
 }  // namespace

@@ -84,7 +84,14 @@ void drive(Driver& d, S stop_at) {
   out = d.step(lane(-6, -1, 0.0, 0.3));
   ASSERT_EQ(out.state, S::AngularStop);
   EXPECT_EQ(out.lane, 1u);
-  ASSERT_EQ(d.until_change(lane(-6, -1, 0.0, 0.3)).state, S::Backward);
+  // The merge leaves the robot turned by 0.3 rad: it aligns with the rows before entering.
+  out = d.until_change(lane(-6, -1, 0.0, 0.3));
+  ASSERT_EQ(out.state, S::EntryBack) << out.reason;
+  EXPECT_NE(out.reason.find("turning along them"), std::string::npos) << out.reason;
+  out = d.step(lane(-6, -1, 0.0, 0.1));
+  EXPECT_LT(out.command.left, 0.0);  // counter-clockwise: the rows' angle falls toward 0
+  ASSERT_EQ(d.step(lane(-6, -1, 0.0, 0.01)).state, S::AngularStop);
+  ASSERT_EQ(d.until_change(lane(-6, -1, 0.0, 0.01)).state, S::Backward);
   if (at(S::Backward)) return;
   out = d.step(lane(-6, 1, 0.0, 0.05));
   EXPECT_LT(out.command.left, -0.05);
@@ -108,7 +115,9 @@ void drive(Driver& d, S stop_at) {
   EXPECT_GT(out.command.left, 0.0);  // clockwise back
   out = d.step(lane(1, 6, 0.0, -0.3));
   ASSERT_EQ(out.state, S::AngularStop);
-  ASSERT_EQ(d.until_change(lane(1, 6, 0.0, -0.3)).state, S::Forward);
+  ASSERT_EQ(d.until_change(lane(1, 6, 0.0, -0.3)).state, S::EntryBack);
+  ASSERT_EQ(d.step(lane(1, 6, 0.0, -0.01)).state, S::AngularStop);
+  ASSERT_EQ(d.until_change(lane(1, 6, 0.0, -0.01)).state, S::Forward);
   EXPECT_EQ(d.fsm.lane(), 2u);
 }
 

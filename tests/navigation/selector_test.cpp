@@ -197,6 +197,23 @@ TEST(Selector, ALoneLineThatMovesTheLaneByHalfASpacingIsHeldOff) {
   EXPECT_EQ(s.update(far).found_count, 4u);
 }
 
+TEST(Selector, InitialisesFromBeforeTheRowsOnTheRowsNotTheirExtrapolations) {
+  // 2.4 m before the first plants and turned 0.14 rad: the lane rows (1 m apart, at +0.52 and
+  // -0.49 m) are seen only 2.3-4.2 m ahead, and findlines fitted the left one twice with
+  // slopes 0.2 rad apart. Judged at the robot, one of those fits and the right row look like a
+  // lane 0.66 m wide; judged where the plants are, the lane is about 1 m wide.
+  const double a = std::tan(0.143), xc = 3.25;
+  const auto through = [&](double slope, double y) { return y - slope * xc; };
+  const double yl = a * xc + 0.52, yr = a * xc - 0.49;
+  const engrais::geometry::LineList seen{line(0.057, through(0.057, yl), 2.3, 4.2, 20),
+                                         line(0.218, through(0.218, yl), 2.3, 4.2, 18),
+                                         line(0.113, through(0.113, yr), 2.3, 4.2, 35)};
+  nav::Selector s;
+  for (int i = 0; i < 10; ++i) s.update(seen);
+  ASSERT_EQ(s.selection().status, nav::TrackStatus::Tracking) << s.init_note();
+  EXPECT_NEAR(s.selection().row_spacing, 1.0, 0.12);
+}
+
 TEST(Selector, RejectsOddLineCount) {
   nav::SelectorParams p;
   p.num_lines = 3;

@@ -41,11 +41,23 @@ std::optional<double> lane_ratio(double left, double right) {
   return std::clamp(r, -1.0, 1.0);
 }
 
+double offset_with_slope(const geometry::Line& l, double slope) {
+  if (!std::isfinite(slope) || !std::isfinite(l.x_min) || !std::isfinite(l.x_max) ||
+      !(l.x_max > l.x_min))
+    return l.perpendicular_offset();
+  if (l.x_min <= 0.0 && l.x_max >= 0.0) return l.perpendicular_offset();
+  // A least-squares line's error pivots about its segment's centre: the best-known point.
+  const double x = 0.5 * (l.x_min + l.x_max);
+  return (l.slope * x + l.intercept - slope * x) / std::sqrt(slope * slope + 1.0);
+}
+
 double implied_lane_centre(const Selection& sel, std::size_t slot) {
   const double place =
       (static_cast<double>(sel.lines.size()) / 2.0 - 0.5 - static_cast<double>(slot)) *
       sel.row_spacing;
-  return sel.lines[slot].line.perpendicular_offset() - place;
+  const auto angle = field_angle(sel);
+  const double slope = angle ? std::tan(*angle) : sel.lines[slot].line.slope;
+  return offset_with_slope(sel.lines[slot].line, slope) - place;
 }
 
 std::optional<double> lane_centre(const Selection& sel) {

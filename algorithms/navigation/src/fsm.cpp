@@ -635,6 +635,12 @@ void StateMachine::stop_state(double time, const Selection& sel,
   if (!stopped) return;
   out.command = {};
   if (pending_ == FsmState::End) why += ": last lane done";
+  if (entry_check_ && (pending_ == FsmState::Forward || pending_ == FsmState::Backward)) {
+    entry_check_ = false;
+    const std::string direct = start_state(time, sel, out);
+    if (out.transitioned) return;
+    why += direct;
+  }
   go(pending_, time, why, out);
 }
 
@@ -707,7 +713,15 @@ std::string StateMachine::start_state(double time, const Selection& sel, FsmOutp
         return fmt("; lane centre %.3f m to the side, a plant %.2f m away: steering in", e.centre,
                    std::hypot(p.x, p.y));
   entry_side_ = e.centre > 0.0 ? +1 : -1;
-  // Only turned: the drive ends at once and the last spin aligns the robot.
+  // Only turned: the spin that aligns the robot is all the entry needs; turning first toward
+  // the entry angle would add a spin of up to twice it for nothing.
+  if (!(std::abs(e.centre) > params_.entry_offset)) {
+    go(FsmState::EntryBack, time,
+       fmt("lane centre %.3f m to the side, rows at %.1f deg: turning along them", e.centre,
+           e.angle * kDeg),
+       out);
+    return "";
+  }
   go(FsmState::EntryTurn, time,
      fmt("lane centre %.3f m to the side, rows at %.1f deg: turning to enter it", e.centre,
          e.angle * kDeg),
@@ -759,9 +773,13 @@ void StateMachine::merge_state(double time, const Selection& sel, FsmOutput& out
   const double angle = sel.estimate.angle;
   if (g * angle <= params_.turn_merge_angle) {
     ++lane_;
-    enter_stop(FsmState::AngularStop, last_motion_ > 0 ? FsmState::Backward : FsmState::Forward,
-               time, fmt("rows at %.1f deg, lane %.0f", angle * kDeg, static_cast<double>(lane_)),
-               out);
+    // The new lane is driven the other way, and entered as the first one was: the merge leaves
+    // the robot turned by up to turn_merge_angle and a few centimetres off the centre, which a
+    // narrow lane's first plants do not forgive.
+    last_motion_ = -last_motion_;
+    entry_check_ = true;
+    enter_stop(FsmState::AngularStop, lane_following(), time,
+               fmt("rows at %.1f deg, lane %.0f", angle * kDeg, static_cast<double>(lane_)), out);
     return;
   }
   out.command = spin(g > 0 ? -1 : +1);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -131,8 +132,10 @@ void Selector::initialise(const geometry::LineList& c) {
     const std::size_t m = l.perpendicular_offset() > 0.0 ? max_left : max_right;
     return static_cast<double>(l.support) < params_.init_min_support * static_cast<double>(m);
   };
-  const geometry::Line* best_left = nullptr;
-  const geometry::Line* best_right = nullptr;
+  // A pair is judged as two parallel lines, each through its own fitted segment: seen from before
+  // the rows, where the segments lie metres ahead, the lines' own slopes would carry their
+  // errors into the offsets at the robot and make one row fitted twice look like two.
+  std::optional<geometry::Line> best_left, best_right;
   double best = std::numeric_limits<double>::infinity();
   std::size_t straddling = 0, too_close = 0, bad_spacing = 0, not_parallel = 0;
   for (std::size_t i = 0; i < c.size(); ++i)
@@ -140,7 +143,8 @@ void Selector::initialise(const geometry::LineList& c) {
       const auto& p = c[i];
       const auto& q = c[j];
       if (!along(p) || !along(q) || weak(p) || weak(q)) continue;
-      const double op = p.perpendicular_offset(), oq = q.perpendicular_offset();
+      const double a = 0.5 * (p.slope + q.slope);
+      const double op = offset_with_slope(p, a), oq = offset_with_slope(q, a);
       if (op * oq >= 0.0) continue;  // must lie either side of the robot
       ++straddling;
       if (std::abs(std::atan(p.slope) - std::atan(q.slope)) > params_.init_same_angle) {
@@ -159,8 +163,13 @@ void Selector::initialise(const geometry::LineList& c) {
       const double score = std::max(std::abs(op), std::abs(oq));
       if (score < best) {
         best = score;
-        best_left = op > 0.0 ? &p : &q;
-        best_right = op > 0.0 ? &q : &p;
+        const double norm = std::sqrt(a * a + 1.0);
+        geometry::Line left = op > 0.0 ? p : q, right = op > 0.0 ? q : p;
+        left.slope = right.slope = a;
+        left.intercept = std::max(op, oq) * norm;
+        right.intercept = std::min(op, oq) * norm;
+        best_left = left;
+        best_right = right;
       }
     }
   if (!best_left) {

@@ -26,8 +26,16 @@ std::optional<double> lane_ratio(double left, double right);
 double slope_weight(const geometry::Line& l, double min_extent = 0.3);
 double offset_weight(const geometry::Line& l, double min_extent = 0.3);
 
-// Lane centre implied by slot i's line: its perpendicular offset minus the slot's nominal
-// place ((N/2 - 0.5 - i) d) in a lane of spacing d. > 0 when the lane centre is left.
+// Perpendicular offset at the robot of the line running with `slope` through the centre of l's
+// fitted segment (l's own offset when the segment reaches the robot's x, or has no extent). A
+// row seen only ahead, before its first plants or past its end, carries its own slope error
+// times the distance to the robot into its offset; the rows are parallel, so the common slope
+// of every row in view, known better than any one row's, extrapolates it with less error.
+double offset_with_slope(const geometry::Line& l, double slope);
+
+// Lane centre implied by slot i's line: its offset_with_slope() under the field angle of the
+// rows found this cycle, minus the slot's nominal place ((N/2 - 0.5 - i) d) in a lane of
+// spacing d. > 0 when the lane centre is left.
 double implied_lane_centre(const Selection& sel, std::size_t slot);
 
 // offset_weight()-weighted mean of implied_lane_centre() over the found slots; nullopt when

@@ -260,6 +260,7 @@ class StateMachine {
   int end_hits_ = 0;
   std::optional<double> row_end_;  // the lane's row end, as progress along it (m)
   long row_end_lane_ = 0;          // the selection's lane index row_end_ belongs to
+  bool entry_check_ = false;       // the coming lane following first checks the entry
   int entry_side_ = 0;             // +1: the entry moves toward the lane centre on the left
   int turn_lanes_ = 0;             // the turn under way, lanes toward +y
   long target_lane_ = 0;           // the selection's lane index the turn ends in
