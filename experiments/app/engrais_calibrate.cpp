@@ -13,6 +13,7 @@
 
 #include "engrais/components/mount_calibration.hpp"
 #include "engrais/composition/error.hpp"
+#include "engrais/composition/exit_code.hpp"
 #include "engrais/composition/host.hpp"
 #include "engrais/experiments/graph_overlay.hpp"
 #include "engrais/experiments/sim_run.hpp"
@@ -237,19 +238,6 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  try {
-    return run(o);
-  } catch (const recording::McapError& e) {
-    std::cerr << "engrais-calibrate: " << e.what() << "\n";
-    return 2;
-  } catch (const composition::GraphError& e) {
-    std::cerr << "engrais-calibrate: " << e.what() << "\n";
-    return 2;
-  } catch (const std::logic_error& e) {
-    std::cerr << "engrais-calibrate: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "engrais-calibrate: error: " << e.what() << "\n";
-    return 1;
-  }
+  return composition::exit_code_of<recording::McapError, composition::GraphError>(
+      "engrais-calibrate", [&] { return run(o); });
 }

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "engrais/composition/error.hpp"
+#include "engrais/composition/exit_code.hpp"
 #include "engrais/composition/pacer.hpp"
 #include "engrais/experiments/sim_run.hpp"
 #include "engrais/findlines/line_extractor.hpp"
@@ -89,112 +90,102 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  try {
-    bool known = false;
-    for (auto name : findlines::algorithm_names()) known = known || name == request.algorithm;
-    if (!known) {
-      std::string names;
-      for (auto name : findlines::algorithm_names())
-        names += (names.empty() ? "" : ", ") + std::string(name);
-      throw std::invalid_argument("unknown algorithm '" + request.algorithm + "' (known: " + names +
-                                  ")");
-    }
-    if (request.out_dir.empty()) throw std::invalid_argument("--out: empty folder name");
-    // Made now, so that an unwritable folder fails before the run rather than after it.
-    std::error_code made;
-    std::filesystem::create_directories(request.out_dir, made);
-    if (made || !std::filesystem::is_directory(request.out_dir)) {
-      throw std::invalid_argument("--out '" + request.out_dir.string() +
-                                  "': cannot create the folder" +
-                                  (made ? ": " + made.message() : std::string()));
-    }
-    if (!start.empty()) request.start = experiments::parse_pose(start);
-    if (max_time > 0) request.max_time = max_time;
-    if (lanes > 0) request.lanes = lanes;
-    request.graph = graph;
-    request.log_sink = std::make_shared<composition::StderrSink>(
-        verbose ? composition::LogLevel::kInfo : composition::LogLevel::kWarn);
-    if (!record.topics.empty() && record.record.empty())
-      throw std::invalid_argument("--topics needs --record");
-    if (!live && (app.count("--rate") || app.count("--port") || app.count("--address")))
-      throw std::invalid_argument("--rate, --port and --address need --live");
-    if (live) {
-      request.extend_graph = [&](composition::GraphSpec& composed) {
-        composition::ComponentSpec bridge;
-        bridge.name = "foxglove";
-        bridge.type = "engrais::FoxgloveBridge";
-        bridge.origin = "engrais-sim --live";
-        bridge.parameters["port"] = port;
-        bridge.parameters["address"] = address;
-        composed.components.push_back(bridge);
-      };
-      // The bridge says where it listens; keep that line even without -v.
-      if (!verbose)
-        request.log_sink = std::make_shared<composition::StderrSink>(composition::LogLevel::kInfo);
-    }
-    std::unique_ptr<recording::RecordReplay> recorder;
-    std::uint64_t recorded_messages = 0, recorded_bytes = 0;
-    std::size_t recorded_topics = 0;
-    request.before_run = [&](composition::Host& host) {
-      if (live) composition::pace_to_wall_clock(host.executor(), rate);
-      if (!record.record.empty())
-        recorder = std::make_unique<recording::RecordReplay>(host, composition::ClockKind::kVirtual,
-                                                             record, request.log_sink);
-    };
-    if (!record.record.empty()) {
-      request.after_run = [&](composition::Host&) {
-        recorder->finish();
-        recorded_messages = recorder->recorder()->message_count();
-        recorded_bytes = recorder->recorder()->bytes_written();
-        recorded_topics = recorder->recorder()->topics().size();
-        recorder.reset();
-      };
-    }
-    const experiments::SimRunResult result = experiments::run_simulation(request);
-    const auto& s = result.summary;
-    std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), s.label.c_str(),
-                static_cast<unsigned long long>(request.seed),
-                s.score.success ? "SUCCESS" : "FAILURE");
-    std::printf("  lanes driven %zu/%zu, crops crushed %zu, in-lane MSE %.3g m^2 (%zu samples)\n",
-                s.score.lanes_driven_count(), s.score.lanes_driven.size(), s.score.crushed.size(),
-                s.score.mse, s.score.mse_samples);
-    const std::string state = s.notes.count("final_state") ? s.notes.at("final_state") : "";
-    const std::string reason = s.notes.count("final_reason") ? s.notes.at("final_reason") : "";
-    std::printf("  %.1f s simulated in %.2f s wall (%.0fx real time)", s.sim_time, s.wall_time,
-                s.wall_time > 0 ? s.sim_time / s.wall_time : 0.0);
-    if (!state.empty())
-      std::printf("; navigation ended in %s%s%s", state.c_str(), reason.empty() ? "" : ": ",
-                  reason.c_str());
-    std::printf("\n");
-    if (s.extra.count("findlines_time_median_s")) {
-      std::printf("  findlines: %.0f calls, median %.1f us, p99 %.1f us, %.1f points per scan\n",
-                  s.extra.at("findlines_calls"), s.extra.at("findlines_time_median_s") * 1e6,
-                  s.extra.at("findlines_time_p99_s") * 1e6, s.extra.at("points_per_scan_mean"));
-    }
-    if (!record.record.empty()) {
-      std::printf("  recorded %llu messages on %zu topics, %.1f MB: %s\n",
-                  static_cast<unsigned long long>(recorded_messages), recorded_topics,
-                  static_cast<double>(recorded_bytes) / 1e6,
-                  std::filesystem::absolute(record.record).c_str());
-    }
-    const auto out = std::filesystem::absolute(request.out_dir);
-    std::printf("  plot: %s\n  trajectory: %s\n  summary: %s\n", (out / "trajectory.svg").c_str(),
-                (out / "trajectory.csv").c_str(), (out / "summary.json").c_str());
-    return 0;
-  } catch (const recording::McapError& e) {
-    std::cerr << "engrais-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const composition::GraphError& e) {
-    std::cerr << "engrais-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const sim::FieldError& e) {
-    std::cerr << "engrais-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::logic_error& e) {  // std::invalid_argument, std::out_of_range
-    std::cerr << "engrais-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "engrais-sim: error: " << e.what() << "\n";
-    return 1;
-  }
+  return composition::exit_code_of<recording::McapError, composition::GraphError, sim::FieldError>(
+      "engrais-sim", [&] {
+        bool known = false;
+        for (auto name : findlines::algorithm_names()) known = known || name == request.algorithm;
+        if (!known) {
+          std::string names;
+          for (auto name : findlines::algorithm_names())
+            names += (names.empty() ? "" : ", ") + std::string(name);
+          throw std::invalid_argument("unknown algorithm '" + request.algorithm +
+                                      "' (known: " + names + ")");
+        }
+        if (request.out_dir.empty()) throw std::invalid_argument("--out: empty folder name");
+        // Made now, so that an unwritable folder fails before the run rather than after it.
+        std::error_code made;
+        std::filesystem::create_directories(request.out_dir, made);
+        if (made || !std::filesystem::is_directory(request.out_dir)) {
+          throw std::invalid_argument("--out '" + request.out_dir.string() +
+                                      "': cannot create the folder" +
+                                      (made ? ": " + made.message() : std::string()));
+        }
+        if (!start.empty()) request.start = experiments::parse_pose(start);
+        if (max_time > 0) request.max_time = max_time;
+        if (lanes > 0) request.lanes = lanes;
+        request.graph = graph;
+        request.log_sink = std::make_shared<composition::StderrSink>(
+            verbose ? composition::LogLevel::kInfo : composition::LogLevel::kWarn);
+        if (!record.topics.empty() && record.record.empty())
+          throw std::invalid_argument("--topics needs --record");
+        if (!live && (app.count("--rate") || app.count("--port") || app.count("--address")))
+          throw std::invalid_argument("--rate, --port and --address need --live");
+        if (live) {
+          request.extend_graph = [&](composition::GraphSpec& composed) {
+            composition::ComponentSpec bridge;
+            bridge.name = "foxglove";
+            bridge.type = "engrais::FoxgloveBridge";
+            bridge.origin = "engrais-sim --live";
+            bridge.parameters["port"] = port;
+            bridge.parameters["address"] = address;
+            composed.components.push_back(bridge);
+          };
+          // The bridge says where it listens; keep that line even without -v.
+          if (!verbose)
+            request.log_sink =
+                std::make_shared<composition::StderrSink>(composition::LogLevel::kInfo);
+        }
+        std::unique_ptr<recording::RecordReplay> recorder;
+        std::uint64_t recorded_messages = 0, recorded_bytes = 0;
+        std::size_t recorded_topics = 0;
+        request.before_run = [&](composition::Host& host) {
+          if (live) composition::pace_to_wall_clock(host.executor(), rate);
+          if (!record.record.empty())
+            recorder = std::make_unique<recording::RecordReplay>(
+                host, composition::ClockKind::kVirtual, record, request.log_sink);
+        };
+        if (!record.record.empty()) {
+          request.after_run = [&](composition::Host&) {
+            recorder->finish();
+            recorded_messages = recorder->recorder()->message_count();
+            recorded_bytes = recorder->recorder()->bytes_written();
+            recorded_topics = recorder->recorder()->topics().size();
+            recorder.reset();
+          };
+        }
+        const experiments::SimRunResult result = experiments::run_simulation(request);
+        const auto& s = result.summary;
+        std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), s.label.c_str(),
+                    static_cast<unsigned long long>(request.seed),
+                    s.score.success ? "SUCCESS" : "FAILURE");
+        std::printf(
+            "  lanes driven %zu/%zu, crops crushed %zu, in-lane MSE %.3g m^2 (%zu samples)\n",
+            s.score.lanes_driven_count(), s.score.lanes_driven.size(), s.score.crushed.size(),
+            s.score.mse, s.score.mse_samples);
+        const std::string state = s.notes.count("final_state") ? s.notes.at("final_state") : "";
+        const std::string reason = s.notes.count("final_reason") ? s.notes.at("final_reason") : "";
+        std::printf("  %.1f s simulated in %.2f s wall (%.0fx real time)", s.sim_time, s.wall_time,
+                    s.wall_time > 0 ? s.sim_time / s.wall_time : 0.0);
+        if (!state.empty())
+          std::printf("; navigation ended in %s%s%s", state.c_str(), reason.empty() ? "" : ": ",
+                      reason.c_str());
+        std::printf("\n");
+        if (s.extra.count("findlines_time_median_s")) {
+          std::printf(
+              "  findlines: %.0f calls, median %.1f us, p99 %.1f us, %.1f points per scan\n",
+              s.extra.at("findlines_calls"), s.extra.at("findlines_time_median_s") * 1e6,
+              s.extra.at("findlines_time_p99_s") * 1e6, s.extra.at("points_per_scan_mean"));
+        }
+        if (!record.record.empty()) {
+          std::printf("  recorded %llu messages on %zu topics, %.1f MB: %s\n",
+                      static_cast<unsigned long long>(recorded_messages), recorded_topics,
+                      static_cast<double>(recorded_bytes) / 1e6,
+                      std::filesystem::absolute(record.record).c_str());
+        }
+        const auto out = std::filesystem::absolute(request.out_dir);
+        std::printf("  plot: %s\n  trajectory: %s\n  summary: %s\n",
+                    (out / "trajectory.svg").c_str(), (out / "trajectory.csv").c_str(),
+                    (out / "summary.json").c_str());
+        return 0;
+      });
 }

@@ -129,17 +129,17 @@ struct FsmParams {
   // Waiting in Initial this long without a lane, the robot says so (once, as a warning with what
   // it sees) and keeps waiting: a person may still move it or the rows may come into view.
   double acquire_timeout = 20.0;  // s
-  // Entering the first lane from a start off its centre: with the rows still ahead (no plant
-  // within entry_keepout of the robot centre: the wheels' contact strips reach 0.41 m from it,
-  // so a spin in place touches none), a start more
-  // than entry_offset from the lane centre first spins to entry_angle, backs away from the rows
+  // Entering a lane (the first, and each after a headland turn's merge) off its centre: with the
+  // rows still ahead (no plant within entry_keepout of the robot centre: the wheels' contact
+  // strips reach 0.41 m from it, so a spin in place touches none), a robot more than
+  // entry_offset from the lane centre first spins to entry_angle, backs away from the rows
   // toward the centre until centred, and spins back, instead of steering in on the controller:
   // a wheel placed a few centimetres from a row would otherwise reach the first plants before
   // the robot has moved over. Backing away keeps the last spin at least as far from the plants
   // as the first. Among the plants already, the controller steers in as usual.
   double entry_offset = 0.03;  // m
-  // Likewise a start turned more than entry_heading from the rows: 0.1 rad sends a wheel 5 cm
-  // sideways over the half metre before the first plants.
+  // Likewise a robot turned more than entry_heading from the rows (it only spins along them):
+  // 0.1 rad sends a wheel 5 cm sideways over the half metre before the first plants.
   double entry_heading = 0.05;  // rad
   double entry_angle = 0.35;    // rad
   double entry_keepout = 0.5;   // m
