@@ -4,7 +4,8 @@
 add_library(engrais_experiments OBJECT src/sim_run.cpp src/start_pose.cpp src/graph_overlay.cpp)
 target_include_directories(engrais_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_experiments
-  PUBLIC engrais::composition engrais::sim engrais::navigation engrais_components_support
+  PUBLIC engrais::composition engrais::sim engrais::navigation engrais::statistics
+  engrais_components_support
   engrais_driver_simulated_field
   PRIVATE engrais_warnings)
 

@@ -41,6 +41,7 @@
 #include "engrais/composition/context.hpp"
 #include "engrais/composition/dds_bridge.hpp"
 #include "engrais/composition/dds_loopback.hpp"
+#include "engrais/statistics/percentile.hpp"
 
 // ---- allocation counting --------------------------------------------------------------------
 // Per thread, so that Fast DDS threads of the two-process benchmarks never pollute the in-process
@@ -98,12 +99,7 @@ LaserScan make_scan() {
   return scan;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
+using engrais::statistics::percentile;
 
 double p99(const std::vector<double>& v) {
   return percentile(v, 0.99);

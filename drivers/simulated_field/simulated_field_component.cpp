@@ -8,6 +8,7 @@
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/sim/profile.hpp"
+#include "engrais/statistics/percentile.hpp"
 
 namespace engrais::drivers {
 
@@ -81,13 +82,6 @@ std::string parameter_at_fault(const std::string& message) {
     if (message.find(field) != std::string::npos) return parameter;
   }
   return "physics_rate";
-}
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
-  return values[k];
 }
 
 }  // namespace
@@ -220,8 +214,8 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
     const auto count = static_cast<double>(calls_.size());
     summary_.extra["findlines_time_mean_s"] =
         std::accumulate(times.begin(), times.end(), 0.0) / count;
-    summary_.extra["findlines_time_median_s"] = percentile(times, 0.5);
-    summary_.extra["findlines_time_p99_s"] = percentile(times, 0.99);
+    summary_.extra["findlines_time_median_s"] = statistics::percentile(times, 0.5);
+    summary_.extra["findlines_time_p99_s"] = statistics::percentile(times, 0.99);
     summary_.extra["findlines_calls"] = count;
     summary_.extra["points_per_scan_mean"] =
         std::accumulate(points.begin(), points.end(), 0.0) / count;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <set>
 #include <thread>
 
@@ -128,7 +129,17 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
   }
 
   BenchOptions o;
-  o.command_line = shell_join(args);
+  // The command as a reader can run it anywhere: the program by its name and the output folder
+  // as OUT, not this machine's paths.
+  std::vector<std::string> shown = args;
+  if (!shown.empty()) shown[0] = std::filesystem::path(shown[0]).filename().string();
+  for (std::size_t i = 1; i < shown.size(); ++i) {
+    if (shown[i] == "--out" && i + 1 < shown.size())
+      shown[++i] = "OUT";
+    else if (shown[i].rfind("--out=", 0) == 0)
+      shown[i] = "--out=OUT";
+  }
+  o.command_line = shell_join(shown);
   o.out_dir = out;
   if (o.out_dir.empty()) throw BenchArgError("--out: empty folder name");
   o.graph = graph;

@@ -18,15 +18,6 @@ Interval wilson_interval(std::size_t successes, std::size_t n, double z) {
           successes >= n ? 1.0 : std::min(1.0, centre + half)};
 }
 
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(values.begin(), values.end());
-  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (values[hi] - values[lo]) * (pos - static_cast<double>(lo));
-}
-
 void LogLogAccumulator::add(double n, double t) {
   if (!(n > 0.0) || !(t > 0.0) || !std::isfinite(n) || !std::isfinite(t)) return;
   const double x = std::log(n), y = std::log(t);

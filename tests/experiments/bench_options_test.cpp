@@ -61,6 +61,17 @@ TEST(BenchOptions, ListsAndNumbers) {
   EXPECT_NE(o.command_line.find("--algorithms rgop,pearl"), std::string::npos);
 }
 
+TEST(BenchOptions, TheRecordedCommandHoldsNoPathOfThisMachine) {
+  const auto parsed = ex::parse_bench_args(
+      {"/home/someone/build/release/bin/engrais-bench", "--out", "/tmp/run 7", "--seeds", "2"});
+  ASSERT_TRUE(parsed.options);
+  EXPECT_EQ(parsed.options->command_line, "engrais-bench --out OUT --seeds 2");
+  EXPECT_EQ(parsed.options->out_dir, "/tmp/run 7");  // the run itself writes where it was told
+  const auto eq = ex::parse_bench_args({"engrais-bench", "--out=/tmp/x"});
+  ASSERT_TRUE(eq.options);
+  EXPECT_EQ(eq.options->command_line, "engrais-bench --out=OUT");
+}
+
 TEST(BenchOptions, AcceptsFieldCsv) {
   const engrais::test_support::ScratchDir scratch;
   const auto& dir = scratch.path();

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "engrais/statistics/percentile.hpp"
+
 namespace engrais::experiments {
 
 struct Interval {
@@ -19,8 +21,7 @@ struct Interval {
 // exactly where a 20-seed success rate often sits. n = 0 gives [0, 1].
 Interval wilson_interval(std::size_t successes, std::size_t n, double z = 1.959963984540054);
 
-// Linear interpolation between closest ranks; q in [0, 1]. NaN for an empty input.
-double percentile(std::vector<double> values, double q);
+using statistics::percentile;
 
 struct PowerLawFit {
   double c = std::numeric_limits<double>::quiet_NaN();   // time at n = 1 (same unit as the input)
