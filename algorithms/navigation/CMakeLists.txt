@@ -10,6 +10,7 @@ add_library(engrais_navigation
   src/navigator.cpp
   src/odometry.cpp
   src/path_clearance.cpp
+  src/row_direction.cpp
   src/row_tracker.cpp
   src/selector.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)

@@ -528,13 +528,24 @@ TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
   out = d.step(initialising, std::nullopt, std::nullopt, &in_the_way);
   EXPECT_EQ(out.command.left, 0.0);
   // Rows in view turned from the robot's heading: it turns along them before creeping
-  // (counter-clockwise for rows pointing left).
-  initialising.init_heading = 0.3;
-  out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  // (counter-clockwise for rows pointing left), whatever lines the selector saw.
+  const auto rows_at = [](double angle) {
+    engrais::geometry::PointSet plants;
+    for (double across : {-0.5, 0.5})
+      for (double along = 2.0; along <= 4.0; along += 0.4)
+        plants.push_back({std::cos(angle) * along - std::sin(angle) * across,
+                          std::sin(angle) * along + std::cos(angle) * across, 1.0});
+    return plants;
+  };
+  const auto turned = rows_at(0.3);
+  initialising.init_heading = -0.3;  // a weed line: not what the robot turns by
+  out = d.step(initialising, std::nullopt, std::nullopt, &turned);
   EXPECT_LT(out.command.left, 0.0) << out.reason;
   EXPECT_GT(out.command.right, 0.0);
-  initialising.init_heading = 0.02;
-  out = d.step(initialising, std::nullopt, std::nullopt, &far_plants);
+  EXPECT_NE(out.reason.find("turning along the rows in view (17."), std::string::npos)
+      << out.reason;
+  const auto aligned = rows_at(0.02);
+  out = d.step(initialising, std::nullopt, std::nullopt, &aligned);
   EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
   // At most approach_distance in all (measured wheel speeds count the distance).
   const nav::WheelSpeeds creeping{p.approach_speed, p.approach_speed};

@@ -85,14 +85,16 @@ TEST(Fusion, WindowIsClearedIncludingPointsD31) {
   EXPECT_TRUE(w.points.empty());
 }
 
-TEST(Fusion, RejectsNonFiniteAndVerticalWithReasons) {
+TEST(Fusion, RejectsNonFiniteWithReasonsAndDropsLinesAcrossTheRobot) {
   nav::LineFusion f;
   auto r = f.add(nav::LidarId::Back, {line(NAN, 0.0), line(0.0, INFINITY), line(1e6, 0.0)},
                  {{NAN, 0.0, 1.0}});
   EXPECT_EQ(r.accepted, 0u);
-  ASSERT_EQ(r.rejected.size(), 4u);
+  ASSERT_EQ(r.rejected.size(), 3u);  // two lines and the point
   EXPECT_NE(r.rejected[0].find("back line 0"), std::string::npos);
-  EXPECT_NE(r.rejected[2].find("vertical"), std::string::npos);
+  EXPECT_NE(r.rejected[2].find("back point 0"), std::string::npos);
+  // A line across the robot is a line findlines may rightly return, not corrupt input.
+  EXPECT_EQ(r.dropped, 1u);
   EXPECT_TRUE(f.take().lines.empty());
 }
 

@@ -202,14 +202,17 @@ void StateMachine::approach(double time, const Selection& sel,
     return;
   }
   // Creep along the rows, not across them: a robot turned 0.3 rad drifts 0.3 m sideways per
-  // metre, which takes it out of a narrow lane before it has found it.
-  if (std::isfinite(sel.init_heading) && std::abs(sel.init_heading) > params_.entry_heading) {
+  // metre, which takes it out of a narrow lane before it has found it. The rows' direction
+  // comes from the plants themselves: the lines the selector sees before it has a lane are as
+  // often weed lines or lines across the rows, sparse rows giving a few plants per line.
+  if (const auto heading = row_direction(*points_, params_.row_direction);
+      heading && std::abs(*heading) > params_.entry_heading) {
     if (const auto r = nearest_within(*points_, params_.entry_keepout)) {
       out.reason += fmt("; a plant %.2f m away, within reach of a spin: not turning", *r);
       return;
     }
-    out.command = spin(sel.init_heading > 0.0 ? -1 : +1);
-    out.reason += fmt("; turning along the rows in view (%.1f deg)", sel.init_heading * kDeg);
+    out.command = spin(*heading > 0.0 ? -1 : +1);
+    out.reason += fmt("; turning along the rows in view (%.1f deg)", *heading * kDeg);
     return;
   }
   if (const auto d = nearest_in_path(*points_, +1, params_.path)) {

@@ -78,7 +78,7 @@ AddResult LineFusion::add(LidarId lidar, const geometry::LineList& lines,
     }
     geometry::Line robot;
     if (!transform(pose, in, params_.max_abs_slope, robot)) {
-      result.rejected.push_back(where + ": near-vertical in the robot frame");
+      ++result.dropped;
       continue;
     }
     // Closest matching model only (the original fused one line into every match, D31).

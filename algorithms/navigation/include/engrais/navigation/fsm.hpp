@@ -20,6 +20,7 @@
 
 #include "engrais/navigation/control_inputs.hpp"
 #include "engrais/navigation/path_clearance.hpp"
+#include "engrais/navigation/row_direction.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
@@ -126,6 +127,9 @@ struct FsmParams {
   // still while the selector gathers its samples. 0 disables it.
   double approach_speed = 0.066;   // m/s, the headland turns' diagonal speed
   double approach_distance = 4.0;  // m: starts up to 3 m before the plants, and a margin
+  // How the approach tells the rows' direction from the plants in view, to face along them
+  // first.
+  RowDirectionParams row_direction;
   // Waiting in Initial this long without a lane, the robot says so (once, as a warning with what
   // it sees) and keeps waiting: a person may still move it or the rows may come into view.
   double acquire_timeout = 20.0;  // s

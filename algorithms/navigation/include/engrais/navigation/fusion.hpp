@@ -31,6 +31,10 @@ struct FusedWindow {
 struct AddResult {
   std::size_t accepted = 0;
   std::vector<std::string> rejected;  // one reason per rejected line or point
+  // Lines that cannot be rows, set aside without complaint: near-vertical in the robot frame
+  // (across the robot), which findlines rightly returns from the plants of several rows seen
+  // side by side. Not corrupt input: the robot need not stop for them.
+  std::size_t dropped = 0;
 };
 
 class LineFusion {

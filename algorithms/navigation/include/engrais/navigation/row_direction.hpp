@@ -1,0 +1,36 @@
+// The rows' direction from the plants alone, before any row line is trusted. Seen from before
+// sparse or weedy rows, findlines returns a few lines through three or four plants each, as many
+// across the rows as along them. The plants themselves say more: projected across the true
+// direction, each row's plants fall into one narrow band (the sowing scatter wide), while
+// across any other direction they smear out; weeds smear out across every direction. So the
+// direction whose projection is most concentrated (the sum of squared band counts) is the
+// rows', a projection profile as crop-row detectors use on camera images. The robot uses it to
+// face along the rows before it creeps toward them.
+#pragma once
+
+#include <optional>
+
+#include "engrais/geometry/types.hpp"
+
+namespace engrais::navigation {
+
+struct RowDirectionParams {
+  // Directions tried, from the robot's heading: a robot put down by a person faces along the
+  // rows to within 20 degrees; the margin takes the estimate's own spread.
+  double max_angle = 0.45;  // rad
+  double step = 0.01;       // rad
+  // Width of the bands across the direction: about a row's sowing scatter.
+  double band = 0.1;  // m
+  // At least this many points, and the best direction's concentration at least min_contrast
+  // times the median over the directions tried (weeds alone stay below 1.35, sparse rows among
+  // as many weeds reach 1.4 and more): otherwise nothing in view runs in rows.
+  std::size_t min_points = 12;
+  double min_contrast = 1.4;
+};
+
+// The rows' direction in the points' frame (rad, in [-max_angle, max_angle]); nullopt when the
+// points show none.
+std::optional<double> row_direction(const geometry::PointSet& points,
+                                    const RowDirectionParams& p = {});
+
+}  // namespace engrais::navigation

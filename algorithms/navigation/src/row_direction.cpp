@@ -1,0 +1,58 @@
+#include "engrais/navigation/row_direction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <vector>
+
+namespace engrais::navigation {
+
+namespace {
+
+// Sum of squared counts of the points' offsets across `angle` in bands of width `band`, over
+// two band phases (half a band apart) so that a row on a band edge is not split.
+double concentration(const geometry::PointSet& points, double angle, double band) {
+  const double s = std::sin(angle), c = std::cos(angle);
+  double total = 0.0;
+  for (const double phase : {0.0, 0.5}) {
+    std::unordered_map<long, double> counts;
+    for (const auto& p : points) {
+      const double across = -s * p.x + c * p.y;
+      counts[static_cast<long>(std::floor(across / band + phase))] += 1.0;
+    }
+    double sum = 0.0;
+    for (const auto& [k, n] : counts) sum += n * n;
+    total = std::max(total, sum);
+  }
+  return total;
+}
+
+}  // namespace
+
+std::optional<double> row_direction(const geometry::PointSet& points, const RowDirectionParams& p) {
+  geometry::PointSet usable;
+  for (const auto& q : points)
+    if (std::isfinite(q.x) && std::isfinite(q.y)) usable.push_back(q);
+  if (usable.size() < p.min_points || !(p.step > 0.0) || !(p.band > 0.0)) return std::nullopt;
+  const int n = static_cast<int>(std::floor(p.max_angle / p.step));
+  std::vector<double> scores;
+  double best = -1.0;
+  for (int i = -n; i <= n; ++i) {
+    scores.push_back(concentration(usable, i * p.step, p.band));
+    best = std::max(best, scores.back());
+  }
+  // Few plants in narrow bands score the same over a span of directions: its middle.
+  int first = n + 1, last = -n - 1;
+  for (int i = -n; i <= n; ++i)
+    if (scores[static_cast<std::size_t>(i + n)] >= best) first = std::min(first, i), last = i;
+  const double best_angle = 0.5 * (first + last) * p.step;
+  std::nth_element(scores.begin(), scores.begin() + static_cast<std::ptrdiff_t>(scores.size() / 2),
+                   scores.end());
+  const double median = scores[scores.size() / 2];
+  if (!(best >= p.min_contrast * median)) return std::nullopt;
+  // Most concentrated at the edge of the range: the rows run beyond it (or across the robot).
+  if (first == -n || last == n) return std::nullopt;
+  return best_angle;
+}
+
+}  // namespace engrais::navigation
