@@ -113,10 +113,10 @@ void Engine::build_pools() {
   }
   if (!variant_.split_sides) return;
   // Figure 2.3: a line that takes points from both sides of the robot crosses the rows, so a
-  // line seeded on one side may only take points of that side (seed 2.5: "those models can only
-  // pick positive and negative points"). The sides are split by a line through the sensor along
-  // the rows (the previous call's lines, or the estimate in side_slope()), not by the sign of y:
-  // with the robot at an angle, the far points of the row on the left have y < 0.
+  // line seeded on one side may only take points of that side (as the method puts it, "those models
+  // can only pick positive and negative points"). The sides are split by a line through the sensor
+  // along the rows (the previous call's lines, or the estimate in side_slope()), not by the sign of
+  // y: with the robot at an angle, the far points of the row on the left have y < 0.
   pos_pool_.clear();
   neg_pool_.clear();
   for (const std::uint32_t p : pool_) (point_side_[p] > 0 ? pos_pool_ : neg_pool_).push_back(p);
@@ -151,7 +151,7 @@ void Engine::populate() {
   build_pools();
   std::size_t count = 0;
   if (variant_.genetic_fill) {
-    // Always up to the full population (the original RGOP filled to max(k, 40 - k): D4).
+    // Always up to the full population, however many were kept.
     count = params_.population_size > models_.size() ? params_.population_size - models_.size() : 0;
   } else {
     count = pool_.size() / params_.divide_factor;
@@ -201,7 +201,7 @@ void Engine::fuse() {
   const std::size_t m = models_.size();
   if (m < 2) return;
   // Pairs are compared on their differences only: the original's ratio tests divide by zero and
-  // are loose for distant rows (D12). Every pair is visited once (D15 skipped some).
+  // are loose for distant rows. Every pair is visited once.
   flags_.assign(m, 1);
   std::vector<std::int32_t>& into = into_;
   into.assign(m, -1);
@@ -374,7 +374,7 @@ void Engine::refit(const std::vector<char>* only) {
     }
     for (std::size_t j = 0; j < m; ++j) {
       if (only != nullptr && !(*only)[j]) continue;
-      // A degenerate member set keeps the previous line instead of producing NaN (D11).
+      // A degenerate member set keeps the previous line instead of producing NaN.
       if (const auto line = acc_[j].solve(fit_.orthogonal)) {
         models_[j].set_line(line->slope, line->intercept);
       }
@@ -456,7 +456,7 @@ double Engine::energy() const {
     bool differ = false;
     if (variant_.shared_points) {
       // Two points share a label when they share a line or are both outliers; a point never
-      // pairs with itself (the original charged lambda for that: D7).
+      // pairs with itself.
       const std::uint64_t a = mask_[edge.p], b = mask_[edge.q];
       differ = (a & b) == 0 && (a | b) != 0;
     } else {
@@ -501,7 +501,7 @@ Result Engine::run(std::span<const geometry::Point2> raw) {
 
   // Acceptance as the seed means it (algorithm 1): a configuration is kept only when it lowers
   // the best energy of this call, which starts at +infinity and is lowered on every improvement
-  // (the original inverted this in pearl/ruby (D1) and never lowered it in rgop..rgoppni (D2)).
+  // (accepting worse configurations, or never lowering the bar, leaves the result to chance).
   double best_energy = std::numeric_limits<double>::infinity();
   best_models_.clear();
   std::size_t stalled = 0;  // consecutive iterations that did not lower the energy

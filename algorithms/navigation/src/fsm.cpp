@@ -534,7 +534,7 @@ void StateMachine::lane_state(double time, const Selection& sel, double d,
     out.reason = "no control inputs from the centre rows";
     return;
   }
-  // The controller answered controller_inputs(): the forward problem (reference 5).
+  // The controller answered controller_inputs(): the forward problem, whatever the direction.
   auto cmd = controller;
   if (!cmd || !std::isfinite(cmd->left) || !std::isfinite(cmd->right)) {
     out.reason = "fuzzy controller gave no output";
@@ -544,7 +544,7 @@ void StateMachine::lane_state(double time, const Selection& sel, double d,
   if (end_of_row(sel, d, extreme))
     ++end_hits_;
   else
-    end_hits_ = 0;  // consecutive hits only (D20)
+    end_hits_ = 0;  // consecutive hits only: one period that missed the rows ends no lane
   if (end_hits_ >= params_.end_of_row_hits) {
     end_hits_ = 0;
     turn_lanes_ = next_turn();
@@ -599,7 +599,7 @@ void StateMachine::stop_state(double time, const Selection& sel,
     }
     stop_samples_.push_back(std::move(s));
     // Compare with the latest sample at least stop_dwell old: a displacement over the whole
-    // dwell, so a still robot reads as still without needing noise (D24).
+    // dwell, so a still robot reads as still without needing noise in the lines.
     const StopSample* ref = nullptr;
     for (const auto& p : stop_samples_)
       if (p.time <= time - params_.stop_dwell + 1e-9) ref = &p;

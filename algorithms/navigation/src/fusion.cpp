@@ -81,7 +81,7 @@ AddResult LineFusion::add(LidarId lidar, const geometry::LineList& lines,
       ++result.dropped;
       continue;
     }
-    // Closest matching model only (the original fused one line into every match, D31).
+    // Closest matching model only: fusing one line into every match merges neighbouring rows.
     std::size_t best = lines_.size();
     double best_cost = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < lines_.size(); ++k) {

@@ -231,7 +231,7 @@ void Selector::track(const geometry::LineList& c) {
   const std::size_t n = params_.num_lines;
   // Every (slot, candidate) pair within the largest tolerance, keyed by the first delta step at
   // which Algorithm 5 would accept it, then by closeness. Greedy one-to-one assignment makes the
-  // closest match win and no line fill two slots (D22).
+  // closest match win and no line fill two slots.
   struct Pair {
     std::size_t level, slot, cand;
     double cost;
@@ -411,7 +411,8 @@ void Selector::refine_spacing() {
 void Selector::predict_missing(double field_slope) {
   // Every missing slot from the lane centre that all rows found this cycle agree on, moved by
   // whole row spacings and re-expressed with the field slope (slots run left to right, i.e.
-  // decreasing intercept). Not from last cycle's intercepts (D22).
+  // decreasing intercept). Not from last cycle's intercepts, which the robot's motion has
+  // made stale.
   const auto centre = lane_centre(sel_);
   if (!centre) return;
   const std::size_t n = sel_.lines.size();

@@ -1,4 +1,4 @@
-// Random fields built with the generation rules of the four paper fields (reference section 8).
+// Random fields built with the generation rules of the four paper fields (sim/README.md).
 #pragma once
 
 #include <random>

@@ -13,7 +13,7 @@
 namespace engrais::sim {
 
 // Every mounting and sensor parameter; the graph file fills it. Defaults are the front SICK of
-// the original robot (reference section 7).
+// the original robot.
 struct LidarParams {
   std::string frame_id = "sick_front_link";
   geometry::Pose2 mount{0.50, 0.0, 0.0};  // sensor pose in the robot (body centre) frame

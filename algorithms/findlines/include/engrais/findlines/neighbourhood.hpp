@@ -1,6 +1,6 @@
 // The neighbourhood N of eq. 2.1: the symmetric k-nearest-neighbour graph (Euclidean), each edge
 // weighted w_pq = lambda * exp(-|p - q|^2 / zeta^2). Restricting the pair penalty to N keeps it
-// O(n k) instead of the original's all-pairs O(n^2) (defect D7).
+// O(n k) instead of all pairs' O(n^2).
 #pragma once
 
 #include <cstdint>

@@ -16,8 +16,8 @@ struct Params {
   std::size_t samples_per_model = 3;  // points drawn to seed one candidate line
   std::size_t max_iterations = 10;
   // pearl/ruby: when > 0, the call ends after this many consecutive iterations that do not
-  // lower the energy (seed 2.1.2 step 3 ends at the first; the genetic variants always run
-  // max_iterations, seed algorithm 1). Off by default: 1 and 2 miss a near row on some clean
+  // lower the energy (Pearl's step 3 ends at the first; the genetic variants always run
+  // max_iterations). Off by default: 1 and 2 miss a near row on some clean
   // test scans, and with 3 (and warm_start) Pearl failed 3 of its first 60 closed-loop runs
   // (engrais2 seeds 9 and 14, engrais4 seed 16) that succeed with both off, although
   // bench_findlines' per-scan accuracy is the same; it saves ~20 % of Pearl's time.
@@ -25,9 +25,9 @@ struct Params {
   std::size_t divide_factor = 6;  // pearl/ruby: floor(outliers / 6) new candidates
   double outlier_penalty = 3.0;   // energy of one point labelled L_empty
   double outlier_distance = 0.2;  // m; a point may join a line only closer than this
-  // m; kernel width of w_pq (eq. 2.2). The original's 3 m (D7) is twice the row spacing: every
-  // pair of N then costs about lambda = 4, more than an outlier (3), so splitting the points into
-  // rows raised the energy and configurations that left whole rows as outliers won. 0.3 m, the
+  // m; kernel width of w_pq. At 3 m, twice the row spacing, every pair of N costs about
+  // lambda = 4, more than an outlier (3), so splitting the points into rows raises the energy
+  // and configurations that leave whole rows as outliers win. 0.3 m, the
   // stem spacing, penalises splitting one stem or neighbouring stems, not separating rows.
   double zeta = 0.3;
   double lambda = 4.0;  // weight of the pair penalty
@@ -38,7 +38,7 @@ struct Params {
 
   // --- the genetic variants ---
   std::size_t population_size = 40;     // candidates after each (re)population
-  std::size_t keep_best = 6;            // the seed's "6 best" (the original RGOP kept 4: D5)
+  std::size_t keep_best = 6;            // the method's "6 best"
   double keep_fraction = 0.25;          // keep max(floor(keep_fraction * count), keep_best)
   double fitness_energy_weight = 10.0;  // eq. 2.4: (b^2 + 10 E) / (p n^2)
 
@@ -46,12 +46,12 @@ struct Params {
   // A lidar sees the near surface of a stem, biasing every row towards the sensor by about a
   // stem radius. Each return is pushed away from the sensor along its ray by pi/4 * stem_radius,
   // the mean depth of a hit point behind the stem's front (uniform beam offsets across it). The
-  // plants of the original fields have r = 0.02 (reference 8); 0 disables the correction, as in
+  // plants of the paper fields have r = 0.02; 0 disables the correction, as in
   // the original code. Needs the points in the sensor frame.
   double stem_radius = 0.02;
 
-  // --- centre-of-mass clustering (one-point variants, seed 2.4) ---
-  double cluster_epsilon = 0.10;  // m, between consecutive points (the original: 5 cm, D6)
+  // --- centre-of-mass clustering (one-point variants) ---
+  double cluster_epsilon = 0.10;  // m, between consecutive points: one stem's returns
 
   // --- neighbourhood N of eq. 2.1 (see neighbourhood.hpp) ---
   std::size_t neighbourhood_k = 4;           // symmetric k nearest neighbours (Euclidean)
@@ -66,7 +66,7 @@ struct Params {
   Labelling clustered_labelling = Labelling::kGreedy;
   std::size_t alpha_max_cycles = 4;  // sweeps over all labels; stops earlier when none changes
   // After a call's first iteration the expansion starts from the labels the previous iteration
-  // left (PEARL "uses the last iteration when computing the new one", seed 2.1) instead of
+  // left (PEARL "uses the last iteration when computing the new one") instead of
   // from the greedy labelling: the same per-scan accuracy on bench_findlines' scans for ~25 %
   // less time, but off by default (see stall_iterations: the closed-loop failures were with
   // both on).

@@ -23,9 +23,8 @@ struct RepeatOptions {
 };
 
 // Runs `extractor` at least once, then again while the time since the start is below
-// budget_fraction * period_ns, and returns each run's result in order. Unlike the original
-// (defect D17) the period is given, not measured from the previous callback, so the first scan
-// gets its full budget too.
+// budget_fraction * period_ns, and returns each run's result in order. The period is given,
+// not measured from the previous callback, so the first scan gets its full budget too.
 std::vector<Result> extract_within_budget(LineExtractor& extractor,
                                           std::span<const geometry::Point2> points,
                                           const RepeatOptions& options, const NanosecondClock& now);

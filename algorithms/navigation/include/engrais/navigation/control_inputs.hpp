@@ -1,4 +1,4 @@
-// The fuzzy controller's inputs computed from a selection (reference section 3, fixing D27).
+// The fuzzy controller's inputs computed from a selection: the lane ratio and the rows' angle.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// Lane-following and lane-change state machine (seed 3.6, reference section 5).
+// Lane-following and lane-change state machine.
 //
 // The robot never turns around: lanes alternate forward and backward. Default (lane_shift_side =
 // +1): lane 0 FORWARD; at its far end LEFT turn = spin clockwise until the rows read
@@ -172,7 +172,7 @@ class StateMachine {
 
   // The lane-following controller's inputs for the coming step() with the same selection and
   // lane_inputs: the ratio and the field angle in the direction of travel (driving backward is
-  // the forward problem seen from a frame turned by pi, reference 5). nullopt when that step
+  // the forward problem seen from a frame turned by pi). nullopt when that step
   // will not follow a lane (another state, no usable selection, no control inputs), so the
   // controller need not be asked.
   std::optional<ControlInputs> controller_inputs(

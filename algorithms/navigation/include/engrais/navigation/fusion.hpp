@@ -1,4 +1,4 @@
-// Fusion of the front and back lidars' lines and points over one control period (seed 5.1):
+// Fusion of the front and back lidars' lines and points over one control period (250 ms):
 // everything is brought into the robot frame, and a row seen by both lidars becomes one line.
 #pragma once
 
@@ -16,7 +16,7 @@ struct FusionParams {
   // Mounting poses in the robot frame (URDF: +-0.50 m, the back one facing backward).
   geometry::Pose2 front_pose{0.50, 0.0, 0.0};
   geometry::Pose2 back_pose{-0.50, 0.0, 3.14159265358979323846};
-  // Absolute "same row" tolerances (the original's ratio tests divided by zero, D12).
+  // Absolute "same row" tolerances: ratio tests divide by zero for a row through the sensor.
   double same_slope_tolerance = 0.1;      // |a1 - a2|
   double same_intercept_tolerance = 0.2;  // m, |b1 - b2| at x = 0 of the robot frame
   double max_abs_slope = 20.0;            // steeper lines (near-vertical) are dropped
@@ -45,7 +45,7 @@ class LineFusion {
   AddResult add(LidarId lidar, const geometry::LineList& lines,
                 const geometry::PointSet& points = {});
 
-  // The fused set of the window; clears the window (points do not persist, D31).
+  // The fused set of the window; clears the window (points do not persist into the next).
   FusedWindow take();
 
   std::size_t pending_lines() const { return lines_.size(); }

@@ -1,4 +1,6 @@
-// Row-model initialisation, selection and prediction (seed 3.1-3.2, Algorithm 5).
+// Row-model initialisation, selection and prediction: the N row slots around the robot, filled
+// by the lines of each period by their intercept steps from the slots (Algorithm 5 of the
+// method), predicted from the row spacing where a row is not seen.
 #pragma once
 
 #include <cstddef>
