@@ -7,6 +7,12 @@
 // On one host the request and the answer are delivered at the period's own time, so the loop
 // closes within the period; across hosts the wheel command leaves one round trip later. An
 // answer that has not come by the next selection is taken as no output (the robot holds still).
+//
+// While the line sets are silent (a lidar pipeline down, or central's link to the boards out) the
+// state machine is not stepped: the wheels are stopped and the FSM resumes where it was once line
+// sets come again, rather than running its timeouts and turns on rows it cannot see. A silence
+// longer than operator_resume_after leaves the robot stopped until the operator resumes it (an
+// automatic-mode DriveMode on the resume port): the field may have changed meanwhile.
 #include <cmath>
 
 #include "engrais/components/navigation_conversions.hpp"
@@ -114,11 +120,24 @@ class RowFsmComponent final : public composition::Component {
     params.fsm.path.wheel_outer = params.guidance.clearance.wheel_outer;
     silence_timeout_ = p.get<double>("lidar_silence_timeout", 0.5);
     p.check(silence_timeout_ > 0, "lidar_silence_timeout", "must be positive (seconds)");
+    resume_after_ = p.get<double>("operator_resume_after", 0.0);
+    p.check(
+        resume_after_ == 0 || (resume_after_ > silence_timeout_ && std::isfinite(resume_after_)),
+        "operator_resume_after",
+        "must be 0 (every silence ends by itself) or longer than lidar_silence_timeout (s)");
     frame_id_ = p.get<std::string>("frame_id", "base_link");
     try {
       cycle_ = std::make_unique<navigation::ControlCycle>(params);
     } catch (const std::invalid_argument& e) {
       p.fail("fsm", e.what());
+    }
+    if (resume_after_ > 0) {
+      context.subscribe<engrais_msgs::msg::DriveMode>(
+          "resume", [this](const std::shared_ptr<const engrais_msgs::msg::DriveMode>& m) {
+            if (m->mode() != msgs::kDriveModeAutomatic || !awaiting_operator_) return;
+            awaiting_operator_ = false;
+            context_.logger().info("resumed by the operator");
+          });
     }
     context.subscribe<engrais_msgs::msg::RowSelection>(
         "selection", [this](const std::shared_ptr<const engrais_msgs::msg::RowSelection>& m) {
@@ -160,8 +179,9 @@ class RowFsmComponent final : public composition::Component {
       hold("row selection with unknown status '" + message.status() + "'");
       return;
     }
-    stamp_ = message.header().stamp();
     lidar_silence_ = message.lidar_silence();
+    if (held_for_silence()) return;
+    stamp_ = message.header().stamp();
     const auto ask = cycle_->begin(composition::to_seconds(composition::from_stamp(stamp_)),
                                    *selection, to_points(message.points()));
     row_spacing_ = selection->row_spacing;
@@ -175,6 +195,35 @@ class RowFsmComponent final : public composition::Component {
     request.ratio(ask->ratio);
     request.angle(ask->angle);
     inputs_publisher_.publish(std::move(request));
+  }
+
+  // Stops the wheels without stepping the FSM while the line sets are silent and, after a long
+  // silence, until the operator resumes; false when the FSM may go on.
+  bool held_for_silence() {
+    const std::string state = navigation::to_string(cycle_->fsm().state());
+    if (state == "Initial" || state == "End" || state == "Lost") return false;
+    if (lidar_silence_ > silence_timeout_) {
+      if (resume_after_ > 0 && lidar_silence_ > resume_after_ && !awaiting_operator_) {
+        awaiting_operator_ = true;
+        context_.logger().warn() << "no line set for " << lidar_silence_ << " s (over "
+                                 << resume_after_ << " s): stopped until the operator resumes";
+      }
+      const std::string why =
+          "lidar silence: no line set for " + std::to_string(lidar_silence_) + " s; wheels stopped";
+      if (!silence_reported_) context_.logger().warn(why);
+      silence_reported_ = true;
+      hold(why + (awaiting_operator_ ? std::string(", then waiting for the operator to resume")
+                                     : std::string(", resuming when line sets return")));
+      return true;
+    }
+    if (silence_reported_) context_.logger().info("line sets again");
+    silence_reported_ = false;
+    if (awaiting_operator_) {
+      hold("stopped after a lidar silence of over " + std::to_string(resume_after_) +
+           " s: waiting for the operator to resume (automatic mode)");
+      return true;
+    }
+    return false;
   }
 
   void on_lane_command(const engrais_msgs::msg::WheelCommand& answer) {
@@ -212,18 +261,6 @@ class RowFsmComponent final : public composition::Component {
     const composition::Time now = context_.now();
     const std::string state_name = navigation::to_string(out.state);
     std::string reason = out.reason;
-    // Never drive blind: a silent lidar pipeline stops the wheels even if the FSM would go on.
-    const bool silent =
-        lidar_silence_ > silence_timeout_ && state_name != "End" && state_name != "Initial";
-    if (silent) {
-      out.command = {};
-      reason =
-          "lidar silence: no line set for " + std::to_string(lidar_silence_) + " s; wheels stopped";
-      if (!silence_reported_) context_.logger().warn(reason);
-      silence_reported_ = true;
-    } else {
-      silence_reported_ = false;
-    }
     if (!std::isfinite(out.command.left) || !std::isfinite(out.command.right)) {
       reason = "non-finite wheel command replaced by a stop";
       context_.logger().error(reason);
@@ -264,7 +301,9 @@ class RowFsmComponent final : public composition::Component {
   std::optional<WheelReading> left_, right_;
   double status_max_age_ = 0.5;
   double silence_timeout_ = 0.5;
+  double resume_after_ = 0.0;
   bool silence_reported_ = false;
+  bool awaiting_operator_ = false;
   std::string frame_id_;
   std::string last_reason_;
 };

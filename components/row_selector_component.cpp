@@ -146,6 +146,13 @@ class RowSelectorComponent final : public composition::Component {
     p.check(odometry == "wheel_status" || odometry == "command" || odometry == "none", "odometry",
             "must be wheel_status, command or none, got '" + odometry + "'");
     frame_id_ = p.get<std::string>("frame_id", "base_link");
+    // After this long without a line set the robot stands still whatever the odometry says: the
+    // FSM commands zero once the lidars are silent and the motor bridges stop by themselves
+    // when central is silent. A link outage then leaves the lane estimate as it was rather
+    // than growing uncertain for motion that cannot happen. 0: never assumed.
+    still_after_silence_ = p.get<double>("still_after_silence", 0.0);
+    p.check(still_after_silence_ >= 0 && std::isfinite(still_after_silence_), "still_after_silence",
+            "must be >= 0 (seconds; 0: never assumed)");
     last_lines_ = context.now();  // silence counts from start-up until the first line set
     tracker_ = std::make_unique<navigation::RowTracker>(params);
     // The lidars' agreement on shared rows (fusion_consistency.hpp), on the mount_check port.
@@ -223,7 +230,9 @@ class RowSelectorComponent final : public composition::Component {
 
   void close_window() {
     const composition::Time now = context_.now();
-    const geometry::PointSet points = tracker_->close_window(composition::to_seconds(now));
+    const bool still = still_after_silence_ > 0 &&
+                       now - last_lines_ > composition::from_seconds(still_after_silence_);
+    const geometry::PointSet points = tracker_->close_window(composition::to_seconds(now), still);
     if (tracker_->last_update() == navigation::LaneUpdate::Restarted) {
       // Rare by design (a run of strong measurements against the estimate): worth a line.
       const auto& e = tracker_->selection().estimate;
@@ -270,6 +279,7 @@ class RowSelectorComponent final : public composition::Component {
   composition::Publisher<engrais_msgs::msg::MountCheck> mount_check_publisher_;
   composition::RepeatLimitedLog mount_log_;
   composition::Time last_lines_{};
+  double still_after_silence_ = 0.0;
   std::string frame_id_;
 };
 

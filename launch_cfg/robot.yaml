@@ -156,6 +156,9 @@ components:
       # The robot's own motion between periods (see the component's description): the lane
       # estimate crosses stretches without rows on it.
       odometry: wheel_status
+      # Without line sets for this long the robot stands still (the FSM has stopped commanding,
+      # the motor bridges stop without central): an outage's missing odometry is no motion.
+      still_after_silence: 1.0
       estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
                   min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
@@ -180,9 +183,12 @@ components:
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
             stop_sigma: 0.08, lost_timeout: 30.0}
+      # A longer silence of the line sets (central's link out) waits for the operator: an
+      # automatic-mode command on /teleop/mode; shorter ones end by themselves.
+      operator_resume_after: 15.0
       use_wheel_status: true  # the stop states end on the wheels' measured speeds
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
-            lane_command: /nav/lane_command,
+            lane_command: /nav/lane_command, resume: /teleop/mode,
             left_status: /wheels/left/status, right_status: /wheels/right/status,
             wheel_command: /nav/wheel_command, state: /nav/state}
 

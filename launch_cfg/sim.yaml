@@ -23,6 +23,7 @@ topics:
   /nav/mount_check: {type: engrais_msgs/msg/MountCheck, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
+  /teleop/mode: {type: engrais_msgs/msg/DriveMode, durability: transient_local, depth: 1}
   /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
 
 components:
@@ -38,6 +39,9 @@ components:
       physics_rate: 200.0
       trajectory_rate: 20.0
       wheel_status_rate: 4.0  # the Ez-Wheel bridges' poll_period of 0.25 s in robot.yaml
+      # The motor bridges stop the wheels once central's heartbeat has been silent for 0.5 s
+      # (robot.yaml); without a heartbeat here, the wheels stop on silent commands instead.
+      command_timeout: 0.5
       start: {x: 0.0, y: 0.0, yaw: 0.0}
       # The simulated lidars' true mounts. They may differ from the selector's (its own lidars:
       # block below), which is how a calibration is tested: the navigation believes its graph.
@@ -91,6 +95,9 @@ components:
       # The robot's own motion between periods (see the component's description): the lane
       # estimate crosses stretches without rows on it.
       odometry: wheel_status
+      # Without line sets for this long the robot stands still (the FSM has stopped commanding,
+      # the motor bridges stop without central): an outage's missing odometry is no motion.
+      still_after_silence: 1.0
       estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
                   min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
@@ -111,8 +118,11 @@ components:
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
             stop_sigma: 0.08, lost_timeout: 30.0}
+      # A longer silence of the line sets (central's link out) waits for the operator: an
+      # automatic-mode command on /teleop/mode; shorter ones end by themselves.
+      operator_resume_after: 15.0
       use_wheel_status: true  # the stop states end on the wheels' measured speeds
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
-            lane_command: /nav/lane_command,
+            lane_command: /nav/lane_command, resume: /teleop/mode,
             left_status: /wheels/left/status, right_status: /wheels/right/status,
             wheel_command: /wheels/command, state: /nav/state}

@@ -138,6 +138,9 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   label_ = p.get<std::string>("label", "");
   end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
   linger_ = p.get<double>("linger", 1.0);
+  command_timeout_ = p.get<double>("command_timeout", 0.0);
+  p.check(command_timeout_ >= 0 && std::isfinite(command_timeout_), "command_timeout",
+          "must be >= 0 seconds (0: the wheels keep the last command)");
   p.check(linger_ >= 0, "linger", "must be >= 0 seconds");
   const double truth_rate = p.get<double>("truth_rate", 50.0);
   p.check(truth_rate > 0, "truth_rate", "must be positive (Hz)");
@@ -162,6 +165,10 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
           return;
         }
         simulation_->set_command({m->left(), m->right()});
+        last_command_ = context_.now();
+        if (command_timed_out_)
+          context_.logger().info("wheel commands again: the wheels follow them");
+        command_timed_out_ = false;
       });
   for (const auto& topic : p.get<std::vector<std::string>>("timing_topics", {})) {
     context.subscribe<engrais_msgs::msg::LineSet>(
@@ -252,9 +259,16 @@ void SimulatedFieldComponent::stop() {
 }
 
 void SimulatedFieldComponent::step() {
+  const composition::Time now = context_.now();
+  if (command_timeout_ > 0 && last_command_ && !command_timed_out_ &&
+      now - *last_command_ > composition::from_seconds(command_timeout_)) {
+    command_timed_out_ = true;
+    simulation_->set_command({0.0, 0.0});
+    context_.logger().warn() << "no wheel command for " << command_timeout_
+                             << " s: the wheels stop (as the motor bridges do)";
+  }
   simulation_->step();
   ++ticks_;
-  const composition::Time now = context_.now();
   for (std::size_t i : simulation_->fired()) publish_scan(i, now);
   if (simulation_->wheel_status_fired()) {
     const sim::WheelSpeeds& measured = simulation_->wheel_status();

@@ -54,6 +54,14 @@ if(ENGRAIS_FAST_DISCOVERY_SERVER)
     set_tests_properties(split_navigation_${variant} PROPERTIES LABELS "integration;split"
                          TIMEOUT 180 SKIP_RETURN_CODE 77)
   endforeach()
+  # Central's link cut for 5 s in the first lane (network namespaces only, else skipped): the
+  # wheels stop and the mission goes on by itself to the lane's end. About 30 s.
+  add_test(NAME split_navigation_outage
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/split_navigation.sh $<TARGET_FILE:engrais-host>
+                   ${ENGRAIS_FAST_DISCOVERY_SERVER} ${ENGRAIS_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/split_navigation_outage auto outage=5)
+  set_tests_properties(split_navigation_outage PROPERTIES LABELS "integration;split"
+                       TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
 
 # engrais-launch on the demo graph: bad input, prefixed output, every host stopped on SIGTERM.

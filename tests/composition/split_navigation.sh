@@ -12,19 +12,34 @@
 # of the test reaches this machine's own network stack, and the trap removes them whatever
 # happens. Otherwise the hosts run as separate processes restricted to loopback.
 #
+# With `outage=SECONDS[@STATE]` (network namespaces only), central's link is cut for that long
+# 1 s after the FSM enters STATE (Forward): the wheels must stop, and the mission go on by itself
+# (with Forward, the run ends at the lane's end and the truth must show the robot stopped in it).
 #
 # With `skew`, rasp4's clock runs 2 s behind the others and rasp3's 2 s ahead (libfaketime): the
 # run must pass all the same, and central must warn about both clocks with the offsets measured.
 #
 #   split_navigation.sh ENGRAIS_HOST FAST_DISCOVERY_SERVER SOURCE_DIR WORK_DIR [auto|netns|loopback]
-#                       [skew]
+#                       [skew|outage=SECONDS[@STATE]]
 set -u
 host_bin=$1
 server_bin=$2
 src=$3
 work=$4
 mode=${5:-auto}
-skew=${6:-}
+variant=${6:-}
+skew=""
+outage=""
+case "$variant" in
+  "" | plain) ;;
+  skew) skew=skew ;;
+  outage=*)
+    outage=${variant#outage=}
+    outage_after=Forward
+    case "$outage" in *@*) outage_after=${outage#*@}; outage=${outage%@*} ;; esac
+    ;;
+  *) echo "unknown variant '$variant' (skew or outage=SECONDS)"; exit 2 ;;
+esac
 declare -A clock_of=([field]="" [rasp4]="" [rasp3]="" [central]="")
 if [ "$skew" = skew ]; then
   # The library itself rather than the faketime program, which would stand between this script
@@ -78,6 +93,10 @@ if [ "$mode" = auto ]; then
   fi
 fi
 echo "mode: $mode"
+if [ -n "$outage" ] && [ "$mode" != netns ]; then
+  echo "SKIP: a link outage is cut in network namespaces (needs root and ip)"
+  exit 77
+fi
 
 rm -rf "$work"
 mkdir -p "$work/out"
@@ -119,13 +138,20 @@ else
 fi
 
 # The split simulation as shipped, on a short field: two lanes of 1.5 m rows 0.9 m apart; the run
-# ends once navigation has turned into the second lane (it then drives it backward).
+# ends once navigation has turned into the second lane (it then drives it backward). With an
+# outage in the lane it ends at the lane's end, where the turn begins.
+end_states="[Backward, End, Lost]"
+lane_outage=""
+if [ -n "$outage" ] && [ "$outage_after" = Forward ]; then
+  end_states="[LeftTurnBegin, End, Lost]"
+  lane_outage=$outage
+fi
 cat >"$work/graph.yaml" <<EOF
 extends: $src/launch_cfg/sim_split.yaml
 graph: {domain_id: $domain}
 parameters:
   field: {field: $src/tests/composition/data/short_field.csv, output_dir: $work/out, lanes: 1,
-          end_states: [Backward, End, Lost]}
+          end_states: $end_states}
   fsm: {fsm: {lanes: 2}}
 EOF
 
@@ -148,6 +174,20 @@ for h in "${hosts[@]}"; do
   pid_of[$h]=$!
   pids+=($!)
 done
+
+if [ -n "$outage" ]; then
+  # Central's link goes down on the bridge 1 s after the FSM enters $outage_after, for $outage s.
+  (
+    for _ in $(seq 600); do grep -q -- "-> $outage_after" "$work/central.log" && break; sleep 0.1; done
+    sleep 1
+    echo "down $(date +%s.%N)"
+    ip -n "$hub" link set "pcentral" down
+    sleep "$outage"
+    ip -n "$hub" link set "pcentral" up
+    echo "up $(date +%s.%N)"
+  ) >"$work/outage.log" 2>&1 &
+  pids+=($!)
+fi
 
 # The field host ends the run by itself; 120 s is twice what the run takes.
 field_status=timeout
@@ -174,10 +214,11 @@ done
 summary="$work/out/summary.json"
 [ -f "$summary" ] || fail "no summary.json"
 cat "$summary"
-python3 - "$summary" "$work/out/trajectory.csv" <<'EOF' || fail "the run does not pass"
+python3 - "$summary" "$work/out/trajectory.csv" "$lane_outage" <<'EOF' || fail "the run does not pass"
 import csv, json, sys
 s = json.load(open(sys.argv[1]))
 rows = list(csv.DictReader(open(sys.argv[2])))
+outage = float(sys.argv[3]) if sys.argv[3] else None
 ok = True
 def check(cond, what):
     global ok
@@ -185,10 +226,26 @@ def check(cond, what):
     ok = ok and cond
 check(s["crops_crushed"] == 0, "no crop crushed (%d)" % s["crops_crushed"])
 check(s["lanes"][0], "the first lane driven end to end")
-check(s["notes"]["final_state"] == "Backward", "turned into the next lane (%s)" % s["notes"]["final_state"])
-last = rows[-1]
-y = float(last["y"])
-check(0.7 < y < 1.1, "the true pose ends in the second lane, centre y = 0.9 (y = %.3f)" % y)
+if outage is None:
+    check(s["notes"]["final_state"] == "Backward",
+          "turned into the next lane (%s)" % s["notes"]["final_state"])
+    last = rows[-1]
+    y = float(last["y"])
+    check(0.7 < y < 1.1, "the true pose ends in the second lane, centre y = 0.9 (y = %.3f)" % y)
+else:
+    check(s["notes"]["final_state"] == "LeftTurnBegin",
+          "went on to the lane's end and began the turn (%s)" % s["notes"]["final_state"])
+    # The wheels stopped in the lane for the outage (less the half second before the simulated
+    # wheels stop, and some slack): the longest stretch without 1 cm of true motion, in the rows.
+    longest, ref = 0.0, None
+    for r in rows:
+        t, x, y = float(r["t"]), float(r["x"]), float(r["y"])
+        if ref and abs(x - ref[1]) < 0.01 and abs(y - ref[2]) < 0.01 and 0.1 < x < 1.4:
+            longest = max(longest, t - ref[0])
+        else:
+            ref = (t, x, y)
+    check(longest >= outage - 1.0,
+          "stopped in the lane for %.2f s of the %.1f s outage" % (longest, outage))
 sys.exit(0 if ok else 1)
 EOF
 
@@ -202,6 +259,13 @@ if [ "$mode" = netns ]; then
       fail "$h discovered no host"
   done
   grep -q "interface only: UDPv4 on $subnet.4" "$work/central.log" || fail "central not restricted"
+fi
+if [ -n "$outage" ]; then
+  grep -q "no wheel command for .*the wheels stop" "$work/field.log" || fail "the wheels never stopped"
+  # A cut shorter than a second may end before the FSM's lidar_silence_timeout (0.5 s) does.
+  if awk "BEGIN {exit !($outage >= 1)}"; then
+    grep -q "line sets again" "$work/central.log" || fail "central did not see line sets return"
+  fi
 fi
 if [ "$skew" = skew ]; then
   # Central measured both boards' clocks and said so with the offset.

@@ -296,10 +296,75 @@ TEST(RowFsmComponent, LidarSilenceStopsTheWheels) {
   auto silent = tracking_selection(composition::from_seconds(0.5));
   silent.lidar_silence(0.75);
   f.select(silent);
-  f.reply(f.got.inputs.back(), 0.2, 0.2);
+  EXPECT_TRUE(f.got.inputs.empty());  // the FSM is not stepped on rows it cannot see
   EXPECT_EQ(f.got.wheels.back().left(), 0.0);
   EXPECT_NE(f.got.states.back().reason().find("lidar silence"), std::string::npos);
   EXPECT_TRUE(f.rig.log->contains("lidar silence"));
+}
+
+// A link outage as central sees it: the selections go on, with the line sets silent. The FSM is
+// not stepped meanwhile, so it resumes in the state it had; a silence past
+// operator_resume_after waits for an automatic-mode command on the resume port.
+TEST(RowFsmComponent, LidarSilenceFreezesTheFsmAndALongOneWaitsForTheOperator) {
+  std::map<std::string, std::string> remaps = kFsmRemaps;
+  remaps["resume"] = "/teleop/mode";
+  FsmRig f("{operator_resume_after: 2.0}", remaps);
+  auto mode = f.rig.context("operator").publisher<engrais_msgs::msg::DriveMode>("/teleop/mode");
+  double t = 0.25;
+  f.period(tracking_selection(composition::from_seconds(t)));
+  ASSERT_EQ(f.got.states.back().state(), "Forward");
+  // Up to 1.5 s of silence: stopped, not stepped (no request to the controller), then driving.
+  const std::size_t asked = f.got.inputs.size();
+  for (double silence = 0.75; silence <= 1.5; silence += 0.25) {
+    auto s = tracking_selection(composition::from_seconds(t += 0.25));
+    s.lidar_silence(silence);
+    f.period(s);
+    EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+    EXPECT_EQ(f.got.states.back().state(), "Forward");
+    EXPECT_NE(f.got.states.back().reason().find("resuming when line sets return"),
+              std::string::npos)
+        << f.got.states.back().reason();
+  }
+  EXPECT_EQ(f.got.inputs.size(), asked);
+  f.period(tracking_selection(composition::from_seconds(t += 0.25)));
+  EXPECT_DOUBLE_EQ(f.got.wheels.back().left(), 0.2);
+  EXPECT_TRUE(f.rig.log->contains("line sets again"));
+  // Three seconds of silence: still stopped once the lines are back, and said so.
+  for (double silence = 0.75; silence <= 3.0; silence += 0.25) {
+    auto s = tracking_selection(composition::from_seconds(t += 0.25));
+    s.lidar_silence(silence);
+    f.period(s);
+  }
+  EXPECT_NE(f.got.states.back().reason().find("waiting for the operator"), std::string::npos);
+  for (int i = 0; i < 4; ++i) {
+    f.period(tracking_selection(composition::from_seconds(t += 0.25)));
+    EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+    EXPECT_EQ(f.got.states.back().state(), "Forward");
+    EXPECT_NE(f.got.states.back().reason().find("waiting for the operator to resume"),
+              std::string::npos)
+        << f.got.states.back().reason();
+  }
+  // Manual mode does not resume; automatic does, and the FSM goes on in its lane.
+  engrais_msgs::msg::DriveMode m;
+  m.mode(msgs::kDriveModeManual);
+  mode.publish(m);
+  f.rig.executor.drain();
+  f.period(tracking_selection(composition::from_seconds(t += 0.25)));
+  EXPECT_EQ(f.got.wheels.back().left(), 0.0);
+  m.mode(msgs::kDriveModeAutomatic);
+  mode.publish(m);
+  f.rig.executor.drain();
+  f.period(tracking_selection(composition::from_seconds(t += 0.25)));
+  EXPECT_DOUBLE_EQ(f.got.wheels.back().left(), 0.2);
+  EXPECT_EQ(f.got.states.back().state(), "Forward");
+  EXPECT_TRUE(f.rig.log->contains("resumed by the operator"));
+}
+
+TEST(RowFsmComponent, OperatorResumeMustOutlastTheSilenceTimeout) {
+  std::map<std::string, std::string> remaps = kFsmRemaps;
+  remaps["resume"] = "/teleop/mode";
+  expect_parameter_error("engrais::RowFsm", "{operator_resume_after: 0.25}", remaps,
+                         {"'operator_resume_after'"});
 }
 
 TEST(RowFsmComponent, StopStatesEndOnTheWheelStatusWhenAsked) {

@@ -32,9 +32,13 @@ std::vector<std::string> RowTracker::add(LidarId lidar, double stamp,
   return rejected;
 }
 
-geometry::PointSet RowTracker::close_window(double time) {
+geometry::PointSet RowTracker::close_window(double time, bool still) {
   FusedWindow window = fusion_.take();
   motion_ = odometry_.advance_to(time);
+  if (still && !motion_.valid) {
+    motion_ = Motion{};
+    motion_.valid = true;
+  }
   const bool was_initialised = selector_.initialised();
   selector_.update(window.lines, motion_);
   selection_ = selector_.selection();

@@ -45,8 +45,10 @@ class RowTracker {
 
   // Closes the window at `time` (s): the robot's motion since the last window from the
   // odometry, then fusion, selection and the lane estimate. Returns the window's fused points
-  // (robot frame); the selection (with the estimate) is selection().
-  geometry::PointSet close_window(double time);
+  // (robot frame); the selection (with the estimate) is selection(). `still`: the robot is known
+  // to be standing still, so a window without odometry is taken as no motion rather than as an
+  // unknown one (which makes the lane estimate less certain and the held rows lost).
+  geometry::PointSet close_window(double time, bool still = false);
 
   // The robot has moved `lanes` lanes (see Selector::shift_lanes); close_window() does it by
   // itself as the estimate crosses lanes.

@@ -48,6 +48,11 @@ class SimulatedFieldComponent final : public composition::Component {
   std::string label_;
   std::vector<std::string> end_states_;
   double linger_ = 1.0;
+  // The motor bridges stop a wheel whose commands (or central's heartbeat) have gone silent; the
+  // simulated wheels do the same after command_timeout (0: they keep the last command).
+  double command_timeout_ = 0.0;
+  std::optional<composition::Time> last_command_;
+  bool command_timed_out_ = false;
   int lanes_ = 0;
   std::vector<std::size_t> lanes_required_;
   bool ending_ = false;
