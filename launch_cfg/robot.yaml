@@ -37,9 +37,11 @@ topics:
   /front/lines: {type: engrais_msgs/msg/LineSet, reliability: reliable, depth: 50}
   # Commands and safety: reliable.
   /nav/wheel_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
-  /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10}
+  # observe: on DDS for ROS 2 tools on a laptop although only central reads them.
+  /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10, observe: true}
   # Between the navigation stages: reliable, a lost lane shift would misplace every row slot.
-  /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10}
+  /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10,
+                   observe: true}
   /nav/mount_check: {type: engrais_msgs/msg/MountCheck, reliability: reliable, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, reliability: reliable, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}

@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   bool data_dir = false;
   bool check = false;
   bool list_hosts = false;
+  bool list_topics = false;
   bool verbose = false;
   app.add_option("-g,--graph", graph_path, "graph file (YAML)");
   app.add_option("--host", host_name, "run only the components of this host");
@@ -103,6 +104,9 @@ int main(int argc, char** argv) {
                "and exit (0: valid)");
   app.add_flag("--list-hosts", list_hosts,
                "print the graph's hosts, one a line, and exit (for engrais-launch and scripts)");
+  app.add_flag("--list-topics", list_topics,
+               "print each host's topics as 'HOST publish|subscribe TOPIC', one a line, and exit "
+               "(scripts/make-security.sh derives the DDS permissions from it)");
   app.add_flag("-v,--verbose", verbose, "log debug messages");
   engrais::recording::RecordReplayOptions record_replay;
   app.add_option("--record", record_replay.record,
@@ -147,6 +151,16 @@ int main(int argc, char** argv) {
   try {
     if (list_hosts) {
       for (const auto& h : load_graph(graph_path).hosts) std::cout << h << "\n";
+      return 0;
+    }
+    if (list_topics) {
+      const GraphSpec graph = load_graph(graph_path);
+      const GraphCheck result = check_graph(graph, !graph.hosts.empty());
+      for (const auto& [topic, hosts] : result.usage) {
+        for (const auto& h : hosts.publisher_hosts) std::cout << h << " publish " << topic << "\n";
+        for (const auto& h : hosts.subscriber_hosts)
+          std::cout << h << " subscribe " << topic << "\n";
+      }
       return 0;
     }
     if (check) {

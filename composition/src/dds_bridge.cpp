@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -33,6 +34,21 @@
 namespace engrais::composition {
 
 namespace dds = eprosima::fastdds::dds;
+
+SecurityFiles security_files(const std::string& dir, const std::string& identity) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path base = fs::absolute(dir, ec);
+  const auto need = [&](const std::string& name) {
+    const fs::path p = base / name;
+    if (!fs::is_regular_file(p, ec))
+      throw GraphError("DDS-Security: " + p.string() + " does not exist (make it with " +
+                       "scripts/make-security.sh GRAPH " + dir + ")");
+    return p.string();
+  };
+  return {need("ca.cert.pem"), need("governance.p7s"), need(identity + ".cert.pem"),
+          need(identity + ".key.pem"), need(identity + ".permissions.p7s")};
+}
 namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
@@ -299,6 +315,27 @@ struct DdsBridge::Impl {
                   (s.discovery_server.empty() && !std::getenv("ROS_DISCOVERY_SERVER")
                        ? "; without a discovery server no peer is found"
                        : ""));
+    }
+    if (!s.security_dir.empty()) {
+      // Authentication (PKI-DH against the CA), access control (the signed governance and
+      // this host's signed permissions) and AES-GCM-GMAC encryption: a participant without a
+      // certificate from the CA is not matched, and this one may only publish and subscribe
+      // what its permissions grant.
+      const SecurityFiles f = security_files(s.security_dir, s.security_identity);
+      auto& props = pqos.properties().properties();
+      const auto set = [&](const std::string& name, const std::string& value) {
+        props.emplace_back(name, value);
+      };
+      set("dds.sec.auth.plugin", "builtin.PKI-DH");
+      set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.ca);
+      set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+      set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.key);
+      set("dds.sec.access.plugin", "builtin.Access-Permissions");
+      set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.ca);
+      set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+      set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
+      set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+      logger.info("DDS-Security on: identity '" + s.security_identity + "' from " + s.security_dir);
     }
     check_loopback_requirement(pqos, s.participant_name);
     // Participant discovery is reported whatever the mask; the mask keeps the endpoints' own

@@ -104,8 +104,10 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
   if (name.empty() || name.front() != '/')
     fail(file, node, "topic '" + name + "' must start with '/'");
   if (node.IsNull()) return t;
-  only_keys(file, node, {"type", "reliability", "durability", "depth"}, "topic '" + name + "'");
+  only_keys(file, node, {"type", "reliability", "durability", "depth", "observe"},
+            "topic '" + name + "'");
   if (node["type"]) t.type = scalar<std::string>(file, node["type"], "type");
+  if (node["observe"]) t.observe = scalar<bool>(file, node["observe"], "observe");
   if (node["reliability"]) {
     const auto r = scalar<std::string>(file, node["reliability"], "reliability");
     if (r != "reliable" && r != "best_effort") {
@@ -229,6 +231,18 @@ void parse_graph_section(const std::string& file, const YAML::Node& graph, Graph
     g.loopback_only = scalar<bool>(file, graph["loopback_only"], "loopback_only");
 }
 
+void parse_security(const std::string& file, const YAML::Node& security, GraphSpec& g) {
+  if (!security.IsMap()) fail(file, security, "security must be a map {directory: DIR}");
+  only_keys(file, security, {"directory"}, "'security'");
+  if (!security["directory"]) fail(file, security, "security needs a directory");
+  const auto dir = scalar<std::string>(file, security["directory"], "directory");
+  if (dir.empty()) fail(file, security["directory"], "security directory must not be empty");
+  std::filesystem::path path(dir);
+  if (path.is_relative()) path = std::filesystem::path(file).parent_path() / path;
+  // Absolute, so that the graph written back (write_graph) names the same folder.
+  g.security_dir = std::filesystem::absolute(path).lexically_normal().string();
+}
+
 std::vector<std::string> parse_hosts(const std::string& file, const YAML::Node& hosts) {
   if (!hosts.IsSequence()) fail(file, hosts, "hosts must be a list of host names");
   std::vector<std::string> out;
@@ -244,7 +258,8 @@ std::vector<std::string> parse_hosts(const std::string& file, const YAML::Node& 
 void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& g,
                   bool may_replace) {
   if (!topics.IsMap())
-    fail(file, topics, "topics must be a map /name: {type, reliability, durability, depth}");
+    fail(file, topics,
+         "topics must be a map /name: {type, reliability, durability, depth, observe}");
   std::set<std::string> here;
   for (const auto& kv : topics) {
     const auto name = key_text(file, kv.first);
@@ -306,9 +321,10 @@ GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
 // the graph it splits, and follows every change of it.
 GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
                         std::vector<std::string>& chain) {
-  only_keys(file, root,
-            {"extends", "graph", "hosts", "topics", "place", "parameters", "components"},
-            "a graph overlay");
+  only_keys(
+      file, root,
+      {"extends", "graph", "hosts", "topics", "place", "parameters", "components", "security"},
+      "a graph overlay");
   const auto extends = scalar<std::string>(file, root["extends"], "extends");
   if (extends.empty()) fail(file, root["extends"], "extends must name the base graph file");
   namespace fs = std::filesystem;
@@ -335,6 +351,7 @@ GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
   g.file = file;
 
   if (root["graph"]) parse_graph_section(file, root["graph"], g);
+  if (root["security"]) parse_security(file, root["security"], g);
   if (root["hosts"]) g.hosts = parse_hosts(file, root["hosts"]);
   const std::set<std::string> host_set(g.hosts.begin(), g.hosts.end());
   const auto host_list = [&] {
@@ -404,11 +421,12 @@ GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
   }
   if (!root || !root.IsMap()) throw GraphError(file + ": a graph file must be a YAML map");
   if (root["extends"]) return parse_overlay(file, root, chain);
-  only_keys(file, root, {"graph", "hosts", "topics", "components"}, "the graph file");
+  only_keys(file, root, {"graph", "hosts", "topics", "components", "security"}, "the graph file");
 
   GraphSpec g;
   g.file = file;
   if (const auto graph = root["graph"]) parse_graph_section(file, graph, g);
+  if (const auto security = root["security"]) parse_security(file, security, g);
   if (const auto hosts = root["hosts"]) g.hosts = parse_hosts(file, hosts);
   if (const auto topics = root["topics"]) parse_topics(file, topics, g, false);
   const auto components = root["components"];

@@ -30,6 +30,11 @@ std::string write_graph(const GraphSpec& g) {
   out << YAML::Key << "domain_id" << YAML::Value << g.domain_id;
   out << YAML::Key << "discovery_server" << YAML::Value << YAML::DoubleQuoted << g.discovery_server;
   out << YAML::EndMap;
+  if (!g.security_dir.empty()) {
+    out << YAML::Key << "security" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "directory" << YAML::Value << YAML::DoubleQuoted << g.security_dir;
+    out << YAML::EndMap;
+  }
   out << YAML::Key << "hosts" << YAML::Value << YAML::BeginSeq;
   for (const auto& h : g.hosts) out << YAML::DoubleQuoted << h;
   out << YAML::EndSeq;
@@ -42,6 +47,7 @@ std::string write_graph(const GraphSpec& g) {
     out << YAML::Key << "durability" << YAML::Value
         << (t.qos.transient_local ? "transient_local" : "volatile");
     out << YAML::Key << "depth" << YAML::Value << t.qos.depth;
+    if (t.observe) out << YAML::Key << "observe" << YAML::Value << true;
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
@@ -78,6 +84,7 @@ bool same_graph(const GraphSpec& a, const GraphSpec& b, std::string* why) {
   if (!close(a.duration, b.duration)) return differ("duration");
   if (a.domain_id != b.domain_id) return differ("domain_id");
   if (a.discovery_server != b.discovery_server) return differ("discovery_server");
+  if (a.security_dir != b.security_dir) return differ("security");
   if (a.hosts != b.hosts) return differ("hosts");
   if (a.topics.size() != b.topics.size()) return differ("number of topics");
   for (const auto& [name, t] : a.topics) {
@@ -85,7 +92,8 @@ bool same_graph(const GraphSpec& a, const GraphSpec& b, std::string* why) {
     if (it == b.topics.end()) return differ("topic " + name);
     const TopicSpec& u = it->second;
     if (t.type != u.type || t.qos.reliable != u.qos.reliable ||
-        t.qos.transient_local != u.qos.transient_local || t.qos.depth != u.qos.depth)
+        t.qos.transient_local != u.qos.transient_local || t.qos.depth != u.qos.depth ||
+        t.observe != u.observe)
       return differ("topic " + name);
   }
   if (a.components.size() != b.components.size()) return differ("number of components");

@@ -176,7 +176,9 @@ void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
     auto others = [&](const std::set<std::string>& hosts) {
       return std::any_of(hosts.begin(), hosts.end(), [&](const std::string& h) { return h != me; });
     };
-    if (u.publisher_hosts.count(me) && others(u.subscriber_hosts))
+    const auto spec = graph_.topics.find(name);
+    const bool observed = spec != graph_.topics.end() && spec->second.observe;
+    if (u.publisher_hosts.count(me) && (observed || others(u.subscriber_hosts)))
       crossing.emplace_back(topic, true);
     if (u.subscriber_hosts.count(me) && others(u.publisher_hosts))
       crossing.emplace_back(topic, false);
@@ -189,6 +191,11 @@ void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
   settings.discovery_server =
       options_.discovery_server.empty() ? graph_.discovery_server : options_.discovery_server;
   settings.loopback_only = graph_.loopback_only;
+  // The variable turns security on for this host alone (a board's /etc/default/engrais).
+  const char* security = std::getenv("ENGRAIS_DDS_SECURITY");
+  settings.security_dir = security && *security ? std::string(security) : graph_.security_dir;
+  settings.security_identity = me;
+  if (!settings.security_dir.empty()) security_files(settings.security_dir, me);
   dds_ = std::make_unique<DdsBridge>(settings, sink_, executor_->clock());
   for (auto& [topic, is_export] : crossing) {
     const TopicQos qos = graph_.qos_of(topic->name());

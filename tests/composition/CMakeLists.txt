@@ -64,6 +64,17 @@ if(ENGRAIS_FAST_DISCOVERY_SERVER)
                        TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
 
+# DDS-Security on the split demo (scripts/make-security.sh into the test's folder): secured hosts
+# exchange every count, an unsecured reader or writer none, and hosts without the permission for a
+# topic cannot create its endpoints. About 15 s.
+find_program(ENGRAIS_OPENSSL openssl)
+if(ENGRAIS_OPENSSL)
+  add_test(NAME dds_security
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:engrais-host>
+                   ${ENGRAIS_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds_security)
+  set_tests_properties(dds_security PROPERTIES LABELS integration TIMEOUT 90)
+endif()
+
 # engrais-launch on the demo graph: bad input, prefixed output, every host stopped on SIGTERM.
 add_test(NAME engrais_launch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh

@@ -1,6 +1,9 @@
 // Graph files: each mistake is its own GraphError naming file, line and what is wrong; and the
 // host's checks and warnings on a parsed graph.
 #include <gtest/gtest.h>
+
+#include <filesystem>
+
 #include "error_of.hpp"
 
 #include "engrais/composition/error.hpp"
@@ -74,7 +77,7 @@ TEST(GraphFile, YamlSyntaxErrorHasLine) {
 TEST(GraphFile, UnknownTopLevelKey) {
   const std::string what = parse_error(lines({"graph: {name: t}", "compnents: []"}));
   EXPECT_CONTAINS(what, "g.yaml:2:1: unknown key 'compnents' in the graph file");
-  EXPECT_CONTAINS(what, "allowed: components, graph, hosts, topics");
+  EXPECT_CONTAINS(what, "allowed: components, graph, hosts, security, topics");
 }
 
 TEST(GraphFile, UnknownKeyInGraphSection) {
@@ -179,6 +182,36 @@ TEST(GraphFile, LoopbackOnlyIsReadFromTheGraphSection) {
           .loopback_only);
   EXPECT_CONTAINS(parse_error(lines({"graph: {loopback_only: maybe}", "components: []"})),
                   "loopback_only");
+}
+
+TEST(GraphFile, ObservedTopicsAreReadAndWrittenBack) {
+  const GraphSpec g =
+      parse_graph(lines({"topics:", "  /a: {type: engrais_msgs/msg/Count, observe: true}",
+                         "  /b: {type: engrais_msgs/msg/Count}", "components: []"}),
+                  "g.yaml");
+  EXPECT_TRUE(g.topics.at("/a").observe);
+  EXPECT_FALSE(g.topics.at("/b").observe);
+  const GraphSpec back = parse_graph(write_graph(g), "back.yaml");
+  std::string why;
+  EXPECT_TRUE(same_graph(g, back, &why)) << why;
+  EXPECT_TRUE(back.topics.at("/a").observe);
+  GraphSpec other = g;
+  other.topics.at("/a").observe = false;
+  EXPECT_FALSE(same_graph(g, other));
+  EXPECT_CONTAINS(parse_error(lines({"topics:", "  /a: {observe: often}", "components: []"})),
+                  "observe");
+}
+
+TEST(GraphFile, SecurityDirectoryIsRelativeToTheGraphFile) {
+  const GraphSpec g =
+      parse_graph(lines({"security: {directory: certs}", "components: []"}), "robot/g.yaml");
+  EXPECT_EQ(g.security_dir,
+            (std::filesystem::current_path() / "robot" / "certs").lexically_normal().string());
+  EXPECT_EQ(parse_graph(lines({"components: []"}), "g.yaml").security_dir, "");
+  std::string why;
+  EXPECT_TRUE(same_graph(g, parse_graph(write_graph(g), "robot/back.yaml"), &why)) << why;
+  EXPECT_CONTAINS(parse_error(lines({"security: {dir: certs}", "components: []"})), "'dir'");
+  EXPECT_CONTAINS(parse_error(lines({"security: certs", "components: []"})), "security must be");
 }
 
 TEST(GraphFile, ComponentRangeCheck) {

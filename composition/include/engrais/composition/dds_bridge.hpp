@@ -24,7 +24,20 @@ struct DdsSettings {
   // UDPv4 through 127.0.0.1 only, unicast discovery (see dds_loopback.hpp); also forced on by
   // ENGRAIS_DDS_LOOPBACK=1.
   bool loopback_only = false;
+  // DDS-Security: a folder made by scripts/make-security.sh (ca.cert.pem, governance.p7s and,
+  // for each host, HOST.cert.pem, HOST.key.pem, HOST.permissions.p7s) and the host whose
+  // identity this participant takes. Empty: no security (the ENGRAIS_DDS_SECURITY variable,
+  // read by Host, names the folder for one host whatever its graph says).
+  std::string security_dir;
+  std::string security_identity;
 };
+
+// The files of `dir` that a participant of host `identity` needs, in the order Fast DDS's
+// properties take them; throws GraphError naming the first one missing.
+struct SecurityFiles {
+  std::string ca, governance, certificate, key, permissions;
+};
+SecurityFiles security_files(const std::string& dir, const std::string& identity);
 
 // Carries the topics whose publishers and subscribers live in different processes over Fast DDS,
 // with ROS 2 naming on the wire ("rt/front/scan", "sensor_msgs::msg::dds_::LaserScan_"). Local

@@ -25,6 +25,9 @@ struct TopicSpec {
   std::string name;
   std::string type;  // empty: fixed by the components that use it
   TopicQos qos;
+  // Written to DDS by the hosts that publish it even when every subscriber is on the same host,
+  // so that tools outside the graph (ROS 2's, a laptop) can read it.
+  bool observe = false;
   std::string origin;  // "file:line"
 };
 
@@ -52,6 +55,9 @@ struct GraphSpec {
   int domain_id = 0;
   std::string discovery_server;  // "ip:port"; empty: ROS_DISCOVERY_SERVER or simple discovery
   bool loopback_only = false;    // Fast DDS through 127.0.0.1 only (dds_loopback.hpp)
+  // DDS-Security (`security: {directory: DIR}`, relative to the file that says it): the folder
+  // that scripts/make-security.sh filled; empty: no security unless ENGRAIS_DDS_SECURITY names one.
+  std::string security_dir;
   std::vector<std::string> hosts;
   std::map<std::string, TopicSpec> topics;
   std::vector<ComponentSpec> components;

@@ -1,0 +1,143 @@
+/* A Cyclone DDS participant standing in for a ROS 2 tool on Cyclone (rmw_cyclonedds), against
+ * engrais-host's Fast DDS:
+ *   cyclone_interop read DOMAIN SCANS STATES SECONDS
+ *     reads rt/front/scan (sensor_msgs::msg::dds_::LaserScan_) and rt/nav/state
+ *     (engrais_msgs::msg::dds_::NavState_), prints what it decoded, and exits 0 once it has
+ *     SCANS scans and STATES states, 1 if SECONDS pass first;
+ *   cyclone_interop write DOMAIN COUNT SECONDS
+ *     publishes COUNT engrais_msgs::msg::dds_::Count_ on rt/demo/count (reliable, transient
+ *     local, as launch_cfg/demo.yaml declares it) once a reader has matched, then waits SECONDS
+ *     for it to acknowledge them all.
+ * Bad arguments: exit 2. Cyclone's own configuration (the test's CYCLONEDDS_URI) keeps it on
+ * loopback. */
+#include <dds/dds.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ros2_types.h"
+
+static long parse_count(const char* text, long max) {
+  char* end = NULL;
+  const long v = strtol(text, &end, 10);
+  return (end && *end == '\0' && v >= 0 && v <= max) ? v : -1;
+}
+
+static int fail(const char* what, dds_return_t rc) {
+  fprintf(stderr, "cyclone_interop: %s: %s\n", what, dds_strretcode(rc));
+  return 1;
+}
+
+static int do_read(dds_entity_t participant, long scans, long states, long seconds) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  const dds_entity_t scan_topic = dds_create_topic(
+      participant, &sensor_msgs_msg_dds__LaserScan__desc, "rt/front/scan", NULL, NULL);
+  const dds_entity_t state_topic = dds_create_topic(
+      participant, &engrais_msgs_msg_dds__NavState__desc, "rt/nav/state", NULL, NULL);
+  if (scan_topic < 0) return fail("topic rt/front/scan", scan_topic);
+  if (state_topic < 0) return fail("topic rt/nav/state", state_topic);
+  const dds_entity_t scan_reader = dds_create_reader(participant, scan_topic, qos, NULL);
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_entity_t state_reader = dds_create_reader(participant, state_topic, qos, NULL);
+  dds_delete_qos(qos);
+  if (scan_reader < 0) return fail("reader rt/front/scan", scan_reader);
+  if (state_reader < 0) return fail("reader rt/nav/state", state_reader);
+
+  long got_scans = 0, got_states = 0;
+  const dds_time_t deadline = dds_time() + DDS_SECS(seconds);
+  while ((got_scans < scans || got_states < states) && dds_time() < deadline) {
+    void* samples[1] = {NULL};
+    dds_sample_info_t info[1];
+    if (dds_take(scan_reader, samples, info, 1, 1) > 0) {
+      const sensor_msgs_msg_dds__LaserScan_* s = samples[0];
+      if (info[0].valid_data) {
+        if (got_scans == 0 || got_scans + 1 == scans)
+          printf(
+              "scan: frame_id %s, stamp %d.%09u, %u ranges, angle %.4f..%.4f, range %.2f..%.2f\n",
+              s->header.frame_id, s->header.stamp.sec, s->header.stamp.nanosec, s->ranges._length,
+              s->angle_min, s->angle_max, s->range_min, s->range_max);
+        ++got_scans;
+      }
+      dds_return_loan(scan_reader, samples, 1);
+    }
+    samples[0] = NULL;
+    if (dds_take(state_reader, samples, info, 1, 1) > 0) {
+      const engrais_msgs_msg_dds__NavState_* n = samples[0];
+      if (info[0].valid_data) {
+        printf("state: %s, lane %u, %u lines, reason '%s'\n", n->state, n->lane_index,
+               n->selected._length, n->reason);
+        ++got_states;
+      }
+      dds_return_loan(state_reader, samples, 1);
+    }
+    dds_sleepfor(DDS_MSECS(2));
+  }
+  printf("received %ld scans and %ld states\n", got_scans, got_states);
+  return got_scans >= scans && got_states >= states ? 0 : 1;
+}
+
+static int do_write(dds_entity_t participant, long count, long seconds) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1000);
+  const dds_entity_t topic = dds_create_topic(participant, &engrais_msgs_msg_dds__Count__desc,
+                                              "rt/demo/count", NULL, NULL);
+  if (topic < 0) return fail("topic rt/demo/count", topic);
+  const dds_entity_t writer = dds_create_writer(participant, topic, qos, NULL);
+  dds_delete_qos(qos);
+  if (writer < 0) return fail("writer rt/demo/count", writer);
+  dds_set_status_mask(writer, DDS_PUBLICATION_MATCHED_STATUS);
+  const dds_time_t deadline = dds_time() + DDS_SECS(seconds);
+  dds_publication_matched_status_t matched = {0};
+  while (matched.current_count == 0 && dds_time() < deadline) {
+    dds_get_publication_matched_status(writer, &matched);
+    dds_sleepfor(DDS_MSECS(20));
+  }
+  if (matched.current_count == 0) {
+    fprintf(stderr, "cyclone_interop: no reader of rt/demo/count matched\n");
+    return 1;
+  }
+  char frame[] = "cyclone";
+  for (long i = 1; i <= count; ++i) {
+    engrais_msgs_msg_dds__Count_ m;
+    memset(&m, 0, sizeof m);
+    const dds_time_t now = dds_time();
+    m.header.stamp.sec = (int32_t)(now / DDS_NSECS_IN_SEC);
+    m.header.stamp.nanosec = (uint32_t)(now % DDS_NSECS_IN_SEC);
+    m.header.frame_id = frame;
+    m.value = (uint64_t)i;
+    const dds_return_t rc = dds_write(writer, &m);
+    if (rc != DDS_RETCODE_OK) return fail("write", rc);
+    dds_sleepfor(DDS_MSECS(2));
+  }
+  const dds_return_t rc = dds_wait_for_acks(writer, deadline - dds_time());
+  printf("wrote %ld counts%s\n", count, rc == DDS_RETCODE_OK ? ", all acknowledged" : "");
+  return rc == DDS_RETCODE_OK ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  const int reading = argc == 6 && strcmp(argv[1], "read") == 0;
+  const int writing = argc == 5 && strcmp(argv[1], "write") == 0;
+  const long domain = argc > 2 ? parse_count(argv[2], 232) : -1;
+  const long seconds = argc > 2 ? parse_count(argv[argc - 1], 600) : -1;
+  if ((!reading && !writing) || domain < 0 || seconds <= 0) {
+    fprintf(stderr,
+            "usage: cyclone_interop read DOMAIN SCANS STATES SECONDS\n"
+            "       cyclone_interop write DOMAIN COUNT SECONDS\n");
+    return 2;
+  }
+  const long a = parse_count(argv[3], 1000000);
+  const long b = reading ? parse_count(argv[4], 1000000) : 0;
+  if (a < 0 || b < 0) {
+    fprintf(stderr, "cyclone_interop: counts must be whole numbers\n");
+    return 2;
+  }
+  const dds_entity_t participant = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
+  if (participant < 0) return fail("participant", participant);
+  const int status =
+      reading ? do_read(participant, a, b, seconds) : do_write(participant, a, seconds);
+  dds_delete(participant);
+  return status;
+}
