@@ -16,11 +16,14 @@
 # 1 s after the FSM enters STATE (Forward): the wheels must stop, and the mission go on by itself
 # (with Forward, the run ends at the lane's end and the truth must show the robot stopped in it).
 #
+# With `secure`, every host runs with DDS-Security (scripts/make-security.sh on the graph) on
+# loopback without the discovery server, which is not secured.
+#
 # With `skew`, rasp4's clock runs 2 s behind the others and rasp3's 2 s ahead (libfaketime): the
 # run must pass all the same, and central must warn about both clocks with the offsets measured.
 #
 #   split_navigation.sh ENGRAIS_HOST FAST_DISCOVERY_SERVER SOURCE_DIR WORK_DIR [auto|netns|loopback]
-#                       [skew|outage=SECONDS[@STATE]]
+#                       [skew|secure|outage=SECONDS[@STATE]]
 set -u
 host_bin=$1
 server_bin=$2
@@ -29,16 +32,18 @@ work=$4
 mode=${5:-auto}
 variant=${6:-}
 skew=""
+secure=""
 outage=""
 case "$variant" in
   "" | plain) ;;
   skew) skew=skew ;;
+  secure) secure=secure ;;
   outage=*)
     outage=${variant#outage=}
     outage_after=Forward
     case "$outage" in *@*) outage_after=${outage#*@}; outage=${outage%@*} ;; esac
     ;;
-  *) echo "unknown variant '$variant' (skew or outage=SECONDS)"; exit 2 ;;
+  *) echo "unknown variant '$variant' (skew, secure or outage=SECONDS)"; exit 2 ;;
 esac
 declare -A clock_of=([field]="" [rasp4]="" [rasp3]="" [central]="")
 if [ "$skew" = skew ]; then
@@ -85,6 +90,8 @@ fail() {
   exit 1
 }
 
+# The discovery server is not secured, so a secured run finds its peers on loopback by itself.
+[ -n "$secure" ] && mode=loopback
 if [ "$mode" = auto ]; then
   mode=loopback
   if [ "$(id -u)" = 0 ] && command -v ip >/dev/null && ip netns add "$id-probe" 2>/dev/null; then
@@ -154,14 +161,24 @@ parameters:
           end_states: $end_states}
   fsm: {fsm: {lanes: 2}}
 EOF
+if [ -n "$secure" ]; then
+  echo "security: {directory: $work/sec}" >>"$work/graph.yaml"
+  bash "$src/scripts/make-security.sh" "$work/graph.yaml" "$work/sec" "$host_bin" ||
+    fail "make-security.sh"
+fi
 
 # Each process is started as one simple command, so that $! is its own pid (ip netns exec and env
 # exec what they run): the signals below reach it, and nothing outlives the trap.
-in_ns central
-"${ns_cmd[@]}" "$server_bin" -i 0 -l "$server_ip" -p "$port" >"$work/server.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 100); do grep -q "Server is running" "$work/server.log" && break; sleep 0.1; done
-grep -q "Server is running" "$work/server.log" || fail "discovery server: $(cat "$work/server.log")"
+discovery=(--discovery-server "$server_ip:$port")
+if [ -n "$secure" ]; then
+  discovery=()
+else
+  in_ns central
+  "${ns_cmd[@]}" "$server_bin" -i 0 -l "$server_ip" -p "$port" >"$work/server.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 100); do grep -q "Server is running" "$work/server.log" && break; sleep 0.1; done
+  grep -q "Server is running" "$work/server.log" || fail "discovery server: $(cat "$work/server.log")"
+fi
 
 start=$(date +%s.%N)
 declare -A pid_of
@@ -170,7 +187,7 @@ for h in "${hosts[@]}"; do
   in_ns "$h"
   "${ns_cmd[@]}" env -u ROS_DISCOVERY_SERVER -u ENGRAIS_DDS_LOOPBACK -u ENGRAIS_DDS_INTERFACE \
     -u ENGRAIS_DDS_REQUIRE_LOOPBACK $(dds_env "$h") ${clock_of[$h]} "$host_bin" --graph "$work/graph.yaml" \
-    --host "$h" --discovery-server "$server_ip:$port" >"$work/$h.log" 2>&1 &
+    --host "$h" "${discovery[@]}" >"$work/$h.log" 2>&1 &
   pid_of[$h]=$!
   pids+=($!)
 done
@@ -266,6 +283,11 @@ if [ -n "$outage" ]; then
   if awk "BEGIN {exit !($outage >= 1)}"; then
     grep -q "line sets again" "$work/central.log" || fail "central did not see line sets return"
   fi
+fi
+if [ -n "$secure" ]; then
+  for h in central rasp4 rasp3 field; do
+    grep -q "DDS-Security on: identity '$h'" "$work/$h.log" || fail "$h not secured"
+  done
 fi
 if [ "$skew" = skew ]; then
   # Central measured both boards' clocks and said so with the offset.
