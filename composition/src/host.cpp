@@ -180,7 +180,9 @@ void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
     const bool observed = spec != graph_.topics.end() && spec->second.observe;
     if (u.publisher_hosts.count(me) && (observed || others(u.subscriber_hosts)))
       crossing.emplace_back(topic, true);
-    if (u.subscriber_hosts.count(me) && others(u.publisher_hosts))
+    // A topic no host of the graph publishes can only come from outside it (an operator's
+    // tool): it is read from DDS too.
+    if (u.subscriber_hosts.count(me) && (others(u.publisher_hosts) || u.publisher_hosts.empty()))
       crossing.emplace_back(topic, false);
   }
   if (crossing.empty()) return;

@@ -33,11 +33,13 @@ mode=${5:-auto}
 variant=${6:-}
 skew=""
 secure=""
+paused=""
 outage=""
 case "$variant" in
   "" | plain) ;;
   skew) skew=skew ;;
   secure) secure=secure ;;
+  operator=*) paused=${variant#operator=} ;;
   outage=*)
     outage=${variant#outage=}
     outage_after=Forward
@@ -91,7 +93,7 @@ fail() {
 }
 
 # The discovery server is not secured, so a secured run finds its peers on loopback by itself.
-[ -n "$secure" ] && mode=loopback
+[ -n "$secure$paused" ] && mode=loopback
 if [ "$mode" = auto ]; then
   mode=loopback
   if [ "$(id -u)" = 0 ] && command -v ip >/dev/null && ip netns add "$id-probe" 2>/dev/null; then
@@ -170,7 +172,7 @@ fi
 # Each process is started as one simple command, so that $! is its own pid (ip netns exec and env
 # exec what they run): the signals below reach it, and nothing outlives the trap.
 discovery=(--discovery-server "$server_ip:$port")
-if [ -n "$secure" ]; then
+if [ -n "$secure$paused" ]; then
   discovery=()
 else
   in_ns central
@@ -192,6 +194,33 @@ for h in "${hosts[@]}"; do
   pids+=($!)
 done
 
+if [ -n "$paused" ]; then
+  # Both lidar boards stopped (SIGSTOP) for $paused s, 1 s into the first lane: central's line
+  # sets are silent past operator_resume_after, so the robot must wait, then go on when an
+  # operator's automatic-mode command comes from a Cyclone DDS participant (a ROS 2 tool).
+  [ -x "${CYCLONE_INTEROP:-}" ] || fail "operator= needs CYCLONE_INTEROP (tests/interop)"
+  cat >"$work/cyclone.xml" <<EOF
+<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any">
+  <General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
+    <AllowMulticast>false</AllowMulticast></General>
+  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+</Domain></CycloneDDS>
+EOF
+  (
+    for _ in $(seq 600); do grep -q -- "-> Forward" "$work/central.log" && break; sleep 0.1; done
+    sleep 1
+    kill -STOP "${pid_of[rasp4]}" "${pid_of[rasp3]}"
+    echo "paused $(date +%s.%N)"
+    sleep "$paused"
+    kill -CONT "${pid_of[rasp4]}" "${pid_of[rasp3]}"
+    echo "continued $(date +%s.%N)"
+    sleep 5
+    echo "operator $(date +%s.%N)"
+    CYCLONEDDS_URI="file://$work/cyclone.xml" "$CYCLONE_INTEROP" mode "$domain" 1 20
+  ) >"$work/operator.log" 2>&1 &
+  pids+=($!)
+fi
 if [ -n "$outage" ]; then
   # Central's link goes down on the bridge 1 s after the FSM enters $outage_after, for $outage s.
   (
@@ -283,6 +312,10 @@ if [ -n "$outage" ]; then
   if awk "BEGIN {exit !($outage >= 1)}"; then
     grep -q "line sets again" "$work/central.log" || fail "central did not see line sets return"
   fi
+fi
+if [ -n "$paused" ]; then
+  grep -q "stopped until the operator resumes" "$work/central.log" || fail "central did not wait"
+  grep -q "resumed by the operator" "$work/central.log" || fail "the operator did not resume it"
 fi
 if [ -n "$secure" ]; then
   for h in central rasp4 rasp3 field; do

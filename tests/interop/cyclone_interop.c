@@ -7,7 +7,11 @@
  *   cyclone_interop write DOMAIN COUNT SECONDS
  *     publishes COUNT engrais_msgs::msg::dds_::Count_ on rt/demo/count (reliable, transient
  *     local, as launch_cfg/demo.yaml declares it) once a reader has matched, then waits SECONDS
- *     for it to acknowledge them all.
+ *     for it to acknowledge them all;
+ *   cyclone_interop mode DOMAIN MODE SECONDS
+ *     publishes one engrais_msgs::msg::dds_::DriveMode_ (0 manual, 1 automatic) on
+ *     rt/teleop/mode (reliable, transient local) once a reader has matched: an operator's
+ *     command from a ROS 2 tool.
  * Bad arguments: exit 2. Cyclone's own configuration (the test's CYCLONEDDS_URI) keeps it on
  * loopback. */
 #include <dds/dds.h>
@@ -77,36 +81,66 @@ static int do_read(dds_entity_t participant, long scans, long states, long secon
   return got_scans >= scans && got_states >= states ? 0 : 1;
 }
 
-static int do_write(dds_entity_t participant, long count, long seconds) {
+/* A reliable, transient-local writer of `name` once a reader has matched it; negative when
+ * none did before `deadline`. */
+static dds_entity_t matched_writer(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                                   const char* name, int32_t depth, dds_time_t deadline) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(qos, DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1000);
-  const dds_entity_t topic = dds_create_topic(participant, &engrais_msgs_msg_dds__Count__desc,
-                                              "rt/demo/count", NULL, NULL);
-  if (topic < 0) return fail("topic rt/demo/count", topic);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, depth);
+  const dds_entity_t topic = dds_create_topic(participant, type, name, NULL, NULL);
+  if (topic < 0) return topic;
   const dds_entity_t writer = dds_create_writer(participant, topic, qos, NULL);
   dds_delete_qos(qos);
-  if (writer < 0) return fail("writer rt/demo/count", writer);
+  if (writer < 0) return writer;
   dds_set_status_mask(writer, DDS_PUBLICATION_MATCHED_STATUS);
-  const dds_time_t deadline = dds_time() + DDS_SECS(seconds);
   dds_publication_matched_status_t matched = {0};
   while (matched.current_count == 0 && dds_time() < deadline) {
     dds_get_publication_matched_status(writer, &matched);
     dds_sleepfor(DDS_MSECS(20));
   }
   if (matched.current_count == 0) {
-    fprintf(stderr, "cyclone_interop: no reader of rt/demo/count matched\n");
-    return 1;
+    fprintf(stderr, "cyclone_interop: no reader of %s matched\n", name);
+    return DDS_RETCODE_TIMEOUT;
   }
-  char frame[] = "cyclone";
+  return writer;
+}
+
+static char frame_id[] = "cyclone";
+
+static void fill_header(std_msgs_msg_dds__Header_* header) {
+  const dds_time_t now = dds_time();
+  header->stamp.sec = (int32_t)(now / DDS_NSECS_IN_SEC);
+  header->stamp.nanosec = (uint32_t)(now % DDS_NSECS_IN_SEC);
+  header->frame_id = frame_id;
+}
+
+static int do_mode(dds_entity_t participant, long mode, long seconds) {
+  const dds_time_t deadline = dds_time() + DDS_SECS(seconds);
+  const dds_entity_t writer = matched_writer(participant, &engrais_msgs_msg_dds__DriveMode__desc,
+                                             "rt/teleop/mode", 1, deadline);
+  if (writer < 0) return fail("writer rt/teleop/mode", writer);
+  engrais_msgs_msg_dds__DriveMode_ m;
+  memset(&m, 0, sizeof m);
+  fill_header(&m.header);
+  m.mode = (uint8_t)mode;
+  const dds_return_t rc = dds_write(writer, &m);
+  if (rc != DDS_RETCODE_OK) return fail("write", rc);
+  const dds_return_t acked = dds_wait_for_acks(writer, deadline - dds_time());
+  printf("mode %ld written%s\n", mode, acked == DDS_RETCODE_OK ? ", acknowledged" : "");
+  return acked == DDS_RETCODE_OK ? 0 : 1;
+}
+
+static int do_write(dds_entity_t participant, long count, long seconds) {
+  const dds_time_t deadline = dds_time() + DDS_SECS(seconds);
+  const dds_entity_t writer = matched_writer(participant, &engrais_msgs_msg_dds__Count__desc,
+                                             "rt/demo/count", 1000, deadline);
+  if (writer < 0) return fail("writer rt/demo/count", writer);
   for (long i = 1; i <= count; ++i) {
     engrais_msgs_msg_dds__Count_ m;
     memset(&m, 0, sizeof m);
-    const dds_time_t now = dds_time();
-    m.header.stamp.sec = (int32_t)(now / DDS_NSECS_IN_SEC);
-    m.header.stamp.nanosec = (uint32_t)(now % DDS_NSECS_IN_SEC);
-    m.header.frame_id = frame;
+    fill_header(&m.header);
     m.value = (uint64_t)i;
     const dds_return_t rc = dds_write(writer, &m);
     if (rc != DDS_RETCODE_OK) return fail("write", rc);
@@ -120,24 +154,27 @@ static int do_write(dds_entity_t participant, long count, long seconds) {
 int main(int argc, char** argv) {
   const int reading = argc == 6 && strcmp(argv[1], "read") == 0;
   const int writing = argc == 5 && strcmp(argv[1], "write") == 0;
+  const int moding = argc == 5 && strcmp(argv[1], "mode") == 0;
   const long domain = argc > 2 ? parse_count(argv[2], 232) : -1;
   const long seconds = argc > 2 ? parse_count(argv[argc - 1], 600) : -1;
-  if ((!reading && !writing) || domain < 0 || seconds <= 0) {
+  if ((!reading && !writing && !moding) || domain < 0 || seconds <= 0) {
     fprintf(stderr,
             "usage: cyclone_interop read DOMAIN SCANS STATES SECONDS\n"
-            "       cyclone_interop write DOMAIN COUNT SECONDS\n");
+            "       cyclone_interop write DOMAIN COUNT SECONDS\n"
+            "       cyclone_interop mode DOMAIN 0|1 SECONDS\n");
     return 2;
   }
   const long a = parse_count(argv[3], 1000000);
   const long b = reading ? parse_count(argv[4], 1000000) : 0;
-  if (a < 0 || b < 0) {
-    fprintf(stderr, "cyclone_interop: counts must be whole numbers\n");
+  if (a < 0 || b < 0 || (moding && a > 1)) {
+    fprintf(stderr, "cyclone_interop: counts must be whole numbers, a mode 0 or 1\n");
     return 2;
   }
   const dds_entity_t participant = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
   if (participant < 0) return fail("participant", participant);
-  const int status =
-      reading ? do_read(participant, a, b, seconds) : do_write(participant, a, seconds);
+  const int status = reading  ? do_read(participant, a, b, seconds)
+                     : moding ? do_mode(participant, a, seconds)
+                              : do_write(participant, a, seconds);
   dds_delete(participant);
   return status;
 }

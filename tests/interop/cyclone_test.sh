@@ -3,6 +3,8 @@
 #   1. the simulation with every component on one host, /front/scan and /nav/state marked
 #      `observe` (so on DDS although nothing outside reads them in the graph): a Cyclone reader
 #      decodes LaserScan_ and NavState_ from engrais-host;
+#      and an automatic DriveMode written on rt/teleop/mode, which no host of the graph
+#      publishes, is acknowledged by the FSM's reader;
 #   2. a Cyclone writer feeds rt/demo/count to the demo's checker, which must get all 200 counts
 #      in order.
 # Cyclone is held to loopback by its configuration, Fast DDS by loopback_only and
@@ -66,6 +68,13 @@ grep -q "^scan: frame_id sick_front_link, .* 360 ranges" "$work/cyclone_read.log
 grep -qE "^state: (Initial|Forward)" "$work/cyclone_read.log" || fail "no state decoded"
 cat "$work/cyclone_read.log" | sed 's/^/  /' | head -n 8
 echo "ok   Cyclone decoded rt/front/scan and rt/nav/state from engrais-host"
+# /teleop/mode has a subscriber (the FSM's resume port) and no publisher in the graph: it is read
+# from DDS, so an operator's tool can write it.
+"$cyclone" mode "$domain" 1 15 >"$work/cyclone_mode.log" 2>&1 || fail "no reader of rt/teleop/mode"
+grep -q "mode 1 written, acknowledged" "$work/cyclone_mode.log" || fail "mode not acknowledged"
+"$cyclone" mode "$domain" 2 1 >>"$work/cyclone_mode.log" 2>&1
+[ $? = 2 ] || fail "a mode other than 0 or 1 is not bad input"
+echo "ok   engrais-host read an automatic DriveMode on rt/teleop/mode from Cyclone"
 
 cat >"$work/demo.yaml" <<EOF
 extends: $src/launch_cfg/demo.yaml
