@@ -23,7 +23,9 @@ topics:
   /nav/mount_check: {type: engrais_msgs/msg/MountCheck, depth: 10}
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
-  /teleop/mode: {type: engrais_msgs/msg/DriveMode, durability: transient_local, depth: 1}
+  # external: an operator's tool writes it (resume after a long link outage); nothing here does.
+  /teleop/mode: {type: engrais_msgs/msg/DriveMode, durability: transient_local, depth: 1,
+                 external: true}
   /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
 
 components:

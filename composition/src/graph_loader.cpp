@@ -104,10 +104,11 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
   if (name.empty() || name.front() != '/')
     fail(file, node, "topic '" + name + "' must start with '/'");
   if (node.IsNull()) return t;
-  only_keys(file, node, {"type", "reliability", "durability", "depth", "observe"},
+  only_keys(file, node, {"type", "reliability", "durability", "depth", "observe", "external"},
             "topic '" + name + "'");
   if (node["type"]) t.type = scalar<std::string>(file, node["type"], "type");
   if (node["observe"]) t.observe = scalar<bool>(file, node["observe"], "observe");
+  if (node["external"]) t.external = scalar<bool>(file, node["external"], "external");
   if (node["reliability"]) {
     const auto r = scalar<std::string>(file, node["reliability"], "reliability");
     if (r != "reliable" && r != "best_effort") {
@@ -259,7 +260,7 @@ void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& 
                   bool may_replace) {
   if (!topics.IsMap())
     fail(file, topics,
-         "topics must be a map /name: {type, reliability, durability, depth, observe}");
+         "topics must be a map /name: {type, reliability, durability, depth, observe, external}");
   std::set<std::string> here;
   for (const auto& kv : topics) {
     const auto name = key_text(file, kv.first);

@@ -48,6 +48,7 @@ std::string write_graph(const GraphSpec& g) {
         << (t.qos.transient_local ? "transient_local" : "volatile");
     out << YAML::Key << "depth" << YAML::Value << t.qos.depth;
     if (t.observe) out << YAML::Key << "observe" << YAML::Value << true;
+    if (t.external) out << YAML::Key << "external" << YAML::Value << true;
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
@@ -93,7 +94,7 @@ bool same_graph(const GraphSpec& a, const GraphSpec& b, std::string* why) {
     const TopicSpec& u = it->second;
     if (t.type != u.type || t.qos.reliable != u.qos.reliable ||
         t.qos.transient_local != u.qos.transient_local || t.qos.depth != u.qos.depth ||
-        t.observe != u.observe)
+        t.observe != u.observe || t.external != u.external)
       return differ("topic " + name);
   }
   if (a.components.size() != b.components.size()) return differ("number of components");

@@ -95,7 +95,9 @@ Host::Host(GraphSpec graph, HostOptions options)
   for (Topic* t : bus_->topics()) {
     bool has_pub = false, has_sub = false;
     for (const auto& u : t->uses()) (u.role == Endpoint::kPublisher ? has_pub : has_sub) = true;
-    if (options_.host.empty() && has_sub && !has_pub) {
+    const auto spec = graph_.topics.find(t->name());
+    const bool external = spec != graph_.topics.end() && spec->second.external;
+    if (options_.host.empty() && has_sub && !has_pub && !external) {
       warn("topic '" + t->name() + "' has subscribers but no publisher");
     }
   }
@@ -138,7 +140,9 @@ GraphCheck check_graph(const GraphSpec& graph, bool require_hosts) {
       (use.role == Endpoint::kPublisher ? u.publisher_hosts : u.subscriber_hosts)
           .insert(host_of[use.component]);
     }
-    if (!u.subscriber_hosts.empty() && u.publisher_hosts.empty()) {
+    const auto spec = graph.topics.find(t->name());
+    const bool external = spec != graph.topics.end() && spec->second.external;
+    if (!u.subscriber_hosts.empty() && u.publisher_hosts.empty() && !external) {
       check.warnings.push_back("topic '" + t->name() + "' has subscribers but no publisher" +
                                (require_hosts ? std::string(" on any host") : std::string()));
     }

@@ -288,6 +288,21 @@ TEST(Host, TopicWithSubscribersButNoPublisherWarns) {
   EXPECT_TRUE(sink->contains("FAIL: timeout"));
 }
 
+TEST(Host, ATopicMarkedExternalNeedsNoPublisherInTheGraph) {
+  auto sink = std::make_shared<MemorySink>();
+  auto host = make_host(
+      lines({"graph: {name: t, seed: 1}", "hosts: [a, b]", "topics:", "  /count: {external: true}",
+             "components:", "  - {name: checker, type: engrais::DemoChecker}"}),
+      {}, sink);
+  EXPECT_TRUE(host->warnings().empty());
+  EXPECT_FALSE(sink->contains("has subscribers but no publisher"));
+  const GraphSpec g =
+      parse_graph(lines({"topics:", "  /a: {external: true}", "components: []"}), "g.yaml");
+  std::string why;
+  EXPECT_TRUE(same_graph(g, parse_graph(write_graph(g), "back.yaml"), &why)) << why;
+  EXPECT_TRUE(parse_graph(write_graph(g), "back.yaml").topics.at("/a").external);
+}
+
 TEST(Host, CompleteGraphHasNoWarnings) {
   auto host = make_host(with_components(
       {"  - {name: counter, type: engrais::DemoCounter, parameters: {count: 5}}",

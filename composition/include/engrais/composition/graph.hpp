@@ -28,6 +28,9 @@ struct TopicSpec {
   // Written to DDS by the hosts that publish it even when every subscriber is on the same host,
   // so that tools outside the graph (ROS 2's, a laptop) can read it.
   bool observe = false;
+  // Fed from outside the graph (an operator's tool, ROS 2's command line): that no component
+  // publishes it is no mistake to warn about.
+  bool external = false;
   std::string origin;  // "file:line"
 };
 
