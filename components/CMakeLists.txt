@@ -13,8 +13,10 @@ add_library(engrais_components OBJECT
   row_selector_component.cpp
   fuzzy_controller_component.cpp
   row_fsm_component.cpp
-  mount_calibration_component.cpp)
+  mount_calibration_component.cpp
+  obstacle_detector_component.cpp
+  status_monitor_component.cpp)
 target_link_libraries(engrais_components
   PUBLIC engrais_components_support engrais::lidar_filter engrais::findlines engrais::navigation
-  engrais::calibration
+         engrais::calibration engrais::obstacle engrais::safety
   PRIVATE engrais_warnings)

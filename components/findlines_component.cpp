@@ -1,8 +1,11 @@
 // engrais::Findlines: points of one lidar in, crop rows (y = a x + b, lidar frame) out. Usable on
 // either lidar; the algorithm and its tuning come from the graph file.
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/diagnostics.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/findlines/line_extractor.hpp"
 #include "engrais/findlines/repeat.hpp"
@@ -92,6 +95,29 @@ class FindlinesComponent final : public composition::Component {
     context.subscribe<engrais_msgs::msg::PointSet>(
         "points",
         [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) { on_points(*m); });
+    // Time against the budget: the repeat budget when repeating, else one scan period.
+    const double budget = static_cast<double>(repeat_options_.period_ns) * 1e-9 *
+                          (repeat_ ? repeat_options_.budget_fraction : 1.0);
+    report_diagnostics(context, [this, budget] {
+      Diagnostic d;
+      d.name = context_.name() + ": findlines time";
+      char text[160];
+      if (calls_ == 0) {
+        d.level = msgs::kDiagnosticStale;
+        d.message = "no points to work on";
+      } else {
+        const double mean = time_sum_ / static_cast<double>(calls_);
+        d.level = time_max_ > budget ? msgs::kDiagnosticWarn : msgs::kDiagnosticOk;
+        std::snprintf(text, sizeof text, "%s: mean %.1f ms, max %.1f ms, budget %.1f ms",
+                      algorithm_.c_str(), 1e3 * mean, 1e3 * time_max_, 1e3 * budget);
+        d.message = text;
+        d.add("mean_s", std::to_string(mean)).add("max_s", std::to_string(time_max_));
+      }
+      d.add("budget_s", std::to_string(budget)).add("calls", std::to_string(calls_));
+      calls_ = 0;
+      time_sum_ = time_max_ = 0.0;
+      return std::vector<Diagnostic>{d};
+    });
   }
 
  private:
@@ -123,6 +149,9 @@ class FindlinesComponent final : public composition::Component {
     out->header(header);
     out->algorithm(algorithm_);
     out->compute_time(seconds);
+    ++calls_;
+    time_sum_ += seconds;
+    time_max_ = std::max(time_max_, seconds);
     out->input_points(static_cast<std::uint32_t>(result.input_points));
     out->lines().reserve(result.lines.size());
     for (const auto& line : result.lines) out->lines().push_back(to_message(line));
@@ -136,6 +165,8 @@ class FindlinesComponent final : public composition::Component {
   bool repeat_ = false;
   findlines::RepeatOptions repeat_options_;
   geometry::PointSet points_;
+  std::size_t calls_ = 0;  // since the last diagnostics
+  double time_sum_ = 0.0, time_max_ = 0.0;
 };
 
 }  // namespace engrais::components

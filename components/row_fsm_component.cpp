@@ -9,9 +9,12 @@
 // answer that has not come by the next selection is taken as no output (the robot holds still).
 #include <cmath>
 
+#include "engrais/components/diagnostics.hpp"
 #include "engrais/components/navigation_conversions.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/navigation/control_cycle.hpp"
+#include "engrais/navigation/drive_guard.hpp"
+#include "engrais/safety/watchdog.hpp"
 
 namespace engrais::components {
 
@@ -96,6 +99,29 @@ navigation::FsmParams read_fsm(const Parameters& fsm) {
   return f;
 }
 
+// Everything that may stop or slow the FSM's command (navigation/drive_guard.hpp); each part is
+// off unless the graph turns it on.
+navigation::DriveGuardParams read_guard(const Parameters& p) {
+  navigation::DriveGuardParams g;
+  const Parameters obstacles = p.child("obstacle_stop");
+  g.obstacle_stop = obstacles.get<bool>("enabled", false);
+  g.gate.clear_time = obstacles.get<double>("clear_time", g.gate.clear_time);
+  obstacles.check(g.gate.clear_time >= 0 && std::isfinite(g.gate.clear_time), "clear_time",
+                  "must be >= 0 (seconds)");
+  g.gate.confirm = obstacles.get<int>("confirm", g.gate.confirm);
+  obstacles.check(g.gate.confirm >= 1, "confirm", "must be >= 1 (checks)");
+  const Parameters loss = p.child("lidar_loss");
+  g.lidar_timeout = loss.get<double>("timeout", 0.0);
+  loss.check(g.lidar_timeout >= 0 && std::isfinite(g.lidar_timeout), "timeout",
+             "must be >= 0 (seconds; 0 disables the watch)");
+  g.single_lidar_speed = loss.get<double>("speed", g.single_lidar_speed);
+  loss.check(g.single_lidar_speed > 0 && g.single_lidar_speed <= 1, "speed", "must be in (0, 1]");
+  g.battery_min_percent = p.get<double>("battery_min_percent", 0.0);
+  p.check(g.battery_min_percent >= 0 && g.battery_min_percent < 100, "battery_min_percent",
+          "must be in [0, 100) (0 disables the check)");
+  return g;
+}
+
 }  // namespace
 
 class RowFsmComponent final : public composition::Component {
@@ -115,11 +141,16 @@ class RowFsmComponent final : public composition::Component {
     silence_timeout_ = p.get<double>("lidar_silence_timeout", 0.5);
     p.check(silence_timeout_ > 0, "lidar_silence_timeout", "must be positive (seconds)");
     frame_id_ = p.get<std::string>("frame_id", "base_link");
+    cycle_params_ = params;
     try {
       cycle_ = std::make_unique<navigation::ControlCycle>(params);
     } catch (const std::invalid_argument& e) {
       p.fail("fsm", e.what());
     }
+    const navigation::DriveGuardParams guard = read_guard(p);
+    guard_ = std::make_unique<navigation::DriveGuard>(guard);
+    subscribe_guards(p, guard);
+    report_diagnostics(context, [this] { return diagnostics(); });
     context.subscribe<engrais_msgs::msg::RowSelection>(
         "selection", [this](const std::shared_ptr<const engrais_msgs::msg::RowSelection>& m) {
           on_selection(*m);
@@ -130,21 +161,154 @@ class RowFsmComponent final : public composition::Component {
         });
     // Measured wheel speeds let the stop states end on the wheels rather than on the rows'
     // apparent motion; optional, so a graph without odometry keeps the rows-only test.
-    if (p.get<bool>("use_wheel_status", false)) {
+    // The battery check reads the same status messages.
+    const bool use_status = p.get<bool>("use_wheel_status", false);
+    if (use_status || guard.battery_min_percent > 0) {
       status_max_age_ = p.get<double>("wheel_status_max_age", 0.5);
       p.check(status_max_age_ > 0, "wheel_status_max_age", "must be positive (seconds)");
       context.subscribe<engrais_msgs::msg::WheelStatus>(
-          "left_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
-            left_ = {context_.now(), m->speed()};
+          "left_status",
+          [this, use_status](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
+            if (use_status) left_ = {context_.now(), m->speed()};
+            guard_->battery(now_s(), "left", m->battery_percent());
+            battery_[0] = m->battery_percent();
           });
       context.subscribe<engrais_msgs::msg::WheelStatus>(
-          "right_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
-            right_ = {context_.now(), m->speed()};
+          "right_status",
+          [this, use_status](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
+            if (use_status) right_ = {context_.now(), m->speed()};
+            guard_->battery(now_s(), "right", m->battery_percent());
+            battery_[1] = m->battery_percent();
           });
     }
   }
 
  private:
+  double now_s() const { return composition::to_seconds(context_.now()); }
+
+  void subscribe_guards(const Parameters& p, const navigation::DriveGuardParams& guard) {
+    if (guard.obstacle_stop) {
+      context_.subscribe<engrais_msgs::msg::CorridorCheck>(
+          "corridor", [this](const std::shared_ptr<const engrais_msgs::msg::CorridorCheck>& m) {
+            obstacle::CorridorReport r;
+            r.blocked = m->blocked();
+            r.what = m->what();
+            r.distance = m->distance();
+            r.width = m->width();
+            r.lateral = m->lateral();
+            r.blobs = m->blobs();
+            guard_->corridor(now_s(), m->direction() > 0 ? +1 : -1, r);
+          });
+    }
+    if (guard.lidar_timeout > 0) {
+      context_.subscribe<engrais_msgs::msg::LineSet>(
+          "front_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>&) {
+            guard_->lines(now_s(), navigation::LidarId::Front);
+          });
+      context_.subscribe<engrais_msgs::msg::LineSet>(
+          "back_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>&) {
+            guard_->lines(now_s(), navigation::LidarId::Back);
+          });
+    }
+    // The e-stop and heartbeat stop navigation's own output too, not only the motor bridges.
+    if (p.get<bool>("use_heartbeat", false)) {
+      const double timeout = p.get<double>("heartbeat_timeout", 0.5);
+      p.check(timeout > 0 && std::isfinite(timeout), "heartbeat_timeout",
+              "must be positive (seconds)");
+      watchdog_.emplace(composition::from_seconds(timeout));
+      context_.subscribe<engrais_msgs::msg::Heartbeat>(
+          "heartbeat", [this](const std::shared_ptr<const engrais_msgs::msg::Heartbeat>& m) {
+            watchdog_->on_heartbeat(context_.now(), m->sender(), m->emergency());
+          });
+    }
+    // Manual mode pauses navigation; automatic mode again starts it afresh, and an automatic
+    // command in End or Lost is the operator's way to start a new mission.
+    if (p.get<bool>("use_mode", false)) {
+      const std::string initial = p.get<std::string>("initial_mode", "manual");
+      p.check(initial == "manual" || initial == "automatic", "initial_mode",
+              "must be manual or automatic, got '" + initial + "'");
+      automatic_ = initial == "automatic";
+      context_.subscribe<engrais_msgs::msg::DriveMode>(
+          "mode", [this](const std::shared_ptr<const engrais_msgs::msg::DriveMode>& m) {
+            on_mode(m->mode() == msgs::kDriveModeAutomatic);
+          });
+    }
+  }
+
+  void on_mode(bool automatic) {
+    const auto state = cycle_->fsm().state();
+    const bool finished = state == navigation::FsmState::End || state == navigation::FsmState::Lost;
+    if (automatic && (!automatic_ || finished)) {
+      // A period under way belongs to the mission that ends here.
+      cycle_ = std::make_unique<navigation::ControlCycle>(cycle_params_);
+      context_.logger().info() << "automatic mode: navigation re-initialised"
+                               << (finished
+                                       ? std::string(" (was ") + navigation::to_string(state) + ")"
+                                       : std::string());
+    } else if (!automatic && automatic_) {
+      context_.logger().info("manual mode: navigation paused");
+    }
+    automatic_ = automatic;
+  }
+
+  // Why navigation must not drive now, from the stops outside the FSM; empty when none.
+  std::string imposed_stop() const {
+    if (watchdog_) {
+      const std::string why = watchdog_->cause(context_.now());
+      if (!why.empty()) return why;
+    }
+    if (!automatic_) return "manual mode";
+    return "";
+  }
+
+  std::vector<Diagnostic> diagnostics() const {
+    std::vector<Diagnostic> out;
+    Diagnostic nav;
+    nav.name = context_.name() + ": navigation";
+    nav.level = state_name_ == "Lost" ? msgs::kDiagnosticError
+                : !held_.empty()      ? msgs::kDiagnosticWarn
+                                      : msgs::kDiagnosticOk;
+    nav.message = state_name_ + (last_reason_.empty() ? "" : ": " + last_reason_);
+    nav.add("state", state_name_)
+        .add("held", held_)
+        .add("automatic", automatic_ ? "true" : "false");
+    out.push_back(std::move(nav));
+    Diagnostic lidars;
+    lidars.name = context_.name() + ": lidars";
+    const auto lost = guard_->lost_lidar(now_s());
+    if (lidar_silence_ > silence_timeout_) {
+      lidars.level = msgs::kDiagnosticError;
+      lidars.message = "no line set for " + std::to_string(lidar_silence_) + " s";
+    } else if (lost) {
+      lidars.level = msgs::kDiagnosticWarn;
+      lidars.message = std::string(*lost == navigation::LidarId::Front ? "front" : "back") +
+                       " lidar lost: driving on the other at reduced speed";
+    } else {
+      lidars.message = "line sets from both";
+    }
+    lidars.add("silence_s", std::to_string(lidar_silence_));
+    out.push_back(std::move(lidars));
+    if (!std::isnan(battery_[0]) || !std::isnan(battery_[1])) {
+      Diagnostic battery;
+      battery.name = context_.name() + ": battery";
+      const double low = std::fmin(battery_[0], battery_[1]);
+      battery.level = held_.rfind("battery", 0) == 0 ? msgs::kDiagnosticError : msgs::kDiagnosticOk;
+      battery.message = std::to_string(low) + " %";
+      battery.add("left_percent", std::to_string(battery_[0]))
+          .add("right_percent", std::to_string(battery_[1]));
+      out.push_back(std::move(battery));
+    }
+    if (watchdog_) {
+      Diagnostic beat;
+      beat.name = context_.name() + ": heartbeat";
+      const std::string why = watchdog_->reason(context_.now());
+      beat.level = why.empty() ? msgs::kDiagnosticOk : msgs::kDiagnosticError;
+      beat.message = why.empty() ? "fresh" : why;
+      out.push_back(std::move(beat));
+    }
+    return out;
+  }
+
   struct WheelReading {
     composition::Time at{};
     double speed = 0.0;
@@ -229,6 +393,16 @@ class RowFsmComponent final : public composition::Component {
       context_.logger().error(reason);
       out.command = {};
     }
+    const navigation::GuardVerdict verdict = guard_->apply(now_s(), out.command, imposed_stop());
+    held_ = verdict.reason;
+    state_name_ = state_name;
+    out.command = verdict.command;
+    if (!verdict.reason.empty()) reason = verdict.reason;
+    // The state topic keeps the last reason: say that the stop is over.
+    if (verdict.reason.empty() && reason.empty() && !verdict.notices.empty())
+      reason = verdict.notices.back();
+    for (const auto& w : verdict.warnings) context_.logger().warn(w);
+    for (const auto& n : verdict.notices) context_.logger().info(n);
     if (out.transitioned) context_.logger().info() << "-> " << state_name << ": " << out.reason;
     if (!out.warning.empty()) context_.logger().warn(out.warning);
 
@@ -256,6 +430,13 @@ class RowFsmComponent final : public composition::Component {
   composition::Publisher<engrais_msgs::msg::NavState> state_publisher_;
   composition::Publisher<engrais_msgs::msg::ControlInputs> inputs_publisher_;
   std::unique_ptr<navigation::ControlCycle> cycle_;
+  navigation::ControlCycleParams cycle_params_;
+  std::unique_ptr<navigation::DriveGuard> guard_;
+  std::optional<safety::HeartbeatWatchdog> watchdog_;
+  bool automatic_ = true;  // without a mode topic navigation always drives
+  std::string held_;       // what the guard held the robot for in the last period
+  std::string state_name_ = "Initial";
+  double battery_[2] = {std::nan(""), std::nan("")};
   // The period being closed: its stamp pairs the controller's answer with it.
   builtin_interfaces::msg::Time stamp_;
   double lidar_silence_ = 0.0;

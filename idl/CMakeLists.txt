@@ -1,6 +1,7 @@
 # Message types: fastddsgen turns each IDL file into C++ classes and Fast DDS type supports at
 # build time (its output embeds Java object hashes, so it is never committed).
-set(ENGRAIS_IDL_FILES builtin_interfaces std_msgs geometry_msgs sensor_msgs engrais_msgs)
+set(ENGRAIS_IDL_FILES builtin_interfaces std_msgs geometry_msgs sensor_msgs diagnostic_msgs
+    engrais_msgs)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(gen_sources)
 set(idl_paths)

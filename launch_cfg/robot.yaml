@@ -25,7 +25,7 @@ graph:
   # Fast DDS discovery server on the central board (start fast-discovery-server there first).
   discovery_server: 192.168.10.105:11811
 
-hosts: [rasp1, rasp2, rasp3, rasp4, central, pc]
+hosts: [rasp1, rasp2, rasp3, rasp4, central, pc, monitor]
 
 topics:
   # Scans and points: a late scan is worthless, a fresh one replaces it.
@@ -38,6 +38,8 @@ topics:
   # Commands and safety: reliable.
   /nav/wheel_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
   /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10}
+  /nav/corridor: {type: engrais_msgs/msg/CorridorCheck, reliability: best_effort, depth: 10}
+  /diagnostics: {type: diagnostic_msgs/msg/DiagnosticArray, reliability: reliable, depth: 20}
   # Between the navigation stages: reliable, a lost lane shift would misplace every row slot.
   /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10}
   /nav/mount_check: {type: engrais_msgs/msg/MountCheck, reliability: reliable, depth: 10}
@@ -108,6 +110,7 @@ components:
     host: rasp3
     parameters:
       algorithm: rgop
+      diagnostics_period: 1.0  # findlines time against its budget, on /diagnostics
       # Loop on each scan until 70 % of the period has elapsed (seed 6.2); TiM at 15 Hz.
       repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
     remap: {points: /back/points, lines: /back/lines}
@@ -132,6 +135,7 @@ components:
     host: rasp4
     parameters:
       algorithm: rgop
+      diagnostics_period: 1.0  # findlines time against its budget, on /diagnostics
       repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
     remap: {points: /front/points, lines: /front/lines}
 
@@ -181,10 +185,38 @@ components:
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
             stop_sigma: 0.08, lost_timeout: 30.0}
       use_wheel_status: true  # the stop states end on the wheels' measured speeds
+      # Stop for an obstacle in the direction of travel; go on once the corridor has been clear
+      # for clear_time. One lidar's line sets silent for lidar_loss.timeout: go on with the other
+      # at lidar_loss.speed. Below battery_min_percent (either wheel) stop.
+      obstacle_stop: {enabled: true, clear_time: 2.0, confirm: 2}
+      lidar_loss: {timeout: 0.5, speed: 0.5}
+      battery_min_percent: 15.0
+      diagnostics_period: 1.0  # navigation, lidars, battery (and on the robot heartbeat)
+      # On the robot only (tests/graphs lets these differ from sim.yaml): the heartbeat and the
+      # e-stop stop navigation's output too; manual mode pauses it, automatic mode restarts it
+      # (and leaves End or Lost).
+      use_heartbeat: true
+      heartbeat_timeout: 0.5
+      use_mode: true
+      initial_mode: manual
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
             lane_command: /nav/lane_command,
             left_status: /wheels/left/status, right_status: /wheels/right/status,
-            wheel_command: /nav/wheel_command, state: /nav/state}
+            wheel_command: /nav/wheel_command, state: /nav/state, corridor: /nav/corridor,
+            front_lines: /front/lines, back_lines: /back/lines, heartbeat: /safety/heartbeat,
+            mode: /teleop/mode}
+  # The corridor checks: on central, so both lidars' scans come to one place (about 100 kB/s).
+  - name: obstacles
+    type: engrais::ObstacleDetector
+    host: central
+    parameters:
+      lidars:
+        front: {x: 0.50, y: 0.0, yaw: 0.0}
+        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
+      corridor: {half_width: 0.40, body_end: 0.55, range: 1.5, stem_width: 0.09}
+      diagnostics_period: 1.0  # each lidar's scan rate and corridor
+    remap: {front_scan: /front/scan, back_scan: /back/scan, corridor: /nav/corridor,
+            selection: /nav/selection}
 
   - name: heartbeat
     type: engrais::Heartbeat
@@ -223,3 +255,11 @@ components:
       deadzone: 0.1
       initial_mode: manual
     remap: {command: /teleop/command, mode: /teleop/mode, heartbeat: /safety/heartbeat}
+
+  # --- monitor: the graph's health (engrais-host --graph launch_cfg/robot.yaml --status) ------
+  # On any machine of the network; a host of its own so that every board sends /diagnostics.
+  - name: status
+    type: engrais::StatusMonitor
+    host: monitor
+    parameters: {period: 1.0, stale_after: 3.0}
+    remap: {diagnostics: /diagnostics}

@@ -24,6 +24,8 @@ topics:
   /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, depth: 10}
   /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, depth: 10}
   /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
+  /nav/corridor: {type: engrais_msgs/msg/CorridorCheck, reliability: best_effort, depth: 10}
+  /diagnostics: {type: diagnostic_msgs/msg/DiagnosticArray, depth: 20}
 
 components:
   - name: field
@@ -73,6 +75,20 @@ components:
     parameters: {algorithm: rgop}
     remap: {points: /back/points, lines: /back/lines}
 
+  # Anything in the corridor ahead (front lidar) or behind (back lidar) that is not a stem or a
+  # row's plant (the rows' direction from the selection); the FSM stops for it (obstacle_stop
+  # below). Mounts as the selector's.
+  - name: obstacles
+    type: engrais::ObstacleDetector
+    parameters:
+      lidars:
+        front: {x: 0.50, y: 0.0, yaw: 0.0}
+        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
+      corridor: {half_width: 0.40, body_end: 0.55, range: 1.5, stem_width: 0.09}
+      diagnostics_period: 1.0  # each lidar's scan rate and corridor
+    remap: {front_scan: /front/scan, back_scan: /back/scan, corridor: /nav/corridor,
+            selection: /nav/selection}
+
   # Navigation, one period every 250 ms: the selector closes the period and publishes the rows,
   # the FSM asks the fuzzy controller for the wheels while it follows a lane and commands them.
   # Navigation: launch_cfg/robot.yaml carries the same parameters (tests/graphs checks it).
@@ -112,7 +128,15 @@ components:
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
             stop_sigma: 0.08, lost_timeout: 30.0}
       use_wheel_status: true  # the stop states end on the wheels' measured speeds
+      # Stop for an obstacle in the direction of travel; go on once the corridor has been clear
+      # for clear_time. One lidar's line sets silent for lidar_loss.timeout: go on with the other
+      # at lidar_loss.speed. Below battery_min_percent (either wheel) stop.
+      obstacle_stop: {enabled: true, clear_time: 2.0, confirm: 2}
+      lidar_loss: {timeout: 0.5, speed: 0.5}
+      battery_min_percent: 15.0
+      diagnostics_period: 1.0  # navigation, lidars, battery (and on the robot heartbeat)
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
             lane_command: /nav/lane_command,
             left_status: /wheels/left/status, right_status: /wheels/right/status,
-            wheel_command: /wheels/command, state: /nav/state}
+            wheel_command: /wheels/command, state: /nav/state, corridor: /nav/corridor,
+            front_lines: /front/lines, back_lines: /back/lines}

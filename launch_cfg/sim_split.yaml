@@ -23,3 +23,4 @@ place:
   selector: central
   fuzzy: central
   fsm: central
+  obstacles: central

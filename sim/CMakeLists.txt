@@ -5,6 +5,7 @@ add_library(engrais_sim
   src/field_spec.cpp
   src/field_lines.cpp
   src/field_family.cpp
+  src/obstacles.cpp
   src/plant_index.cpp
   src/lidar.cpp
   src/robot.cpp

@@ -1,6 +1,7 @@
 add_library(engrais_navigation
   src/control_cycle.cpp
   src/control_inputs.cpp
+  src/drive_guard.cpp
   src/fsm.cpp
   src/fusion.cpp
   src/fusion_consistency.cpp
@@ -15,5 +16,5 @@ add_library(engrais_navigation
 add_library(engrais::navigation ALIAS engrais_navigation)
 target_include_directories(engrais_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_navigation
-  PUBLIC engrais::geometry
+  PUBLIC engrais::geometry engrais::obstacle
   PRIVATE PkgConfig::FUZZYLITE engrais_warnings)

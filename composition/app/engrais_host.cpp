@@ -1,3 +1,4 @@
+#include <algorithm>
 // engrais-host: runs a component graph, whole or one host's share of it.
 #include <CLI/CLI.hpp>
 
@@ -66,6 +67,39 @@ class StopSignals {
   std::thread waiter_;
 };
 
+// --status: an engrais::StatusMonitor on /diagnostics. A graph split over hosts gets it on a host
+// of its own, which this process then runs unless --host names another (the other hosts carry
+// /diagnostics over Fast DDS only when their graph file has the monitor too).
+void add_status_monitor(engrais::composition::GraphSpec& graph, std::string& host_name) {
+  using namespace engrais::composition;
+  // A graph that has its own monitor (launch_cfg/robot.yaml: host monitor) is run as that host:
+  // every host of the graph then knows that /diagnostics leaves it.
+  for (const auto& c : graph.components) {
+    if (c.type != "engrais::StatusMonitor") continue;
+    if (host_name.empty()) host_name = c.host;
+    return;
+  }
+  if (!graph.topics.count("/diagnostics")) {
+    TopicSpec topic;
+    topic.name = "/diagnostics";
+    topic.type = "diagnostic_msgs/msg/DiagnosticArray";
+    topic.origin = "--status";
+    graph.topics[topic.name] = topic;
+  }
+  ComponentSpec monitor;
+  monitor.name = "status";
+  monitor.type = "engrais::StatusMonitor";
+  monitor.remaps = {{"diagnostics", "/diagnostics"}};
+  monitor.origin = "--status";
+  if (!graph.hosts.empty()) {
+    monitor.host = "status";
+    if (std::find(graph.hosts.begin(), graph.hosts.end(), "status") == graph.hosts.end())
+      graph.hosts.push_back("status");
+    if (host_name.empty()) host_name = "status";
+  }
+  graph.components.push_back(monitor);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,6 +121,7 @@ int main(int argc, char** argv) {
   bool check = false;
   bool list_hosts = false;
   bool verbose = false;
+  bool status = false;
   app.add_option("-g,--graph", graph_path, "graph file (YAML)");
   app.add_option("--host", host_name, "run only the components of this host");
   app.add_option("--clock", clock_name, "override the clock: virtual or steady")
@@ -104,6 +139,10 @@ int main(int argc, char** argv) {
   app.add_flag("--list-hosts", list_hosts,
                "print the graph's hosts, one a line, and exit (for engrais-launch and scripts)");
   app.add_flag("-v,--verbose", verbose, "log debug messages");
+  app.add_flag("--status", status,
+               "show the graph's health (its components' /diagnostics) as a table every second; "
+               "for a graph split over hosts, without --host this runs only the table and "
+               "listens to the others over Fast DDS");
   engrais::recording::RecordReplayOptions record_replay;
   app.add_option("--record", record_replay.record,
                  "record the graph's topics to this MCAP file (ROS 2 profile: ros2msg, cdr)");
@@ -180,6 +219,8 @@ int main(int argc, char** argv) {
     options.log_sink = std::make_shared<StderrSink>(verbose ? LogLevel::kDebug : LogLevel::kInfo);
     StopSignals stop_signals;
     GraphSpec graph = load_graph(graph_path);
+    if (status) add_status_monitor(graph, host_name);
+    options.host = host_name;
     const ClockKind clock =
         options.clock.value_or(host_name.empty() ? graph.clock : ClockKind::kSteady);
     Host host(std::move(graph), options);

@@ -194,7 +194,7 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
   if (lanes_ > 0 && static_cast<std::size_t>(lanes_) < summary_.score.lanes_driven.size()) {
     const auto& driven = summary_.score.lanes_driven;
     summary_.score.success =
-        summary_.score.crushed.empty() &&
+        summary_.score.crushed.empty() && summary_.score.obstacle_contacts.empty() &&
         std::all_of(driven.begin(), driven.begin() + lanes_, [](bool d) { return d; });
     summary_.notes["lanes_required"] = std::to_string(lanes_);
   }
@@ -206,7 +206,8 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
       all = all && lane < driven.size() && driven[lane];
       list += (list.empty() ? "" : ",") + std::to_string(lane);
     }
-    summary_.score.success = summary_.score.crushed.empty() && all;
+    summary_.score.success =
+        summary_.score.crushed.empty() && summary_.score.obstacle_contacts.empty() && all;
     summary_.notes["lanes_required"] = list;
   }
   summary_.sim_time = simulation_->time();
@@ -226,6 +227,7 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
     summary_.extra["points_per_scan_mean"] =
         std::accumulate(points.begin(), points.end(), 0.0) / count;
   }
+  summary_.extra["obstacle_stops"] = static_cast<double>(obstacle_stops_);
   summary_.notes["profile"] = profile_;
   summary_.notes["final_state"] = final_state_;
   summary_.notes["final_reason"] = final_reason_;
@@ -237,9 +239,9 @@ void SimulatedFieldComponent::stop() {
   const sim::Score& score = summary_.score;
   context_.logger().info() << (score.success ? "SUCCESS" : "FAILURE") << ": lanes "
                            << score.lanes_driven_count() << "/" << score.lanes_driven.size()
-                           << ", crushed " << score.crushed.size() << ", MSE " << score.mse
-                           << " m^2, " << summary_.sim_time << " s simulated in "
-                           << summary_.wall_time << " s";
+                           << ", crushed " << score.crushed.size() << ", obstacles touched "
+                           << score.obstacle_contacts.size() << ", MSE " << score.mse << " m^2, "
+                           << summary_.sim_time << " s simulated in " << summary_.wall_time << " s";
   if (output_dir_.empty()) return;
   const std::filesystem::path dir(output_dir_);
   std::filesystem::create_directories(dir);
@@ -288,6 +290,11 @@ void SimulatedFieldComponent::publish_scan(std::size_t i, composition::Time now)
 }
 
 void SimulatedFieldComponent::on_nav_state(const engrais_msgs::msg::NavState& state) {
+  // Each stop for an obstacle, counted where it begins: on a field without obstacles every one
+  // is a false stop.
+  const bool obstacle = state.reason().rfind("obstacle ", 0) == 0;
+  if (obstacle && !in_obstacle_stop_) ++obstacle_stops_;
+  in_obstacle_stop_ = obstacle;
   if (state.state() != final_state_) {
     final_state_ = state.state();
     final_reason_ = state.reason();

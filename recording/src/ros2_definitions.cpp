@@ -81,6 +81,18 @@ const std::map<std::string_view, Definition>& definitions() {
         "float64 angle_threshold\nfloat64 offset_threshold\nbool exceeded\nfloat64 observed\n"
         "uint32 pairs\n",
         {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/CorridorCheck",
+       {"std_msgs/Header header\nint32 direction\nbool blocked\nstring what\nfloat64 distance\n"
+        "float64 width\nfloat64 lateral\nuint32 blobs\n",
+        {"std_msgs/msg/Header"}}},
+      {"diagnostic_msgs/msg/KeyValue", {"string key\nstring value\n", {}}},
+      {"diagnostic_msgs/msg/DiagnosticStatus",
+       {"byte OK=0\nbyte WARN=1\nbyte ERROR=2\nbyte STALE=3\nbyte level\nstring name\n"
+        "string message\nstring hardware_id\ndiagnostic_msgs/KeyValue[] values\n",
+        {"diagnostic_msgs/msg/KeyValue"}}},
+      {"diagnostic_msgs/msg/DiagnosticArray",
+       {"std_msgs/Header header\ndiagnostic_msgs/DiagnosticStatus[] status\n",
+        {"std_msgs/msg/Header", "diagnostic_msgs/msg/DiagnosticStatus"}}},
       {"engrais_msgs/msg/Count",
        {"std_msgs/Header header\nuint64 value\n", {"std_msgs/msg/Header"}}},
   };

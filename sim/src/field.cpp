@@ -69,6 +69,41 @@ void fill_crop_extent(const std::vector<Plant>& plants, FieldLayout& layout) {
   }
 }
 
+Obstacle parse_obstacle(const std::vector<std::string_view>& cells, ObstacleKind kind, double x,
+                        double y, std::size_t radius_at,
+                        const std::array<std::optional<std::size_t>, 6>& optional_at,
+                        const std::string& source, std::size_t line) {
+  static constexpr std::array<const char*, 6> kNames{"length", "width",   "vx",
+                                                     "vy",     "t_start", "t_end"};
+  std::array<std::optional<double>, 6> value{};
+  for (std::size_t c = 0; c < value.size(); ++c) {
+    if (!optional_at[c] || cells[*optional_at[c]].empty()) continue;
+    value[c] = parse_number(cells[*optional_at[c]], kNames[c], source, line);
+  }
+  Obstacle o;
+  o.kind = kind;
+  o.x = x;
+  o.y = y;
+  o.radius = parse_number(cells[radius_at], "radius", source, line);
+  if (o.radius <= 0.0) fail(source, line, "radius must be positive");
+  // A box without a size is a cube of the radius's half-side.
+  o.length = value[0].value_or(2.0 * o.radius);
+  o.width = value[1].value_or(2.0 * o.radius);
+  if (kind == ObstacleKind::box && (o.length <= 0.0 || o.width <= 0.0))
+    fail(source, line, "a box needs a positive length and width");
+  o.vx = value[2].value_or(0.0);
+  o.vy = value[3].value_or(0.0);
+  if (kind != ObstacleKind::person && (o.vx != 0.0 || o.vy != 0.0))
+    fail(source, line,
+         "only a person moves (vx, vy must be empty or 0 for a " + std::string(to_string(kind)) +
+             ")");
+  o.t_start = value[4].value_or(0.0);
+  o.t_end = value[5].value_or(0.0);
+  if (kind == ObstacleKind::person && (o.vx != 0.0 || o.vy != 0.0) && !(o.t_end > o.t_start))
+    fail(source, line, "a walking person needs t_end > t_start");
+  return o;
+}
+
 }  // namespace
 
 std::size_t Field::crop_count() const {
@@ -378,6 +413,14 @@ Field parse_field_csv(std::istream& in, const std::string& source,
   const auto row_column = std::find(header.begin(), header.end(), "row");
   const bool has_rows = row_column != header.end();
   const auto row_at = static_cast<std::size_t>(row_column - header.begin());
+  // The obstacles' optional columns; an empty cell or a missing column takes the default.
+  constexpr std::array<std::string_view, 6> kObstacleColumns{"length", "width",   "vx",
+                                                             "vy",     "t_start", "t_end"};
+  std::array<std::optional<std::size_t>, 6> obstacle_at{};
+  for (std::size_t c = 0; c < kObstacleColumns.size(); ++c) {
+    const auto it = std::find(header.begin(), header.end(), kObstacleColumns[c]);
+    if (it != header.end()) obstacle_at[c] = static_cast<std::size_t>(it - header.begin());
+  }
 
   Field field;
   field.source = source;
@@ -395,12 +438,20 @@ Field parse_field_csv(std::istream& in, const std::string& source,
     p.x = parse_number(cells[column_at[0]], "x", source, line_no);
     p.y = parse_number(cells[column_at[1]], "y", source, line_no);
     const std::string_view kind = cells[column_at[2]];
+    ObstacleKind obstacle_kind{};
     if (kind == "crop") {
       p.kind = PlantKind::crop;
     } else if (kind == "weed") {
       p.kind = PlantKind::weed;
+    } else if (parse_obstacle_kind(kind, obstacle_kind)) {
+      field.obstacles.push_back(parse_obstacle(cells, obstacle_kind, p.x, p.y, column_at[3],
+                                               obstacle_at, source, line_no));
+      if (has_rows && !cells[row_at].empty())
+        fail(source, line_no, "column 'row': an obstacle has no row (leave it empty)");
+      continue;
     } else {
-      fail(source, line_no, "unknown kind '" + std::string(kind) + "' (expected crop or weed)");
+      fail(source, line_no,
+           "unknown kind '" + std::string(kind) + "' (expected crop, weed, box, post or person)");
     }
     p.radius = parse_number(cells[column_at[3]], "radius", source, line_no);
     if (p.radius <= 0.0) fail(source, line_no, "radius must be positive");
@@ -452,7 +503,9 @@ void write_field_csv(const Field& field, const std::filesystem::path& path) {
   std::ofstream out(path);
   if (!out) throw FieldError(path.string() + ":0: cannot write field file");
   const bool rows = field.row_ids.size() == field.plants.size();
-  out << (rows ? "x,y,kind,radius,row\n" : "x,y,kind,radius\n") << std::setprecision(17);
+  const bool obstacles = !field.obstacles.empty();
+  out << (rows ? "x,y,kind,radius,row" : "x,y,kind,radius")
+      << (obstacles ? ",length,width,vx,vy,t_start,t_end\n" : "\n") << std::setprecision(17);
   for (std::size_t i = 0; i < field.plants.size(); ++i) {
     const Plant& p = field.plants[i];
     out << p.x << ',' << p.y << ',' << (p.kind == PlantKind::crop ? "crop" : "weed") << ','
@@ -461,7 +514,12 @@ void write_field_csv(const Field& field, const std::filesystem::path& path) {
       out << ',';
       if (p.kind == PlantKind::crop) out << field.row_ids[i];
     }
-    out << '\n';
+    out << (obstacles ? ",,,,,,\n" : "\n");
+  }
+  for (const Obstacle& o : field.obstacles) {
+    out << o.x << ',' << o.y << ',' << to_string(o.kind) << ',' << o.radius << (rows ? "," : "")
+        << ',' << o.length << ',' << o.width << ',' << o.vx << ',' << o.vy << ',' << o.t_start
+        << ',' << o.t_end << '\n';
   }
   if (!out) throw FieldError(path.string() + ":0: write failed");
 }

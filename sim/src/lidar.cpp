@@ -1,6 +1,7 @@
 #include "engrais/sim/lidar.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -47,50 +48,91 @@ Lidar::Lidar(LidarParams params) : params_(std::move(params)) {
   best_.resize(n);
 }
 
+void Lidar::trace_circle(double lx, double ly, double r) {
+  const double rmin = params_.range_min, rmax = params_.range_max;
+  const int last = params_.beam_count - 1;
+  const double d2 = lx * lx + ly * ly;
+  // A sensor inside a stem (the robot drives through plants) sees nothing from that stem, as
+  // a Gazebo ray starting inside a shape does not hit its surface.
+  if (d2 <= r * r) return;
+  const double d = std::sqrt(d2);
+  if (d - r > rmax) return;
+  const double half = std::asin(r / d);
+  double rel = std::atan2(ly, lx) - params_.angle_min;                         // in (-3 pi, pi]
+  rel -= 2.0 * std::numbers::pi * std::floor(rel / (2.0 * std::numbers::pi));  // [0, 2 pi)
+  for (const double shift : {-2.0 * std::numbers::pi, 0.0, 2.0 * std::numbers::pi}) {
+    const double lo_a = rel + shift - half, hi_a = rel + shift + half;
+    const int lo = std::max(0, static_cast<int>(std::ceil(lo_a / increment_ - 1e-9)));
+    const int hi = std::min(last, static_cast<int>(std::floor(hi_a / increment_ + 1e-9)));
+    for (int i = lo; i <= hi; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const double b = lx * cos_[u] + ly * sin_[u];
+      const double disc = b * b - (d2 - r * r);
+      if (disc < 0.0) continue;
+      const double t = b - std::sqrt(disc);
+      // Gazebo's rays start at range_min: a stem closer than that is not seen at all.
+      if (t < rmin || t > rmax) continue;
+      best_[u] = std::min(best_[u], t);
+    }
+  }
+}
+
+// Few boxes and a few hundred beams: every beam gets the slab test.
+void Lidar::trace_box(const Box& box, const geometry::Point2& origin, double yaw) {
+  if (origin.x >= box.x_min && origin.x <= box.x_max && origin.y >= box.y_min &&
+      origin.y <= box.y_max)
+    return;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const double rmin = params_.range_min, rmax = params_.range_max;
+  for (std::size_t i = 0; i < best_.size(); ++i) {
+    const double dx = c * cos_[i] - s * sin_[i], dy = s * cos_[i] + c * sin_[i];
+    double t0 = 0.0, t1 = rmax;
+    bool hit = true;
+    for (const auto& [o, d, lo, hi] : {std::array<double, 4>{origin.x, dx, box.x_min, box.x_max},
+                                       std::array<double, 4>{origin.y, dy, box.y_min, box.y_max}}) {
+      if (std::abs(d) < 1e-12) {
+        if (o < lo || o > hi) hit = false;
+        continue;
+      }
+      double a = (lo - o) / d, b = (hi - o) / d;
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, b);
+    }
+    if (!hit || t0 > t1 || t0 < rmin || t0 > rmax) continue;
+    best_[i] = std::min(best_[i], t0);
+  }
+}
+
 void Lidar::scan(const PlantIndex& plants, const geometry::Pose2& robot, double stamp,
-                 std::mt19937_64* rng, LaserScan& out, std::mt19937_64* dropouts) {
+                 std::mt19937_64* rng, LaserScan& out, std::mt19937_64* dropouts,
+                 const ObstacleShapes* obstacles) {
   const geometry::Point2 origin = robot.apply({params_.mount.x, params_.mount.y});
   const double yaw = robot.yaw + params_.mount.yaw;
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double rmin = params_.range_min, rmax = params_.range_max;
   const double inf = std::numeric_limits<double>::infinity();
-  const int last = params_.beam_count - 1;
   std::fill(best_.begin(), best_.end(), inf);
 
   // Instead of testing every candidate against every beam, each plant is projected to the
   // angular interval its circle subtends (half-width asin(r/d)), and only the beams inside it
   // get the exact ray-circle test: the cost is per plant, not per plant and beam.
   plants.query(origin.x, origin.y, rmax, candidates_);
+  const auto local = [&](double x, double y) {
+    const double dx = x - origin.x, dy = y - origin.y;
+    return geometry::Point2{c * dx + s * dy, -s * dx + c * dy};
+  };
   for (const std::size_t idx : candidates_) {
     const Plant& p = plants.plants()[idx];
-    const double dx = p.x - origin.x, dy = p.y - origin.y;
-    const double lx = c * dx + s * dy;
-    const double ly = -s * dx + c * dy;
-    const double d2 = lx * lx + ly * ly;
-    const double r = p.radius;
-    // A sensor inside a stem (the robot drives through plants) sees nothing from that stem, as
-    // a Gazebo ray starting inside a shape does not hit its surface.
-    if (d2 <= r * r) continue;
-    const double d = std::sqrt(d2);
-    if (d - r > rmax) continue;
-    const double half = std::asin(r / d);
-    double rel = std::atan2(ly, lx) - params_.angle_min;                         // in (-3 pi, pi]
-    rel -= 2.0 * std::numbers::pi * std::floor(rel / (2.0 * std::numbers::pi));  // [0, 2 pi)
-    for (const double shift : {-2.0 * std::numbers::pi, 0.0, 2.0 * std::numbers::pi}) {
-      const double lo_a = rel + shift - half, hi_a = rel + shift + half;
-      const int lo = std::max(0, static_cast<int>(std::ceil(lo_a / increment_ - 1e-9)));
-      const int hi = std::min(last, static_cast<int>(std::floor(hi_a / increment_ + 1e-9)));
-      for (int i = lo; i <= hi; ++i) {
-        const auto u = static_cast<std::size_t>(i);
-        const double b = lx * cos_[u] + ly * sin_[u];
-        const double disc = b * b - (d2 - r * r);
-        if (disc < 0.0) continue;
-        const double t = b - std::sqrt(disc);
-        // Gazebo's rays start at range_min: a stem closer than that is not seen at all.
-        if (t < rmin || t > rmax) continue;
-        best_[u] = std::min(best_[u], t);
-      }
+    const geometry::Point2 l = local(p.x, p.y);
+    trace_circle(l.x, l.y, p.radius);
+  }
+  if (obstacles != nullptr) {
+    for (const Circle& k : obstacles->circles) {
+      const geometry::Point2 l = local(k.x, k.y);
+      trace_circle(l.x, l.y, k.r);
     }
+    for (const Box& b : obstacles->boxes) trace_box(b, origin, yaw);
   }
 
   out.stamp = stamp;

@@ -119,6 +119,15 @@ std::string summary_json(const RunSummary& s) {
       << ", \"t\": " << json_number(c.t) << "}";
   }
   o << (s.score.crushed.empty() ? "]" : "\n  ]");
+  o << ",\n  \"obstacles_touched\": " << s.score.obstacle_contacts.size()
+    << ",\n  \"obstacle_contacts\": [";
+  for (std::size_t i = 0; i < s.score.obstacle_contacts.size(); ++i) {
+    const ObstacleContact& c = s.score.obstacle_contacts[i];
+    o << (i ? ",\n    " : "\n    ") << "{\"obstacle\": " << c.obstacle
+      << ", \"x\": " << json_number(c.x) << ", \"y\": " << json_number(c.y)
+      << ", \"t\": " << json_number(c.t) << "}";
+  }
+  o << (s.score.obstacle_contacts.empty() ? "]" : "\n  ]");
   o << ",\n  \"lanes_driven\": " << s.score.lanes_driven_count()
     << ",\n  \"lane_count\": " << s.score.lanes_driven.size() << ",\n  \"lanes\": [";
   for (std::size_t i = 0; i < s.score.lanes_driven.size(); ++i) {

@@ -42,11 +42,23 @@ Simulation::Simulation(Field field, SimulationParams params)
     }
     lidars_.emplace_back(p);
   }
+  const RobotParams& r = params_.robot;
+  footprint_ = {0.5 * r.body_length, 0.5 * r.body_width, r.wheel_radius, 0.5 * r.wheel_width,
+                0.5 * r.track};
+  touched_.assign(field_.obstacles.size(), false);
+  shapes_ = sim::obstacle_shapes(field_.obstacles, 0.0);
   scans_.resize(lidars_.size());
   scans_done_.assign(lidars_.size(), 0);
   scorer_.update(0.0, robot_.pose());
   trajectory_.push_back({0.0, robot_.pose().x, robot_.pose().y, robot_.pose().yaw});
   samples_done_ = 1;
+}
+
+Score Simulation::score() const {
+  Score s = scorer_.score();
+  s.obstacle_contacts = contacts_;
+  if (!contacts_.empty()) s.success = false;
+  return s;
 }
 
 void Simulation::set_command(const WheelSpeeds& command) {
@@ -59,6 +71,15 @@ void Simulation::step() {
   const double t = time();
   const geometry::Pose2& pose = robot_.pose();
   scorer_.update(t, pose);
+  if (!field_.obstacles.empty()) {
+    shapes_ = sim::obstacle_shapes(field_.obstacles, t);
+    // The body moves a millimetre per step at the robot's speeds: no subdivision needed.
+    const long hit = touched_obstacle(shapes_, pose, footprint_);
+    if (hit >= 0 && !touched_[static_cast<std::size_t>(hit)]) {
+      touched_[static_cast<std::size_t>(hit)] = true;
+      contacts_.push_back({static_cast<std::size_t>(hit), t, pose.x, pose.y});
+    }
+  }
   // Events are due at k / rate; comparing against the tick time avoids accumulating drift.
   constexpr double kSlack = 1e-9;
   if (t + kSlack >= static_cast<double>(samples_done_) / params_.trajectory_rate_hz) {
@@ -68,7 +89,8 @@ void Simulation::step() {
   fired_.clear();
   for (std::size_t i = 0; i < lidars_.size(); ++i) {
     if (t + kSlack >= static_cast<double>(scans_done_[i]) / lidars_[i].params().rate_hz) {
-      lidars_[i].scan(index_, pose, t, &lidar_rngs_[i], scans_[i], &dropout_rngs_[i]);
+      lidars_[i].scan(index_, pose, t, &lidar_rngs_[i], scans_[i], &dropout_rngs_[i],
+                      shapes_.empty() ? nullptr : &shapes_);
       ++scans_done_[i];
       fired_.push_back(i);
     }

@@ -1,5 +1,5 @@
 add_executable(closed_loop_test closed_loop_test.cpp field_robustness_test.cpp safety_stop_test.cpp
-  wheel_status_test.cpp)
+  wheel_status_test.cpp obstacle_stop_test.cpp)
 target_link_libraries(closed_loop_test PRIVATE engrais_experiments engrais_components engrais_drivers
                       GTest::gtest_main engrais_warnings)
 target_compile_definitions(closed_loop_test PRIVATE

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -229,6 +230,49 @@ TEST(SafetyStop, AFieldWithNothingToFollowNeverStartsTheRobot) {
   ASSERT_TRUE(run.probe->last_state);
   EXPECT_EQ(run.probe->last_state->state(), "Initial");
   EXPECT_FALSE(run.probe->last_state->reason().empty());
+}
+
+}  // namespace
+}  // namespace engrais::tests
+
+namespace engrais::tests {
+namespace {
+
+TEST(SafetyStop, OneLidarLostTheRobotGoesOnWithTheOtherAtReducedSpeed) {
+  composition::GraphSpec graph = shipped_graph("engrais1", 60.0);
+  // Only the front lidar's line sets stop, at 20 s.
+  composition::ComponentSpec* findlines = graph.find_component("findlines_front");
+  ASSERT_NE(findlines, nullptr);
+  findlines->remaps["lines"] = "/front/raw_lines";
+  composition::ComponentSpec gate;
+  gate.name = "gate_front";
+  gate.type = "test::LineGate";
+  gate.parameters = YAML::Load("{cut_at: 20.0}");
+  gate.remaps = {{"in", "/front/raw_lines"}, {"out", "/front/lines"}};
+  gate.origin = "safety_stop_test";
+  graph.components.push_back(gate);
+  GraphRun run = make_run(std::move(graph));
+  ASSERT_NE(run.probe, nullptr);
+  run.host->run();
+  EXPECT_TRUE(run.log->contains("front lidar lost"));
+  EXPECT_TRUE(run.log->contains("continuing on the back lidar at 50 % speed"));
+  EXPECT_FALSE(run.log->contains("lidar silence")) << "the back lidar's line sets still come";
+  // Still driving, at about half the speed: distance over 10 s before the cut and after it.
+  const auto x_at = [&](double t) {
+    double x = 0.0;
+    for (const auto& p : run.probe->poses)
+      if (composition::to_seconds(composition::from_stamp(p.header().stamp())) <= t)
+        x = p.pose().x();
+    return x;
+  };
+  const double before = x_at(20.0) - x_at(10.0);
+  const double after = x_at(35.0) - x_at(25.0);
+  std::printf("one lidar lost: %.2f m in the 10 s before, %.2f m in 10 s after\n", before, after);
+  EXPECT_GT(before, 1.5);
+  EXPECT_GT(after, 0.3 * before);
+  EXPECT_LT(after, 0.7 * before);
+  ASSERT_TRUE(run.probe->last_state);
+  EXPECT_EQ(run.probe->last_state->state(), "Forward");
 }
 
 }  // namespace

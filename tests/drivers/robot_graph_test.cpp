@@ -13,7 +13,7 @@ namespace {
 TEST(RobotGraph, ParsesAndTheDriverComponentsAcceptTheirParameters) {
   const auto g = composition::load_graph(ENGRAIS_ROBOT_GRAPH);
   EXPECT_EQ(g.clock, composition::ClockKind::kSteady);
-  EXPECT_EQ(g.hosts.size(), 6u);
+  EXPECT_EQ(g.hosts.size(), 7u);  // the six boards and the monitor
   EXPECT_FALSE(g.discovery_server.empty());
   EXPECT_FALSE(g.qos_of("/back/scan").reliable);
   EXPECT_TRUE(g.qos_of("/wheels/command").reliable);

@@ -32,3 +32,11 @@ target_compile_definitions(engrais_graph_tests PRIVATE
   ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg")
 gtest_discover_tests(engrais_graph_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS graphs)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input_exit_codes.cmake)
+
+# engrais-host --status: the simulation graph's components report on /diagnostics and the table
+# shows them (4 s of simulated time).
+add_test(NAME engrais_host_status_table
+         COMMAND sh ${expect_exit} 0 "OK +[0-9.]+ s  obstacles: front lidar: [0-9.]+ Hz; corridor clear"
+                 $<TARGET_FILE:engrais-host> --graph ${PROJECT_SOURCE_DIR}/launch_cfg/sim.yaml
+                 --status --duration 4)
+set_tests_properties(engrais_host_status_table PROPERTIES LABELS graphs TIMEOUT 60)

@@ -1,6 +1,7 @@
 // The robot drives with the navigation validated in simulation: the selector, fuzzy controller
 // and FSM of launch_cfg/robot.yaml have the types and parameters of launch_cfg/sim.yaml (their
-// hosts and remaps differ by design: on the robot the FSM's command goes to the teleop mixer).
+// hosts and remaps differ by design: on the robot the FSM's command goes to the teleop mixer, and
+// only the robot has a heartbeat and a drive mode for the FSM to obey).
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -66,7 +67,11 @@ TEST(ShippedGraphs, RobotNavigationHasTheSimulatedParameters) {
       if (r.type == c.type) twin = &r;
     }
     ASSERT_NE(twin, nullptr) << c.type << " is missing from robot.yaml";
+    // The heartbeat and the drive mode exist only on the robot: these keys differ by design.
+    YAML::Node robot_parameters = YAML::Clone(twin->parameters);
+    for (const char* key : {"use_heartbeat", "heartbeat_timeout", "use_mode", "initial_mode"})
+      robot_parameters.remove(key);
     std::string where;
-    EXPECT_TRUE(same_tree(c.parameters, twin->parameters, c.name, where)) << where;
+    EXPECT_TRUE(same_tree(c.parameters, robot_parameters, c.name, where)) << where;
   }
 }

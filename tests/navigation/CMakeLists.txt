@@ -27,3 +27,12 @@ target_link_libraries(engrais_navigation_components_tests PRIVATE engrais_compon
 target_compile_definitions(engrais_navigation_components_tests PRIVATE
   ENGRAIS_LAUNCH_CFG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_cfg")
 gtest_discover_tests(engrais_navigation_components_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# engrais::RowFsm's guards: heartbeat, e-stop, drive mode, battery, one lidar lost.
+add_executable(engrais_row_fsm_guards_tests row_fsm_guards_test.cpp)
+target_include_directories(engrais_row_fsm_guards_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/drivers)
+target_link_libraries(engrais_row_fsm_guards_tests PRIVATE engrais_components
+  engrais::composition yaml-cpp GTest::gtest_main engrais_warnings)
+target_compile_definitions(engrais_row_fsm_guards_tests PRIVATE
+  ENGRAIS_LAUNCH_CFG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_cfg")
+gtest_discover_tests(engrais_row_fsm_guards_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

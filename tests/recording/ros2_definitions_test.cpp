@@ -78,7 +78,11 @@ std::vector<Field> definition_fields(const std::string& type_name) {
   while (std::getline(text, line) && line.rfind("====", 0) != 0) {
     std::istringstream words(line);
     Field f;
-    if (words >> f.type >> f.name) fields.push_back(f);
+    // Constants ("byte OK=0") are not fields of the CDR layout.
+    if (words >> f.type >> f.name && f.name.find('=') == std::string::npos) {
+      if (f.type == "byte") f.type = "uint8";  // ROS 2's alias of octet
+      fields.push_back(f);
+    }
   }
   return fields;
 }

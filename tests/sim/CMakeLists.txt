@@ -9,6 +9,7 @@ add_executable(engrais_sim_tests
   test_curved_field.cpp
   test_family.cpp
   test_realism.cpp
+  test_obstacles.cpp
 )
 target_link_libraries(engrais_sim_tests PRIVATE engrais::sim engrais_warnings GTest::gtest_main)
 target_compile_definitions(engrais_sim_tests PRIVATE

@@ -98,7 +98,7 @@ TEST(FieldErrors, NonNumericValue) {
 
 TEST(FieldErrors, UnknownKind) {
   const std::string e = error_of("x,y,kind,radius\n0,-0.5,crop,0.02\n0.3,0.5,tree,0.02\n");
-  EXPECT_EQ(e, "bad.csv:3: unknown kind 'tree' (expected crop or weed)");
+  EXPECT_EQ(e, "bad.csv:3: unknown kind 'tree' (expected crop, weed, box, post or person)");
 }
 
 TEST(FieldErrors, NoCrops) {

@@ -6,6 +6,8 @@
 
 #include "builtin_interfaces.h"
 #include "builtin_interfacesPubSubTypes.h"
+#include "diagnostic_msgs.h"
+#include "diagnostic_msgsPubSubTypes.h"
 #include "engrais_msgs.h"
 #include "engrais_msgsPubSubTypes.h"
 #include "geometry_msgs.h"
@@ -47,10 +49,19 @@ ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::LaneShift, "engrais_msgs/msg/LaneShift
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::Pose2DStamped, "engrais_msgs/msg/Pose2DStamped");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::MountCheck, "engrais_msgs/msg/MountCheck");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::Count, "engrais_msgs/msg/Count");
+ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::CorridorCheck, "engrais_msgs/msg/CorridorCheck");
+ENGRAIS_MESSAGE_TRAITS(diagnostic_msgs::msg::DiagnosticArray,
+                       "diagnostic_msgs/msg/DiagnosticArray");
 
 #undef ENGRAIS_MESSAGE_TRAITS
 
 inline constexpr std::uint8_t kDriveModeManual = 0;
 inline constexpr std::uint8_t kDriveModeAutomatic = 1;
+
+// diagnostic_msgs/DiagnosticStatus levels.
+inline constexpr std::uint8_t kDiagnosticOk = 0;
+inline constexpr std::uint8_t kDiagnosticWarn = 1;
+inline constexpr std::uint8_t kDiagnosticError = 2;
+inline constexpr std::uint8_t kDiagnosticStale = 3;
 
 }  // namespace engrais::msgs

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engrais/sim/field_lines.hpp"
+#include "engrais/sim/obstacles.hpp"
 
 namespace engrais::sim {
 
@@ -69,6 +70,8 @@ struct Field {
   std::vector<int> row_ids;
   // What a generator drew for this field (name, value), in drawing order; empty for files.
   std::vector<std::pair<std::string, std::string>> drawn;
+  // Boxes, posts and people (kind box, post or person in the CSV): seen by the lidars, never rows.
+  std::vector<Obstacle> obstacles;
 
   std::size_t crop_count() const;
   std::size_t weed_count() const;
@@ -81,10 +84,12 @@ class FieldError : public std::runtime_error {
 };
 
 // Parses a CSV with the header `x,y,kind,radius` and optionally `row` (columns in any order, extra
-// columns ignored). `row` is an integer row id per crop and empty for weeds; rows are ordered by
-// their position across the field, not by id. `source` names the input in error messages. The
-// layout comes from the row ids (layout_from_rows) when the file has them, else from the crops
-// alone (derive_layout), unless `layout` is given.
+// columns ignored). Kinds crop and weed are plants; box, post and person are obstacles, sized and
+// moved by the optional columns length, width, vx, vy, t_start, t_end (obstacles.hpp). `row` is an
+// integer row id per crop and empty for weeds; rows are ordered by their position across the field,
+// not by id. `source` names the input in error messages. The layout comes from the row ids
+// (layout_from_rows) when the file has them, else from the crops alone (derive_layout), unless
+// `layout` is given.
 Field parse_field_csv(std::istream& in, const std::string& source,
                       std::optional<FieldLayout> layout = std::nullopt);
 Field load_field_csv(const std::filesystem::path& path,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engrais/geometry/types.hpp"
+#include "engrais/sim/obstacles.hpp"
 #include "engrais/sim/plant_index.hpp"
 
 namespace engrais::sim {
@@ -59,10 +60,16 @@ class Lidar {
   // from `rng` when it is non-null and noise_sigma > 0, dropped returns from `dropouts` when it
   // is non-null and dropout_probability > 0 (their own engine, so that the noise stays the same
   // whatever the dropout rate). `out` is reused without reallocating.
+  // `obstacles`, when given, are traced as well (and occlude the plants behind them).
   void scan(const PlantIndex& plants, const geometry::Pose2& robot, double stamp,
-            std::mt19937_64* rng, LaserScan& out, std::mt19937_64* dropouts = nullptr);
+            std::mt19937_64* rng, LaserScan& out, std::mt19937_64* dropouts = nullptr,
+            const ObstacleShapes* obstacles = nullptr);
 
  private:
+  // Lidar-frame circle centre (lx, ly), radius r: the nearest hit of each beam it covers.
+  void trace_circle(double lx, double ly, double r);
+  void trace_box(const Box& box, const geometry::Point2& origin, double yaw);
+
   LidarParams params_;
   double increment_ = 0.0;
   std::vector<double> cos_, sin_;

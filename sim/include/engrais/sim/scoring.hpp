@@ -21,6 +21,14 @@ struct CrushedCrop {
   double t = 0.0;  // simulated time of the first contact
 };
 
+// The robot touched an obstacle (obstacles.hpp): a failure, recorded once per obstacle.
+struct ObstacleContact {
+  std::size_t obstacle = 0;  // into Field::obstacles
+  double t = 0.0;            // simulated time of the first contact
+  double x = 0.0;            // the robot's true pose then
+  double y = 0.0;
+};
+
 struct ScoringParams {
   double lane_end_margin = 0.5;  // a lane counts from <= its first crop x + this to >= last - this
   double mse_end_margin = 1.0;   // MSE samples need its first crop x + this <= x <= last - this
@@ -32,7 +40,8 @@ struct Score {
   std::vector<bool> lanes_driven;  // one per lane
   double mse = 0.0;                // NaN when no sample fell in a lane inside the MSE window
   std::size_t mse_samples = 0;
-  bool success = false;  // every lane driven and no crop crushed
+  std::vector<ObstacleContact> obstacle_contacts;
+  bool success = false;  // every lane driven, no crop crushed, no obstacle touched
 
   std::size_t lanes_driven_count() const;
 };

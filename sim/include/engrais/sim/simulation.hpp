@@ -64,7 +64,10 @@ class Simulation {
   const LidarParams& lidar(std::size_t i) const { return lidars_.at(i).params(); }
   std::size_t lidar_count() const { return lidars_.size(); }
   const std::vector<TrajectorySample>& trajectory() const { return trajectory_; }
-  Score score() const { return scorer_.score(); }
+  // The scorer's, with the obstacle contacts: touching one fails the run.
+  Score score() const;
+  // What the obstacles occupy now (empty without obstacles).
+  const ObstacleShapes& obstacle_shapes() const { return shapes_; }
   const Field& field() const { return field_; }
   const DiffDriveRobot& robot() const { return robot_; }
 
@@ -86,6 +89,10 @@ class Simulation {
   bool status_fired_ = false;
   std::vector<std::size_t> fired_;
   std::vector<TrajectorySample> trajectory_;
+  ObstacleShapes shapes_;
+  Footprint footprint_;
+  std::vector<ObstacleContact> contacts_;
+  std::vector<bool> touched_;
   std::uint64_t tick_ = 0;
   std::uint64_t samples_done_ = 0;
   double dt_ = 0.005;

@@ -53,6 +53,8 @@ class SimulatedFieldComponent final : public composition::Component {
   bool ending_ = false;
   std::string final_state_;
   std::string final_reason_;
+  std::size_t obstacle_stops_ = 0;
+  bool in_obstacle_stop_ = false;
   std::vector<std::pair<double, double>> calls_;
   std::chrono::steady_clock::time_point wall_start_;
   sim::RunSummary summary_;

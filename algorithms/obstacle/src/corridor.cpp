@@ -1,0 +1,212 @@
+#include "engrais/obstacle/corridor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace engrais::obstacle {
+
+void validate(const CorridorParams& p) {
+  const auto bad = [](const char* what) {
+    throw std::invalid_argument(std::string("corridor: ") + what);
+  };
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(p.half_width)) bad("half_width must be positive (m)");
+  if (!(p.body_end >= 0.0 && std::isfinite(p.body_end))) bad("body_end must be >= 0 (m)");
+  if (!positive(p.range)) bad("range must be positive (m)");
+  if (!positive(p.cluster_gap)) bad("cluster_gap must be positive (m)");
+  if (p.max_missing < 0) bad("max_missing must be >= 0");
+  if (p.min_points < 1) bad("min_points must be >= 1");
+  if (!positive(p.stem_width)) bad("stem_width must be positive (m)");
+  if (!(p.leg_min_width >= 0.0) || !(p.leg_max_width > p.leg_min_width) ||
+      !std::isfinite(p.leg_max_width))
+    bad("leg widths: 0 <= leg_min_width < leg_max_width");
+  if (!positive(p.leg_pair_distance)) bad("leg_pair_distance must be positive (m)");
+  if (!(p.wheel_outer >= 0.0 && p.wheel_outer <= p.half_width))
+    bad("wheel_outer must be within 0..half_width (m)");
+  if (!(p.min_row_gap >= 0.0) || !(p.row_gap > p.min_row_gap) || !std::isfinite(p.row_gap))
+    bad("row gaps: 0 <= min_row_gap < row_gap");
+  if (!(p.row_angle >= 0.0 && p.row_angle < M_PI / 2)) bad("row_angle must be within 0..pi/2");
+}
+
+namespace {
+
+bool inside(const geometry::Point2& q, int direction, const CorridorParams& p) {
+  if (!std::isfinite(q.x) || !std::isfinite(q.y)) return false;
+  const double along = direction * q.x - p.body_end;
+  return along >= 0.0 && along <= p.range && std::abs(q.y) <= p.half_width;
+}
+
+Blob measure(const std::vector<geometry::Point2>& members, geometry::Point2 sensor, int direction,
+             const CorridorParams& p, double beam_increment, std::size_t first, std::size_t last) {
+  geometry::Point2 mean{0.0, 0.0};
+  for (const auto& q : members) mean.x += q.x, mean.y += q.y;
+  const auto n = static_cast<double>(members.size());
+  mean.x /= n, mean.y /= n;
+  // Across the beams: perpendicular to the line of sight to the blob.
+  double ux = mean.x - sensor.x, uy = mean.y - sensor.y;
+  const double norm = std::hypot(ux, uy);
+  if (norm > 0.0) ux /= norm, uy /= norm;
+  double lo = 1e300, hi = -1e300, nearest = 1e300, range = 1e300;
+  for (const auto& q : members) {
+    const double across = -uy * (q.x - sensor.x) + ux * (q.y - sensor.y);
+    lo = std::min(lo, across), hi = std::max(hi, across);
+    nearest = std::min(nearest, direction * q.x - p.body_end);
+    range = std::min(range, std::hypot(q.x - sensor.x, q.y - sensor.y));
+  }
+  // Half a beam's footprint: the outermost returns lie on average that far inside the thing's
+  // edges, and a stem (4 cm) still measures under 5 cm out to the corridor's end.
+  Blob b;
+  b.distance = nearest;
+  b.width = hi - lo + 0.5 * std::abs(beam_increment) * norm;
+  b.lateral = mean.y;
+  b.centre = mean;
+  b.points = members.size();
+  b.first_beam = first, b.last_beam = last;
+  b.range = range;
+  b.inner = std::abs(mean.y) - 0.5 * b.width;  // across the robot; on a row, see below
+  return b;
+}
+
+// Some return outside the blob's beams stands min_row_gap..row_gap from its centre along the
+// rows (to within row_angle): the next plant of a row, when it is one. Returns outside the
+// corridor count (the row goes on beside it).
+bool on_a_row(const std::vector<geometry::Point2>& points, const Blob& b, double rows,
+              const CorridorParams& p) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i >= b.first_beam && i <= b.last_beam) continue;
+    const double dx = points[i].x - b.centre.x, dy = points[i].y - b.centre.y;
+    if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
+    const double gap = std::hypot(dx, dy);
+    if (gap < p.min_row_gap || gap > p.row_gap) continue;
+    // Either way along the rows.
+    if (std::abs(std::remainder(std::atan2(dy, dx) - rows, M_PI)) <= p.row_angle) return true;
+  }
+  return false;
+}
+
+// Which blobs are a row's plants (CorridorParams). Their inner edge is measured across the rows:
+// a robot turned to them steers back along them, and the rows ahead then cross its straight
+// corridor without ever being in its way.
+void mark_row_plants(const std::vector<geometry::Point2>& points, int direction, double rows,
+                     const CorridorParams& p, std::vector<Blob>& blobs) {
+  const double cs = std::cos(rows), sn = std::sin(rows);
+  std::vector<double> across;
+  for (Blob& b : blobs) {
+    if (!on_a_row(points, b, rows, p)) continue;
+    // The blob's inner edge: the first quartile of its returns' distances from the centre line.
+    // Not the least, which is the range noise's tail; not its centre less half its width, which
+    // for a row's plants seen one behind the other is their extent along the row.
+    across.clear();
+    for (std::size_t i = b.first_beam; i <= b.last_beam && i < points.size(); ++i)
+      if (inside(points[i], direction, p))
+        across.push_back(std::abs(-sn * points[i].x + cs * points[i].y));
+    if (across.empty()) continue;
+    const auto quartile = across.begin() + static_cast<long>(across.size() / 4);
+    std::nth_element(across.begin(), quartile, across.end());
+    b.inner = *quartile;
+    b.row_plant = b.inner >= p.wheel_outer;
+  }
+}
+
+}  // namespace
+
+std::vector<Blob> corridor_blobs(const std::vector<geometry::Point2>& points,
+                                 geometry::Point2 sensor, int direction, const CorridorParams& p,
+                                 double beam_increment, double row_direction) {
+  std::vector<Blob> blobs;
+  std::vector<geometry::Point2> members;
+  std::size_t first = 0, last = 0;
+  int missing = 0;
+  const auto close = [&] {
+    if (static_cast<int>(members.size()) >= p.min_points)
+      blobs.push_back(measure(members, sensor, direction, p, beam_increment, first, last));
+    members.clear();
+    missing = 0;
+  };
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& q = points[i];
+    if (!inside(q, direction, p)) {
+      // A beam without a return (or one outside the corridor) may sit inside a blob.
+      if (!members.empty() && ++missing > p.max_missing) close();
+      continue;
+    }
+    if (!members.empty() &&
+        std::hypot(q.x - members.back().x, q.y - members.back().y) > p.cluster_gap)
+      close();
+    if (members.empty()) first = i;
+    members.push_back(q);
+    last = i;
+    missing = 0;
+  }
+  close();
+  mark_row_plants(points, direction, row_direction, p, blobs);
+  return blobs;
+}
+
+namespace {
+
+// Some return between the two blobs' beams lies nearer the sensor than both: something in front
+// cuts one thing in two, which legs are not.
+bool occluded_between(const std::vector<geometry::Point2>& points, geometry::Point2 sensor,
+                      const Blob& a, const Blob& b) {
+  const std::size_t from = std::min(a.last_beam, b.last_beam);
+  const std::size_t to = std::max(a.first_beam, b.first_beam);
+  const double nearer = std::min(a.range, b.range) - 0.05;
+  for (std::size_t i = from + 1; i < to && i < points.size(); ++i) {
+    const auto& q = points[i];
+    if (std::isfinite(q.x) && std::isfinite(q.y) &&
+        std::hypot(q.x - sensor.x, q.y - sensor.y) < nearer)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+CorridorReport check_corridor(const std::vector<geometry::Point2>& points, geometry::Point2 sensor,
+                              int direction, const CorridorParams& p, double beam_increment,
+                              double row_direction) {
+  const std::vector<Blob> blobs =
+      corridor_blobs(points, sensor, direction, p, beam_increment, row_direction);
+  CorridorReport r;
+  r.blobs = blobs.size();
+  char text[96];
+  // A person is named as one even where a leg alone already reads as an object.
+  const auto take = [&](const Blob& b, double distance, double width, const char* what,
+                        bool person = false) {
+    if (person ? distance > r.distance : distance >= r.distance) return;
+    r.blocked = true;
+    r.distance = distance;
+    r.width = width;
+    r.lateral = b.lateral;
+    r.what = what;
+  };
+  for (std::size_t i = 0; i < blobs.size(); ++i) {
+    const Blob& b = blobs[i];
+    if (b.row_plant) continue;
+    if (b.width > p.stem_width) {
+      std::snprintf(text, sizeof text, "object %.2f m wide", b.width);
+      take(b, b.distance, b.width, text);
+    }
+    const auto leg = [&](const Blob& x) {
+      return x.width >= p.leg_min_width && x.width <= p.leg_max_width;
+    };
+    if (!leg(b)) continue;
+    for (std::size_t j = i + 1; j < blobs.size(); ++j) {
+      const Blob& c = blobs[j];
+      if (c.row_plant || !leg(c) || std::abs(b.lateral - c.lateral) > p.leg_pair_distance ||
+          std::abs(b.distance - c.distance) > p.leg_pair_distance ||
+          occluded_between(points, sensor, b, c))
+        continue;
+      Blob pair = b;
+      pair.lateral = 0.5 * (b.lateral + c.lateral);
+      take(pair, std::min(b.distance, c.distance),
+           std::abs(b.lateral - c.lateral) + 0.5 * (b.width + c.width), "person (two legs)", true);
+    }
+  }
+  return r;
+}
+
+}  // namespace engrais::obstacle

@@ -1,0 +1,86 @@
+// engrais::StatusMonitor: the graph's health at a glance. Keeps the latest of every status that
+// arrives on `diagnostics` (diagnostic_msgs/DiagnosticArray, from any host) and prints them as a
+// table every `period` seconds; a status not renewed for `stale_after` seconds reads STALE.
+// `engrais-host --status` adds one to a graph (on a host of its own for a split graph).
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "engrais/components/diagnostics.hpp"
+#include "engrais/composition/component.hpp"
+
+namespace engrais::components {
+
+class StatusMonitorComponent final : public composition::Component {
+ public:
+  explicit StatusMonitorComponent(composition::Context& context) : context_(context) {
+    const composition::Parameters& p = context.parameters();
+    const double period = p.get<double>("period", 1.0);
+    p.check(period > 0 && period < 3600, "period", "must be in (0, 3600) seconds");
+    stale_after_ = p.get<double>("stale_after", 3.0);
+    p.check(stale_after_ > 0 && stale_after_ < 3600, "stale_after", "must be in (0, 3600) seconds");
+    const std::string output = p.get<std::string>("output", "stdout");
+    p.check(output == "stdout" || output == "log", "output",
+            "must be stdout or log, got '" + output + "'");
+    to_stdout_ = output == "stdout";
+    context.subscribe<diagnostic_msgs::msg::DiagnosticArray>(
+        "diagnostics",
+        [this](const std::shared_ptr<const diagnostic_msgs::msg::DiagnosticArray>& m) {
+          for (const auto& s : m->status()) latest_[s.name()] = {context_.now(), s};
+        });
+    context.timer(composition::from_seconds(period), [this] { print(); });
+  }
+
+  // The table as it would be printed now (tests read it).
+  std::string table() const {
+    std::ostringstream out;
+    const composition::Time now = context_.now();
+    std::size_t worst = 0, counts[4] = {0, 0, 0, 0};
+    for (const auto& [name, entry] : latest_) {
+      const double age = composition::to_seconds(now - entry.at);
+      const std::uint8_t level = age > stale_after_
+                                     ? msgs::kDiagnosticStale
+                                     : std::min<std::uint8_t>(entry.status.level(), 3);
+      ++counts[level];
+      worst = std::max<std::size_t>(worst, level);
+      char line[64];
+      std::snprintf(line, sizeof line, "%-5s %5.1f s  ", level_name(level), age);
+      out << line << name << ": " << entry.status.message() << " [" << entry.status.hardware_id()
+          << "]\n";
+    }
+    std::ostringstream head;
+    head << "graph health at t = " << composition::to_seconds(now) << " s: "
+         << (latest_.empty() ? "no status yet" : level_name(static_cast<std::uint8_t>(worst)))
+         << " (" << counts[0] << " ok, " << counts[1] << " warn, " << counts[2] << " error, "
+         << counts[3] << " stale)\n";
+    return head.str() + out.str();
+  }
+
+ private:
+  struct Entry {
+    composition::Time at{};
+    diagnostic_msgs::msg::DiagnosticStatus status;
+  };
+
+  void print() {
+    const std::string text = table();
+    if (to_stdout_) {
+      std::cout << text << std::flush;
+    } else {
+      context_.logger().info(text);
+    }
+  }
+
+  composition::Context& context_;
+  double stale_after_ = 3.0;
+  bool to_stdout_ = true;
+  std::map<std::string, Entry> latest_;
+};
+
+}  // namespace engrais::components
+
+ENGRAIS_REGISTER_COMPONENT(engrais::components::StatusMonitorComponent, "engrais::StatusMonitor",
+                           "diagnostics -> a table of the graph's health every period (period, "
+                           "stale_after, output: stdout or log)")
