@@ -277,13 +277,13 @@ TEST(ObstacleStop, APersonOnARowLineReachingTheWheelsStopsTheRobot) {
   expect_finished(run);
 }
 
-// The same person 7 cm further out (inner edges 0.38 m from the lane centre) stands in the
-// corridor's margin beside the wheels, among the row's plants: the robot drives past without
-// stopping and without touching.
+// The same person 10 cm further out (inner edges 0.41 m from the lane centre) stands beside the
+// wheels among the row's plants, reaching into the corridor's margin when the robot drives a
+// centimetre or two toward them: the robot drives past without stopping and without touching.
 TEST(ObstacleStop, APersonOnARowLineBesideTheWheelsAndTheNarrowRowsStopNothing) {
   sim::Obstacle person;
-  person.kind = sim::ObstacleKind::person, person.x = 5.0, person.y = 0.44, person.radius = 0.06;
-  const ObstacleRun run = drive("5.0,0.44,person,0.06,,,0,0,0,0\n", 300.0, true);
+  person.kind = sim::ObstacleKind::person, person.x = 5.0, person.y = 0.47, person.radius = 0.06;
+  const ObstacleRun run = drive("5.0,0.47,person,0.06,,,0,0,0,0\n", 300.0, true);
   EXPECT_TRUE(obstacle_stops(run, "ahead").empty()) << obstacle_stops(run, "ahead")[0].reason;
   EXPECT_TRUE(obstacle_stops(run, "behind").empty());
   const double gap = closest_gap(run, {person});

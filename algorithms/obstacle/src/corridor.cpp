@@ -147,20 +147,25 @@ std::vector<Blob> corridor_blobs(const std::vector<geometry::Point2>& points,
 
 namespace {
 
-// Some return between the two blobs' beams lies nearer the sensor than both: something in front
-// cuts one thing in two, which legs are not.
-bool occluded_between(const std::vector<geometry::Point2>& points, geometry::Point2 sensor,
-                      const Blob& a, const Blob& b) {
+// Whether two blobs are one thing cut in two, which legs are not: a return between their beams
+// lies nearer the sensor than both (something in front cuts it), or at their depth (its surface
+// goes on between them, outside the corridor: a box's face straddling the corridor's end, where
+// range noise takes some returns beyond it), or the beams between are a few without a return
+// (dropped returns; a leg's gap to the other, 8 cm, spans at least four beams out to the
+// corridor's end). Between legs the beams see past both, or return nothing.
+bool one_thing_cut(const std::vector<geometry::Point2>& points, geometry::Point2 sensor,
+                   const Blob& a, const Blob& b, const CorridorParams& p) {
   const std::size_t from = std::min(a.last_beam, b.last_beam);
   const std::size_t to = std::max(a.first_beam, b.first_beam);
-  const double nearer = std::min(a.range, b.range) - 0.05;
+  const double farthest = std::max(a.range, b.range);
+  bool any_return = false;
   for (std::size_t i = from + 1; i < to && i < points.size(); ++i) {
     const auto& q = points[i];
-    if (std::isfinite(q.x) && std::isfinite(q.y) &&
-        std::hypot(q.x - sensor.x, q.y - sensor.y) < nearer)
-      return true;
+    if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+    any_return = true;
+    if (std::hypot(q.x - sensor.x, q.y - sensor.y) < farthest + p.cluster_gap) return true;
   }
-  return false;
+  return !any_return && to - from <= static_cast<std::size_t>(p.max_missing) + 3;
 }
 
 }  // namespace
@@ -198,7 +203,7 @@ CorridorReport check_corridor(const std::vector<geometry::Point2>& points, geome
       const Blob& c = blobs[j];
       if (c.row_plant || !leg(c) || std::abs(b.lateral - c.lateral) > p.leg_pair_distance ||
           std::abs(b.distance - c.distance) > p.leg_pair_distance ||
-          occluded_between(points, sensor, b, c))
+          one_thing_cut(points, sensor, b, c, p))
         continue;
       Blob pair = b;
       pair.lateral = 0.5 * (b.lateral + c.lateral);
