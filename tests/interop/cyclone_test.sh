@@ -46,7 +46,7 @@ extends: $src/launch_cfg/sim.yaml
 graph: {domain_id: $domain, loopback_only: true}
 hosts: [robot]
 place: {field: robot, filter_front: robot, filter_back: robot, findlines_front: robot,
-        findlines_back: robot, selector: robot, fuzzy: robot, fsm: robot}
+        findlines_back: robot, selector: robot, fuzzy: robot, fsm: robot, obstacles: robot}
 topics:
   /front/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5,
                 observe: true}
