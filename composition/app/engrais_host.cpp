@@ -12,6 +12,7 @@
 
 #include "engrais/composition/data_path.hpp"
 #include "engrais/composition/error.hpp"
+#include "engrais/composition/exit_code.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
 #include "engrais/recording/mcap_error.hpp"
@@ -187,7 +188,7 @@ int main(int argc, char** argv) {
     std::cerr << "engrais-host: --graph is required (see --help)\n";
     return 2;
   }
-  try {
+  return exit_code_of<engrais::recording::McapError, GraphError>("engrais-host", [&] {
     if (list_hosts) {
       for (const auto& h : load_graph(graph_path).hosts) std::cout << h << "\n";
       return 0;
@@ -248,17 +249,5 @@ int main(int argc, char** argv) {
     const int code = host.run();
     recording.finish();
     return code;
-  } catch (const engrais::recording::McapError& e) {
-    std::cerr << "engrais-host: " << e.what() << "\n";
-    return 2;
-  } catch (const GraphError& e) {
-    std::cerr << "engrais-host: " << e.what() << "\n";
-    return 2;
-  } catch (const std::logic_error& e) {  // a bad value that no graph line could be blamed for
-    std::cerr << "engrais-host: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "engrais-host: error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
