@@ -2,21 +2,15 @@
 
 #include <cmath>
 
+#include "engrais/geometry/row_neighbour.hpp"
+
 namespace engrais::navigation {
 
 bool on_a_row(const geometry::PointSet& points, std::size_t i, double row_direction,
               const PathClearance& c) {
-  const auto& p = points[i];
-  for (std::size_t j = 0; j < points.size(); ++j) {
-    if (j == i) continue;
-    const double dx = points[j].x - p.x, dy = points[j].y - p.y;
-    const double gap = std::hypot(dx, dy);
-    if (gap < c.min_row_gap || gap > c.row_gap) continue;
-    // The angle between the pair and the rows, either way along them.
-    double off = std::abs(std::remainder(std::atan2(dy, dx) - row_direction, M_PI));
-    if (off <= c.row_angle) return true;
-  }
-  return false;
+  return geometry::has_row_neighbour(points, points[i], row_direction,
+                                     {c.min_row_gap, c.row_gap, c.row_angle},
+                                     [i](std::size_t j) { return j == i; });
 }
 
 std::optional<double> nearest_in_path(const geometry::PointSet& points, int direction,

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engrais/geometry/row_neighbour.hpp"
+
 namespace engrais::obstacle {
 
 void validate(const CorridorParams& p) {
@@ -74,16 +76,9 @@ Blob measure(const std::vector<geometry::Point2>& members, geometry::Point2 sens
 // corridor count (the row goes on beside it).
 bool on_a_row(const std::vector<geometry::Point2>& points, const Blob& b, double rows,
               const CorridorParams& p) {
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (i >= b.first_beam && i <= b.last_beam) continue;
-    const double dx = points[i].x - b.centre.x, dy = points[i].y - b.centre.y;
-    if (!std::isfinite(dx) || !std::isfinite(dy)) continue;
-    const double gap = std::hypot(dx, dy);
-    if (gap < p.min_row_gap || gap > p.row_gap) continue;
-    // Either way along the rows.
-    if (std::abs(std::remainder(std::atan2(dy, dx) - rows, M_PI)) <= p.row_angle) return true;
-  }
-  return false;
+  return geometry::has_row_neighbour(
+      points, b.centre, rows, {p.min_row_gap, p.row_gap, p.row_angle},
+      [&](std::size_t i) { return i >= b.first_beam && i <= b.last_beam; });
 }
 
 // Which blobs are a row's plants (CorridorParams). Their inner edge is measured across the rows:
