@@ -29,6 +29,7 @@ obstacle::CorridorParams read_corridor(const Parameters& p) {
   c.range = p.get<double>("range", c.range);
   c.cluster_gap = p.get<double>("cluster_gap", c.cluster_gap);
   c.max_missing = p.get<int>("max_missing", c.max_missing);
+  c.depth_step = p.get<double>("depth_step", c.depth_step);
   c.min_points = p.get<int>("min_points", c.min_points);
   c.stem_width = p.get<double>("stem_width", c.stem_width);
   c.leg_min_width = p.get<double>("leg_min_width", c.leg_min_width);

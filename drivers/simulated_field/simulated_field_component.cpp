@@ -248,6 +248,9 @@ void SimulatedFieldComponent::stop() {
   std::filesystem::create_directories(dir);
   sim::write_trajectory_csv(dir / "trajectory.csv", simulation_->trajectory());
   sim::write_summary_json(dir / "summary.json", summary_);
+  // A generated field exists only in memory; its plants beside the run make a failure
+  // inspectable and let the same field be driven again with --field FILE.
+  sim::write_field_csv(simulation_->field(), dir / "field.csv");
   const std::string title = summary_.field + (label_.empty() ? "" : " - " + label_) + " - " +
                             (score.success ? "success" : "failure");
   sim::write_trajectory_svg(dir / "trajectory.svg", simulation_->field(), simulation_->trajectory(),

@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
                  "dropped lidar returns) or perfect (none); default: the graph's, realistic")
       ->check(CLI::IsMember(sim::profile_names()));
   app.add_option("--out", request.out_dir,
-                 "folder for trajectory.csv, trajectory.svg and summary.json")
+                 "folder for trajectory.csv, trajectory.svg, summary.json and field.csv (the "
+                 "field's plants)")
       ->required();
   app.add_option("--lanes", lanes, "lanes to drive (default: the graph's, 5)")
       ->check(CLI::PositiveNumber);
@@ -183,9 +184,9 @@ int main(int argc, char** argv) {
                       std::filesystem::absolute(record.record).c_str());
         }
         const auto out = std::filesystem::absolute(request.out_dir);
-        std::printf("  plot: %s\n  trajectory: %s\n  summary: %s\n",
+        std::printf("  plot: %s\n  trajectory: %s\n  summary: %s\n  field: %s\n",
                     (out / "trajectory.svg").c_str(), (out / "trajectory.csv").c_str(),
-                    (out / "summary.json").c_str());
+                    (out / "summary.json").c_str(), (out / "field.csv").c_str());
         return 0;
       });
 }

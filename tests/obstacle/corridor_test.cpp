@@ -108,6 +108,7 @@ TEST(Corridor, ScatteredRowPlantsBesideTheWheelsStopNothing) {
   eo::CorridorParams before = p;
   before.row_gap = p.min_row_gap + 1e-6;
   before.stem_width = 0.07;
+  before.depth_step = 1e9;
   int blocked_without = 0;
   for (unsigned seed = 1; seed <= 60; ++seed)
     for (const double offset : {-0.03, 0.0, 0.03}) {
@@ -179,6 +180,37 @@ TEST(Corridor, StemsInTheLaneAndTheRowsStopNothing) {
   }
 }
 
+TEST(Corridor, StemsOneBehindTheOtherAreStemsNotAnObject) {
+  // Two weeds, the far one 6-9 cm behind the near one and just beside it as the lidar sees them:
+  // their returns run on from one to the other within cluster_gap, and as one blob they often
+  // read wider than a stem. A generated field stopped a robot for good before two such weeds.
+  const eo::CorridorParams p;
+  eo::CorridorParams uncut = p;
+  uncut.depth_step = 1e9;
+  int blocked = 0, blocked_uncut = 0, cases = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed)
+    for (const double behind : {0.06, 0.07, 0.08, 0.09})
+      for (const double near_x : {1.2, 1.6, 1.9}) {
+        const double near_y = -0.1 + 0.01 * (seed % 5);
+        // The far weed a beam and a half beyond the near one's outer edge, seen from the lidar.
+        const double near_range = std::hypot(near_x - 0.5, near_y);
+        const double far_range = near_range + behind;
+        const double bearing =
+            std::atan2(near_y, near_x - 0.5) - 0.02 / near_range - 0.02 / far_range - 1.5 * kBeam;
+        const std::vector<Disc> discs{
+            {near_x, near_y, 0.02},
+            {0.5 + far_range * std::cos(bearing), far_range * std::sin(bearing), 0.02}};
+        const auto pts = scan(discs, 0.02, 0.02, seed);
+        blocked += eo::check_corridor(pts, {0.5, 0.0}, +1, p, kBeam).blocked;
+        blocked_uncut += eo::check_corridor(pts, {0.5, 0.0}, +1, uncut, kBeam).blocked;
+        ++cases;
+      }
+  // Not cut at the step, about one scan in ten of these pairs is an object; cut, hardly any is
+  // (and the gate stops only for a sighting confirmed in consecutive checks).
+  EXPECT_GT(blocked_uncut, cases / 20) << "of " << cases;
+  EXPECT_LE(blocked, cases / 50) << "of " << cases << " (" << blocked_uncut << " uncut)";
+}
+
 TEST(Corridor, ABoxAheadIsAnObstacleAtItsDistance) {
   auto discs = lane_with_weeds();
   // A 0.3 m box whose near face is 1.0 m beyond the body end (x = 0.55); the weeds before it hide
@@ -186,6 +218,13 @@ TEST(Corridor, ABoxAheadIsAnObstacleAtItsDistance) {
   const auto r = eo::check_corridor(scan(discs, 0.02, 0.02, 3, {{{1.55, 1.85, -0.15, 0.15}}}),
                                     {0.5, 0.0}, +1, eo::CorridorParams{}, kBeam);
   ASSERT_TRUE(r.blocked);
+  // Seen obliquely its face recedes steadily and is not cut into stems.
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const auto oblique = eo::check_corridor(scan({}, 0.02, 0.02, seed, {{{1.4, 1.7, 0.05, 0.35}}}),
+                                            {0.5, 0.0}, +1, {}, kBeam);
+    EXPECT_TRUE(oblique.blocked) << "seed " << seed;
+    EXPECT_GT(oblique.width, 0.1) << "seed " << seed;
+  }
   EXPECT_NE(r.what.find("object"), std::string::npos) << r.what;
   EXPECT_NEAR(r.distance, 1.0, 0.06);
   EXPECT_GT(r.width, 0.1);
@@ -248,6 +287,9 @@ TEST(Corridor, BadParametersAreNamed) {
   EXPECT_THROW(eo::validate(p), std::invalid_argument);
   p = {};
   p.row_gap = 0.1;  // below min_row_gap
+  EXPECT_THROW(eo::validate(p), std::invalid_argument);
+  p = {};
+  p.depth_step = 0.0;
   EXPECT_THROW(eo::validate(p), std::invalid_argument);
 }
 

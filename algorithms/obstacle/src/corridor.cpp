@@ -20,6 +20,7 @@ void validate(const CorridorParams& p) {
   if (!positive(p.cluster_gap)) bad("cluster_gap must be positive (m)");
   if (p.max_missing < 0) bad("max_missing must be >= 0");
   if (p.min_points < 1) bad("min_points must be >= 1");
+  if (!positive(p.depth_step)) bad("depth_step must be positive (m)");
   if (!positive(p.stem_width)) bad("stem_width must be positive (m)");
   if (!(p.leg_min_width >= 0.0) || !(p.leg_max_width > p.leg_min_width) ||
       !std::isfinite(p.leg_max_width))
@@ -40,6 +41,34 @@ bool inside(const geometry::Point2& q, int direction, const CorridorParams& p) {
   return along >= 0.0 && along <= p.range && std::abs(q.y) <= p.half_width;
 }
 
+double median(std::vector<double>& values) {
+  const auto mid = values.begin() + static_cast<long>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// Whether the run of returns parts into two stems one behind the other (CorridorParams::
+// depth_step). `across` and `range` are each return's position across the beams and range.
+bool two_stems(const std::vector<double>& across, const std::vector<double>& range,
+               double footprint, const CorridorParams& p) {
+  const std::size_t n = across.size(), least = static_cast<std::size_t>(p.min_points);
+  const auto width = [&](std::size_t from, std::size_t to) {
+    const auto [lo, hi] = std::minmax_element(across.begin() + static_cast<long>(from),
+                                              across.begin() + static_cast<long>(to));
+    return *hi - *lo + footprint;
+  };
+  std::vector<double> part;
+  const auto median_range = [&](std::size_t from, std::size_t to) {
+    part.assign(range.begin() + static_cast<long>(from), range.begin() + static_cast<long>(to));
+    return median(part);
+  };
+  for (std::size_t k = least; k + least <= n; ++k)
+    if (width(0, k) < p.leg_min_width && width(k, n) < p.leg_min_width &&
+        std::abs(median_range(0, k) - median_range(k, n)) > p.depth_step)
+      return true;
+  return false;
+}
+
 Blob measure(const std::vector<geometry::Point2>& members, geometry::Point2 sensor, int direction,
              const CorridorParams& p, double beam_increment, std::size_t first, std::size_t last) {
   geometry::Point2 mean{0.0, 0.0};
@@ -51,17 +80,22 @@ Blob measure(const std::vector<geometry::Point2>& members, geometry::Point2 sens
   const double norm = std::hypot(ux, uy);
   if (norm > 0.0) ux /= norm, uy /= norm;
   double lo = 1e300, hi = -1e300, nearest = 1e300, range = 1e300;
+  std::vector<double> acrosses, ranges;
   for (const auto& q : members) {
     const double across = -uy * (q.x - sensor.x) + ux * (q.y - sensor.y);
     lo = std::min(lo, across), hi = std::max(hi, across);
     nearest = std::min(nearest, direction * q.x - p.body_end);
-    range = std::min(range, std::hypot(q.x - sensor.x, q.y - sensor.y));
+    ranges.push_back(std::hypot(q.x - sensor.x, q.y - sensor.y));
+    acrosses.push_back(across);
+    range = std::min(range, ranges.back());
   }
   // Half a beam's footprint: the outermost returns lie on average that far inside the thing's
   // edges, and a stem (4 cm) still measures under 5 cm out to the corridor's end.
+  const double footprint = 0.5 * std::abs(beam_increment) * norm;
   Blob b;
   b.distance = nearest;
-  b.width = hi - lo + 0.5 * std::abs(beam_increment) * norm;
+  b.width = hi - lo + footprint;
+  b.stems = b.width > p.stem_width && two_stems(acrosses, ranges, footprint, p);
   b.lateral = mean.y;
   b.centre = mean;
   b.points = members.size();
@@ -185,7 +219,7 @@ CorridorReport check_corridor(const std::vector<geometry::Point2>& points, geome
   };
   for (std::size_t i = 0; i < blobs.size(); ++i) {
     const Blob& b = blobs[i];
-    if (b.row_plant) continue;
+    if (b.row_plant || b.stems) continue;
     if (b.width > p.stem_width) {
       std::snprintf(text, sizeof text, "object %.2f m wide", b.width);
       take(b, b.distance, b.width, text);
@@ -196,7 +230,8 @@ CorridorReport check_corridor(const std::vector<geometry::Point2>& points, geome
     if (!leg(b)) continue;
     for (std::size_t j = i + 1; j < blobs.size(); ++j) {
       const Blob& c = blobs[j];
-      if (c.row_plant || !leg(c) || std::abs(b.lateral - c.lateral) > p.leg_pair_distance ||
+      if (c.row_plant || c.stems || !leg(c) ||
+          std::abs(b.lateral - c.lateral) > p.leg_pair_distance ||
           std::abs(b.distance - c.distance) > p.leg_pair_distance ||
           one_thing_cut(points, sensor, b, c, p))
         continue;

@@ -25,6 +25,15 @@ struct CorridorParams {
   double cluster_gap = 0.10;  // m
   int max_missing = 1;
   int min_points = 3;  // fewer returns are noise, not a thing
+  // Two stems one behind the other, a few centimetres apart across the beams, are within
+  // cluster_gap of each other and read as one blob a leg's width or more. A blob that parts, at
+  // some beam, into two runs of returns each narrower than a leg (leg_min_width) whose median
+  // ranges differ by more than depth_step is taken for such stems. With the realistic range
+  // noise (2 cm) the medians of two runs of four returns of one surface differ by 1.7 cm (one
+  // standard deviation); depth_step is three of those. Width guards the rest: a leg's round face
+  // recedes to its edges, but cut anywhere it leaves a run as wide as a leg, and a box wider than
+  // two legs always leaves one run wider than a leg.
+  double depth_step = 0.05;  // m
   // Widths are measured across the beams, where range noise does not widen them. A stem of the
   // paper fields (4 cm) measures at most its diameter and half a beam's footprint (under 5 cm);
   // two stems 5 cm apart (the closest the simulated weeds stand) read as one blob of up to 9 cm.
@@ -67,6 +76,7 @@ struct Blob {
   // returns' distances.
   double inner = 0.0;
   bool row_plant = false;  // on a row and beyond the wheels: never an obstacle nor a leg
+  bool stems = false;      // two stems one behind the other (depth_step): neither object nor leg
 };
 
 struct CorridorReport {
