@@ -80,7 +80,8 @@ class FindlinesComponent final : public composition::Component {
     } catch (const std::invalid_argument& e) {
       p.fail("algorithm", e.what());
     }
-    // The real robot's mode (seed 6.2): rerun on the same scan within a share of the scan period.
+    // The real robot's mode: rerun on the same scan within a share of the scan period, so that a
+    // randomised algorithm uses the time the next scan leaves it.
     const Parameters repeat = p.child("repeat");
     repeat_ = repeat.get<bool>("enabled", false);
     repeat_options_.budget_fraction =

@@ -1,4 +1,4 @@
-// engrais::FuzzyController: the lane-following fuzzy controller (seed 3.5, fuzzylite engine from
+// engrais::FuzzyController: the lane-following fuzzy controller (fuzzylite engine from
 // an FLL file): control inputs (ratio, angle) in, left/right rim speeds out, one answer per
 // request with the request's stamp so that the FSM pairs them even across boards.
 #include <cmath>

@@ -1,4 +1,4 @@
-// engrais::LidarFilter: laser scan in, the points kept by the box/annulus filter out (seed 6.2).
+// engrais::LidarFilter: laser scan in, the points kept by the box/annulus filter out.
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/lidar_filter/lidar_filter.hpp"

@@ -1,4 +1,4 @@
-// engrais::MotorBridge: one Ez-Wheel on a serial port (seed 6.2/6.3). Takes the wheel's share of
+// engrais::MotorBridge: one Ez-Wheel on a serial port. Takes the wheel's share of
 // /wheels/command, holds it (zero-order hold) and resends it every 20 ms, stops the wheel when the
 // heartbeat is silent or in emergency or the command is stale, and publishes the wheel's status.
 // A serial port that is absent at start (a board boots before its USB adapter) or fails later is
@@ -154,7 +154,7 @@ class MotorBridgeComponent final : public composition::Component {
     m.battery_voltage(std::nan(""));
     m.battery_percent(r.battery_percent < 0 ? std::nan("")
                                             : static_cast<double>(r.battery_percent));
-    // Wheel structure data 1..3; data 4 was unreliable on the robot (seed 6.3) and is left out.
+    // Wheel structure data 1..3; data 4 was unreliable on the robot and is left out.
     m.status_bits(r.structure ? (r.structure->raw & 0x00FFFFFFu) : 0u);
     status_.publish(std::move(m));
   }

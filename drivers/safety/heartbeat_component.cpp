@@ -1,6 +1,6 @@
-// engrais::Heartbeat: the "keep going" flag of seed 6.2. Publishes /safety/heartbeat every 20 ms
-// with emergency = false, unless a teleop node latched an emergency: then every heartbeat carries
-// emergency = true until the teleop reports the emergency released.
+// engrais::Heartbeat: the "keep going" flag the motor bridges wait for. Publishes /safety/heartbeat
+// every 20 ms with emergency = false, unless a teleop node latched an emergency: then every
+// heartbeat carries emergency = true until the teleop reports the emergency released.
 #include <cmath>
 
 #include "engrais/components/conversions.hpp"

@@ -1,5 +1,5 @@
 // engrais::KeyboardTeleop: arrows move, space toggles the mode, 'e' latches an emergency, 'r'
-// releases it, 'x'/'s' stop (seed 6.2). The terminal is switched to raw input in start() and
+// releases it, 'x'/'s' stop. The terminal is switched to raw input in start() and
 // restored in stop(), in the destructor and at process exit.
 #include <array>
 #include <memory>

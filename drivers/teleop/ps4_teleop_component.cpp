@@ -1,4 +1,4 @@
-// engrais::Ps4Teleop: a PS4 controller through the Linux joystick API (seed 6.2, fig. 6.2). The
+// engrais::Ps4Teleop: a PS4 controller through the Linux joystick API. The
 // device is read without blocking from a timer; the mapping is documented in teleop_mapper.hpp.
 // A controller that disappears releases the deadman at once and is reopened every second.
 #include <memory>

@@ -1,4 +1,4 @@
-// Ez-Wheel codec against the seed's tables and worked examples (section 6.3).
+// Ez-Wheel codec against the protocol's frame tables and worked examples (see protocol.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -12,7 +12,7 @@ Time ms(int v) {
 }
 
 TEST(HeartbeatWatchdog, SilenceOverHalfASecondStops) {
-  HeartbeatWatchdog w;  // seed 6.2: 500 ms
+  HeartbeatWatchdog w;  // 500 ms by default
   EXPECT_FALSE(w.motion_allowed(ms(0)));
   EXPECT_NE(w.reason(ms(0)).find("no heartbeat"), std::string::npos);
   w.on_heartbeat(ms(100), "central", false);

@@ -1,5 +1,5 @@
 // Alpha-expansion on eq. 2.1. The original "expansion" was a greedy nearest-line labelling that
-// ignored the smoothness term (reference 1.3); these tests check the real one.
+// ignored the smoothness term; these tests check the real one.
 #include <gtest/gtest.h>
 
 #include <cmath>

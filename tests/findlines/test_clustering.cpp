@@ -1,6 +1,5 @@
-// Centre-of-mass clustering (seed 2.4). Guards D6: the original merged against the running
-// centroid with 5 cm and dropped the weights; the seed merges consecutive points closer than
-// 10 cm, and the weights must survive.
+// Centre-of-mass clustering: consecutive points closer than 10 cm merge, weights and all. An
+// earlier implementation merged against the running centroid with 5 cm and dropped the weights.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -29,7 +28,7 @@ TEST(Clustering, MergesConsecutiveCloseReturnsIntoWeightedCentroid) {
 
 TEST(Clustering, ComparesWithThePreviousPointNotTheCentroid) {
   // A chain of 8 cm steps: every step is below 10 cm, so it is one cluster although its ends are
-  // 40 cm apart (the original's centroid test would split it: D6).
+  // 40 cm apart (a test against the centroid would split it).
   PointSet pts;
   for (int i = 0; i < 6; ++i) pts.push_back({0.08 * i, 1.0, 1.0});
   const auto c = cluster_center_of_mass(pts, 0.10);

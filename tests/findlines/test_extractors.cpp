@@ -93,7 +93,7 @@ TEST_P(EachAlgorithm, FindsTheRowsDespiteGapsInARow) {
 }
 
 TEST_P(EachAlgorithm, SameSeedSameLines) {
-  // Guards D16: the original seeded rand() from the wall clock.
+  // An earlier implementation seeded rand() from the wall clock.
   const Scene scene = make_scene({1.3, 0.05, 5.0, 6, 0.0, 0.0, 9});
   auto a = make_line_extractor(GetParam(), {}, 42);
   auto b = make_line_extractor(GetParam(), {}, 42);
@@ -127,9 +127,10 @@ TEST_P(EachAlgorithm, EmptyAndInvalidInputGiveNoLines) {
 }
 
 TEST_P(EachAlgorithm, BestEnergyNeverRisesWithMoreIterations) {
-  // Guards D1 (pearl/ruby kept the worse configuration's energy as the reference) and D2 (the
-  // one-point variants returned the last iteration): with one seed the first k iterations are
-  // the same whatever max_iterations is, so the returned energy must not rise with it.
+  // An earlier implementation kept the worse configuration's energy as the reference (pearl,
+  // ruby) and returned the last iteration (the one-point variants): with one seed the first k
+  // iterations are the same whatever max_iterations is, so the returned energy must not rise with
+  // it.
   const Scene scene = make_scene({1.3, 0.1, 8.0, 8, 0.0, 0.0, 12});
   for (std::uint64_t seed : {1U, 2U}) {
     double previous = std::numeric_limits<double>::infinity();
@@ -137,7 +138,7 @@ TEST_P(EachAlgorithm, BestEnergyNeverRisesWithMoreIterations) {
       Params p;
       p.max_iterations = k;
       const Result r = make_line_extractor(GetParam(), p, seed)->extract(scene.points);
-      // Guards D3: an emptied model contributed -1e20; energies stay finite and non-negative.
+      // An emptied model once contributed -1e20; energies stay finite and non-negative.
       EXPECT_TRUE(std::isfinite(r.energy));
       EXPECT_GE(r.energy, 0.0);
       EXPECT_LE(r.energy, previous) << "max_iterations " << k << " seed " << seed;

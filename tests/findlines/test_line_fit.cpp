@@ -1,4 +1,4 @@
-// Least-squares fits. Guards D11: the original's OLS divided by zero on vertical or degenerate
+// Least-squares fits. An earlier implementation's OLS divided by zero on vertical or degenerate
 // samples; here such inputs give no line, never NaN.
 #include <gtest/gtest.h>
 

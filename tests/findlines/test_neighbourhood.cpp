@@ -1,5 +1,6 @@
-// The neighbourhood N of eq. 2.1. Guards D7: the original summed the pair penalty over all
-// cross-model pairs (O(n^2)); N has at most n * k edges.
+// The neighbourhood N of the labelling energy (each point's k nearest others). An earlier
+// implementation summed the pair penalty over all cross-model pairs (O(n^2)); N has at most
+// n * k edges.
 #include <gtest/gtest.h>
 
 #include <algorithm>

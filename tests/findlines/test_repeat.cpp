@@ -1,5 +1,6 @@
-// The real robot's mode (seed 6.2), with an injected clock. Guards D17's first-callback case:
-// the budget comes from the given period, so the first scan is repeated too.
+// The real robot's mode (rerun on one scan within a share of its period), with an injected
+// clock. The budget comes from the given period, so the first scan is repeated too (an earlier
+// implementation measured it from the previous callback and skipped the first).
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -10,7 +10,7 @@ namespace nav = engrais::navigation;
 
 namespace {
 
-TEST(ControlInputs, RatioUsesSignedDistancesD27) {
+TEST(ControlInputs, RatioUsesSignedDistances) {
   EXPECT_NEAR(*nav::lane_ratio(0.6, 0.6), 0.0, 1e-12);
   EXPECT_NEAR(*nav::lane_ratio(0.3, 0.9), 0.3 / 0.9 - 1.0, 1e-12);  // nearer the left row
   EXPECT_NEAR(*nav::lane_ratio(0.9, 0.3), 1.0 - 0.3 / 0.9, 1e-12);

@@ -139,7 +139,7 @@ TEST(Fsm, StaysInitialUntilTracking) {
   EXPECT_EQ(b.step(lane(-4, -0.5)).state, S::Backward);  // rows only behind
 }
 
-TEST(Fsm, EndOfRowNeedsConsecutiveHitsD20) {
+TEST(Fsm, EndOfRowNeedsConsecutiveHits) {
   Driver d;
   drive(d, S::Forward);
   // Beyond 1.45 m but not yet the 2.23 m needed before a lane change: no hit.
@@ -154,7 +154,7 @@ TEST(Fsm, EndOfRowNeedsConsecutiveHitsD20) {
   EXPECT_EQ(d.step(lane(-6, -2.5)).state, S::LinearStop);
 }
 
-TEST(Fsm, PredictedLinesDoNotBlockBackwardEndOfRowD19) {
+TEST(Fsm, PredictedLinesDoNotBlockBackwardEndOfRow) {
   Driver d;
   drive(d, S::Backward);
   auto s = lane(2.5, 6);
@@ -169,7 +169,7 @@ TEST(Fsm, PredictedLinesDoNotBlockBackwardEndOfRowD19) {
   EXPECT_EQ(out.state, S::LinearStop) << out.reason;
 }
 
-TEST(Fsm, RightTurnLosingLinesNeverJumpsToLeftTurnD23) {
+TEST(Fsm, RightTurnLosingLinesNeverJumpsToLeftTurn) {
   Driver d;
   drive(d, S::RightTurnBegin);
   nav::Selection empty = lane(2.5, 6, 0.0, -0.1);
@@ -190,7 +190,7 @@ TEST(Fsm, RightTurnLosingLinesNeverJumpsToLeftTurnD23) {
   EXPECT_LT(out.command.left, 0.0);
 }
 
-TEST(Fsm, StopExitsWhenStillWithoutNoiseD24) {
+TEST(Fsm, StopExitsWhenStillWithoutNoise) {
   Driver d;
   drive(d, S::Forward);
   nav::FsmOutput out;

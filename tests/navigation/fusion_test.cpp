@@ -56,7 +56,7 @@ TEST(Fusion, ShortFarSegmentPullsALongRowLittle) {
   EXPECT_EQ(w.lines[0].support, 60u);
 }
 
-TEST(Fusion, LineJoinsOnlyTheClosestModelD31) {
+TEST(Fusion, LineJoinsOnlyTheClosestModel) {
   nav::LineFusion f;
   f.add(nav::LidarId::Front, {line(0.0, -0.5, 0.5, 2.0, 10), line(0.0, -0.2, 0.5, 2.0, 10)});
   // Within 0.2 m of both (front-frame intercepts -0.5 and -0.2 stay so in the robot frame).
@@ -68,13 +68,13 @@ TEST(Fusion, LineJoinsOnlyTheClosestModelD31) {
   EXPECT_EQ(total, 30u);  // counted once, not absorbed by both
 }
 
-TEST(Fusion, ZeroSlopeAndInterceptNeedNoRatioD12) {
+TEST(Fusion, ZeroSlopeAndInterceptNeedNoRatio) {
   nav::LineFusion f;
   f.add(nav::LidarId::Front, {line(0.0, 0.0, 0.5, 2.0), line(0.0, 0.05, 0.5, 2.0)});
   EXPECT_EQ(f.take().lines.size(), 1u);
 }
 
-TEST(Fusion, WindowIsClearedIncludingPointsD31) {
+TEST(Fusion, WindowIsClearedIncludingPoints) {
   nav::LineFusion f;
   f.add(nav::LidarId::Front, {line(0.0, 0.6, 0.5, 2.0)}, {{1.0, 0.6, 1.0}});
   auto w = f.take();

@@ -86,7 +86,7 @@ TEST(Selector, PredictsMissingLineFromSpacing) {
               sel.lines[1].line.perpendicular_offset() + 1.2, 1e-6);
 }
 
-TEST(Selector, ClosestMatchWinsAndLineFillsOneSlotD22) {
+TEST(Selector, ClosestMatchWinsAndLineFillsOneSlot) {
   auto s = initialised();
   // Two candidates near slot 1 (b = 0.6): the closer must win; neither may fill slot 2.
   const auto& sel = s.update({line(0.0, 0.75), line(0.0, 0.62)});
@@ -95,7 +95,7 @@ TEST(Selector, ClosestMatchWinsAndLineFillsOneSlotD22) {
   EXPECT_TRUE(sel.lines[2].line.predicted);
 }
 
-TEST(Selector, EmptyCycleDoesNotLoseTrackD21) {
+TEST(Selector, EmptyCycleDoesNotLoseTrack) {
   auto s = initialised();
   auto& sel = s.update({});
   EXPECT_EQ(sel.status, nav::TrackStatus::Tracking);

@@ -1,12 +1,14 @@
-// Ez-Wheel serial protocol (seed 6.3): request frames, response decoding, data decoding.
+// Ez-Wheel serial protocol: request frames, response decoding, data decoding.
 //
-// Reading of the seed's frame tables (documented here because eq. 6.1 is terse):
+// How the protocol's frame tables read (written out here because their checksum formula is
+// terse):
 // * byte 1 "Frame Size" counts every byte after itself: a read request is 17 bytes on the wire
 //   and carries 0x0F, a write request with 4 data bytes is 21 bytes and carries 0x13, a response
 //   with n data bytes is 9 + n bytes and carries 0x07 + n. So total length = frame size + 2.
-// * In eq. 6.1, "size" is the total length. The CRC is the last byte, at index size - 1, and the
-//   sum runs over bytes 2 .. size - 2 inclusive: every byte except the sync byte, the size byte
-//   and the CRC itself ("the sum of every byte outside of the two first ones"), modulo 256.
+// * In the checksum formula, "size" is the total length. The CRC is the last byte, at index
+//   size - 1, and the sum runs over bytes 2 .. size - 2 inclusive: every byte except the sync
+//   byte, the size byte and the CRC itself ("the sum of every byte outside of the two first
+//   ones"), modulo 256.
 // * Data addresses are sent in the order the data table lists them (bytes 11..14).
 // * The session ID cycles 0x10..0x1F and is echoed by every response, error or not.
 #pragma once
@@ -36,7 +38,7 @@ inline constexpr std::uint8_t kLastSession = 0x1F;
 inline constexpr std::size_t kReadRequestSize = 17;
 inline constexpr std::size_t kResponseHeaderSize = 9;  // a response without data
 
-// An entry of the seed's data table.
+// An entry of the protocol's data table: address and size in bytes.
 struct DataItem {
   std::array<std::uint8_t, 4> address;
   std::uint8_t size;
@@ -46,7 +48,7 @@ inline constexpr DataItem kBatteryLevel{{0x01, 0x00, 0x06, 0x06}, 1};
 inline constexpr DataItem kSetVelocity{{0x00, 0x00, 0x04, 0x07}, 4};
 inline constexpr DataItem kWheelStructure{{0x00, 0x00, 0x04, 0x06}, 4};
 
-// Sum of frame[2 .. size-2] mod 256 (eq. 6.1), for a complete frame including its CRC byte.
+// Sum of frame[2 .. size-2] mod 256, for a complete frame including its CRC byte.
 std::uint8_t checksum(std::span<const std::uint8_t> frame);
 
 // 0x10, 0x11, ... 0x1F, 0x10, ...; advanced once per answered exchange.
@@ -65,7 +67,7 @@ Bytes make_write_request(std::uint8_t session, const DataItem& item,
 
 enum class Rotation : std::uint8_t { kNone = 0, kClockwise = 1, kCounterClockwise = 2 };
 
-// Velocity data of a write (seed "Velocity Data Structure"): direction byte, unused torque-mode
+// Velocity data of a write (the "Velocity Data Structure"): direction byte, unused torque-mode
 // byte, 10-bit speed in 0.1 km/h, least significant byte first. Speeds above 1023 are clamped.
 std::array<std::uint8_t, 4> encode_velocity(Rotation direction, std::uint16_t speed_decikmh);
 // Signed rim speed (km/h, positive forward) to velocity data. Which rotation is "forward" depends
@@ -133,8 +135,8 @@ class FrameParser {
 double decode_absolute_velocity_kmh(std::span<const std::uint8_t> data);  // 2 bytes, 0.1 km/h
 int decode_battery_percent(std::span<const std::uint8_t> data);           // 1 byte, 1 %
 
-// Wheel structure (4 bytes, word = data4 << 24 | data3 << 16 | data2 << 8 | data1). The seed warns
-// that data 4 (speed MSBs, error, charger, battery) was not reliable on the robot; `raw` keeps it.
+// Wheel structure (4 bytes, word = data4 << 24 | data3 << 16 | data2 << 8 | data1). Data 4
+// (speed MSBs, error, charger, battery) was not reliable on the robot; `raw` keeps it.
 struct WheelStructure {
   std::uint32_t raw = 0;
   Rotation direction = Rotation::kNone;

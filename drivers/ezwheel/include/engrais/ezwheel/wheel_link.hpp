@@ -21,7 +21,7 @@ using safety::Duration;
 using safety::Time;
 
 struct WheelLinkConfig {
-  bool forward_is_clockwise = true;  // seen from the back of the wheel (seed fig. 6.5)
+  bool forward_is_clockwise = true;  // seen from the back of the wheel
   double max_speed = 1.0;            // m/s, commands are clamped to +-max_speed
   // The wheel stops by itself without a command for 100 ms; resending every 20 ms leaves room for
   // a lost frame or two.

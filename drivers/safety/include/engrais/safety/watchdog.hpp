@@ -1,4 +1,5 @@
-// Safety logic of the real robot (seed 6.2), as plain classes on a caller-supplied clock.
+// Safety logic of the real robot (heartbeat silence and emergency stop the wheels), as plain
+// classes on a caller-supplied clock.
 #pragma once
 
 #include <chrono>
