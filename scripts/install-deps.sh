@@ -11,6 +11,7 @@ packages=(
   libfuzzylite-dev libboost-graph-dev libcli11-dev
   libboost-dev libjsoncpp-dev zlib1g-dev
   clang-14 libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (the runtime is only recommended)
+  clang-format-14  # scripts/check-format.sh, run by CI
   faketime  # test-only: a host with a skewed clock (tests/composition/split_navigation.sh)
   cyclonedds-dev cyclonedds-tools  # test-only: the Cyclone DDS interop test (tests/interop)
   openssl  # scripts/make-security.sh (DDS-Security certificates, signed governance/permissions)
