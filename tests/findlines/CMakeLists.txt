@@ -1,13 +1,12 @@
-add_executable(test_findlines
-  test_lidar_filter.cpp
-  test_clustering.cpp
-  test_line_fit.cpp
-  test_neighbourhood.cpp
-  test_alpha_expansion.cpp
-  test_min_cut.cpp
-  test_extractors.cpp
-  test_repeat.cpp)
-target_include_directories(test_findlines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(test_findlines PRIVATE
+add_executable(engrais_findlines_tests
+  clustering_test.cpp
+  line_fit_test.cpp
+  neighbourhood_test.cpp
+  alpha_expansion_test.cpp
+  min_cut_test.cpp
+  extractors_test.cpp
+  repeat_test.cpp)
+target_include_directories(engrais_findlines_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(engrais_findlines_tests PRIVATE
   engrais::findlines engrais::lidar_filter Boost::headers Eigen3::Eigen GTest::gtest_main engrais_warnings)
-gtest_discover_tests(test_findlines DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(engrais_findlines_tests DISCOVERY_TIMEOUT 60)

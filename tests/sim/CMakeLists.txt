@@ -1,15 +1,15 @@
 add_executable(engrais_sim_tests
-  test_field.cpp
-  test_generator.cpp
-  test_lidar.cpp
-  test_robot.cpp
-  test_scoring.cpp
-  test_outputs.cpp
-  test_csv_bom.cpp
-  test_curved_field.cpp
-  test_family.cpp
-  test_realism.cpp
-  test_obstacles.cpp
+  field_test.cpp
+  generator_test.cpp
+  lidar_test.cpp
+  robot_test.cpp
+  scoring_test.cpp
+  outputs_test.cpp
+  csv_bom_test.cpp
+  curved_field_test.cpp
+  family_test.cpp
+  realism_test.cpp
+  obstacles_test.cpp
 )
 target_link_libraries(engrais_sim_tests PRIVATE engrais::sim engrais_warnings GTest::gtest_main)
 target_compile_definitions(engrais_sim_tests PRIVATE

@@ -1,0 +1,4 @@
+add_executable(engrais_lidar_filter_tests lidar_filter_test.cpp)
+target_link_libraries(engrais_lidar_filter_tests PRIVATE
+  engrais::lidar_filter GTest::gtest_main engrais_warnings)
+gtest_discover_tests(engrais_lidar_filter_tests DISCOVERY_TIMEOUT 60)
