@@ -129,10 +129,11 @@ class ObstacleDetectorComponent final : public composition::Component {
     }
     const int direction = lidar == 0 ? +1 : -1;
     const double rows = rows_at_ && context_.now() - *rows_at_ <= rows_timeout_ ? rows_ : 0.0;
+    Side& side = sides_[lidar];
     const obstacle::CorridorReport report =
         obstacle::check_corridor(points_, {mount.x, mount.y}, direction, params_,
-                                 static_cast<double>(scan.angle_increment()), rows);
-    Side& side = sides_[lidar];
+                                 static_cast<double>(scan.angle_increment()), rows, side.previous);
+    side.previous.swap(points_);
     ++side.scans;
     side.last = context_.now();
     side.report = report;
@@ -162,6 +163,7 @@ class ObstacleDetectorComponent final : public composition::Component {
     composition::Time since{};
     std::optional<composition::Time> last;
     obstacle::CorridorReport report;
+    std::vector<geometry::Point2> previous;  // the last scan's points, for the corridor check
   };
   Side sides_[2];
 };

@@ -211,6 +211,61 @@ TEST(Corridor, StemsOneBehindTheOtherAreStemsNotAnObject) {
   EXPECT_LE(blocked, cases / 50) << "of " << cases << " (" << blocked_uncut << " uncut)";
 }
 
+TEST(Corridor, StemsSideBySideAreStemsWhereTheBeamBetweenSeesPastThemEveryScan) {
+  // Two weeds side by side, a beam or two passing between them with nothing behind: a single
+  // scan cannot tell that beam from a dropped echo on a post, and as one blob the two read
+  // 9-11 cm wide. Generated fields stopped robots for good before such pairs. The previous scan
+  // tells: its same beam saw nothing there too.
+  const eo::CorridorParams p;
+  int blocked = 0, blocked_alone = 0, cases = 0;
+  for (unsigned seed = 1; seed <= 40; ++seed)
+    for (const double gap : {1.2, 1.5, 1.8})  // beams between the weeds' edges
+      for (const double near_x : {1.3, 1.6, 1.9}) {
+        const double range = near_x - 0.5, y = -0.05 + 0.005 * (seed % 7);
+        const double bearing = std::atan2(y, range) + 0.04 / range + gap * kBeam;
+        const std::vector<Disc> discs{
+            {near_x, y, 0.02}, {0.5 + range * std::cos(bearing), range * std::sin(bearing), 0.02}};
+        const auto before = scan(discs, 0.02, 0.02, seed + 1000);
+        const auto now = scan(discs, 0.02, 0.02, seed);
+        blocked += eo::check_corridor(now, {0.5, 0.0}, +1, p, kBeam, 0.0, before).blocked;
+        blocked_alone += eo::check_corridor(now, {0.5, 0.0}, +1, p, kBeam).blocked;
+        ++cases;
+      }
+  EXPECT_GT(blocked_alone, cases / 10) << "of " << cases;
+  EXPECT_LE(blocked, cases / 50) << "of " << cases << " (" << blocked_alone << " scan alone)";
+}
+
+TEST(Corridor, DroppedEchoesGivenThePreviousScanStillLeaveBoxesPostsAndPeople) {
+  // With the realistic profile's dropped echoes (2 %), judged with the previous scan, every box,
+  // 10 cm post and person is found in every scan where a single scan finds it.
+  const eo::CorridorParams p;
+  eo::CorridorParams legs_only = p;
+  legs_only.stem_width = 0.15;  // only the pair rule finds the person
+  const std::vector<std::array<double, 4>> box{{{1.55, 1.85, -0.15, 0.15}}};
+  const std::vector<Disc> post{{1.6, 0.1, 0.05}}, person{{1.5, -0.1, 0.06}, {1.5, 0.1, 0.06}};
+  int found[3] = {0, 0, 0}, found_alone[3] = {0, 0, 0};
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    const auto judge = [&](const std::vector<Disc>& discs,
+                           const std::vector<std::array<double, 4>>& boxes,
+                           const eo::CorridorParams& params, bool with_previous) {
+      const auto before = scan(discs, 0.02, 0.02, seed + 1000, boxes);
+      return eo::check_corridor(scan(discs, 0.02, 0.02, seed, boxes), {0.5, 0.0}, +1, params, kBeam,
+                                0.0, with_previous ? before : std::vector<Point2>{});
+    };
+    for (const bool with_previous : {true, false}) {
+      int* count = with_previous ? found : found_alone;
+      count[0] += judge({}, box, p, with_previous).blocked;
+      count[1] += judge(post, {}, p, with_previous).blocked;
+      count[2] += judge(person, {}, legs_only, with_previous).what == "person (two legs)";
+    }
+  }
+  EXPECT_EQ(found[0], 60);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GE(found[k], found_alone[k]) << "case " << k;
+    EXPECT_GE(found[k], 57) << "case " << k;
+  }
+}
+
 TEST(Corridor, ABoxAheadIsAnObstacleAtItsDistance) {
   auto discs = lane_with_weeds();
   // A 0.3 m box whose near face is 1.0 m beyond the body end (x = 0.55); the weeds before it hide

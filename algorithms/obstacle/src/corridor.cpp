@@ -143,7 +143,12 @@ void mark_row_plants(const std::vector<geometry::Point2>& points, int direction,
 
 std::vector<Blob> corridor_blobs(const std::vector<geometry::Point2>& points,
                                  geometry::Point2 sensor, int direction, const CorridorParams& p,
-                                 double beam_increment, double row_direction) {
+                                 double beam_increment, double row_direction,
+                                 const std::vector<geometry::Point2>& previous) {
+  const auto range = [&](const geometry::Point2& q) {
+    return std::hypot(q.x - sensor.x, q.y - sensor.y);
+  };
+  const bool has_previous = previous.size() == points.size();
   std::vector<Blob> blobs;
   std::vector<geometry::Point2> members;
   std::size_t first = 0, last = 0;
@@ -157,8 +162,13 @@ std::vector<Blob> corridor_blobs(const std::vector<geometry::Point2>& points,
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& q = points[i];
     if (!inside(q, direction, p)) {
-      // A beam without a return (or one outside the corridor) may sit inside a blob.
-      if (!members.empty() && ++missing > p.max_missing) close();
+      // A beam without a return (or one outside the corridor) may sit inside a blob, where the
+      // previous scan's same beam hit it (CorridorParams::max_missing).
+      if (members.empty()) continue;
+      const bool hit_before =
+          !has_previous || (std::isfinite(previous[i].x) && std::isfinite(previous[i].y) &&
+                            std::abs(range(previous[i]) - range(members.back())) <= p.cluster_gap);
+      if (++missing > p.max_missing || !hit_before) close();
       continue;
     }
     if (!members.empty() &&
@@ -201,9 +211,9 @@ bool one_thing_cut(const std::vector<geometry::Point2>& points, geometry::Point2
 
 CorridorReport check_corridor(const std::vector<geometry::Point2>& points, geometry::Point2 sensor,
                               int direction, const CorridorParams& p, double beam_increment,
-                              double row_direction) {
+                              double row_direction, const std::vector<geometry::Point2>& previous) {
   const std::vector<Blob> blobs =
-      corridor_blobs(points, sensor, direction, p, beam_increment, row_direction);
+      corridor_blobs(points, sensor, direction, p, beam_increment, row_direction, previous);
   CorridorReport r;
   r.blobs = blobs.size();
   char text[96];

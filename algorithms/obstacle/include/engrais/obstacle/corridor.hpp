@@ -21,7 +21,10 @@ struct CorridorParams {
   double body_end = 0.55;  // m
   double range = 1.5;      // m
   // Consecutive returns closer than this belong to one blob; up to max_missing beams without a
-  // return inside a blob are bridged (a dropped return must not split a box in two stems).
+  // return inside a blob are bridged (a dropped return must not split a box in two stems). Given
+  // the previous scan, a beam is bridged only where that scan's same beam hit at the blob's
+  // range: a dropped echo is an accident of one scan, while the beam that passes between two
+  // stems side by side sees past them scan after scan.
   double cluster_gap = 0.10;  // m
   int max_missing = 1;
   int min_points = 3;  // fewer returns are noise, not a thing
@@ -93,14 +96,18 @@ struct CorridorReport {
 // `beam_increment` the angle between beams (rad): a blob's width is its returns' extent plus half
 // a beam's footprint; `row_direction` the rows' direction in the robot frame (rad; the lane
 // estimate's angle when there is one: the robot drives along the rows).
+// `previous`: the same lidar's previous scan, converted alike (empty, or another beam count: no
+// previous scan, and every missing return within max_missing is bridged).
 CorridorReport check_corridor(const std::vector<geometry::Point2>& points, geometry::Point2 sensor,
                               int direction, const CorridorParams& params,
-                              double beam_increment = 0.0, double row_direction = 0.0);
+                              double beam_increment = 0.0, double row_direction = 0.0,
+                              const std::vector<geometry::Point2>& previous = {});
 
 // The blobs check_corridor() judged, for tests and tools.
 std::vector<Blob> corridor_blobs(const std::vector<geometry::Point2>& points,
                                  geometry::Point2 sensor, int direction,
                                  const CorridorParams& params, double beam_increment = 0.0,
-                                 double row_direction = 0.0);
+                                 double row_direction = 0.0,
+                                 const std::vector<geometry::Point2>& previous = {});
 
 }  // namespace engrais::obstacle
