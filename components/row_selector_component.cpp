@@ -50,8 +50,17 @@ navigation::SelectorParams read_selector(const Parameters& sel) {
             "initialisation gates: 0 < init_max_angle < 1.5 rad, "
             "init_same_angle > 0, init_wheel_clearance >= 0");
   s.init_min_support = sel.get<double>("init_min_support", s.init_min_support);
+  s.init_interior_band = sel.get<double>("init_interior_band", s.init_interior_band);
+  s.init_interior_ratio = sel.get<double>("init_interior_ratio", s.init_interior_ratio);
+  s.init_interior_contrast = sel.get<double>("init_interior_contrast", s.init_interior_contrast);
   sel.check(s.init_min_support >= 0 && s.init_min_support <= 1, "init_min_support",
             "must be in [0, 1]");
+  sel.check(s.init_interior_band > 0 && s.init_interior_band < 1, "init_interior_band",
+            "must be within 0..1 m");
+  sel.check(s.init_interior_ratio >= 0 && std::isfinite(s.init_interior_ratio),
+            "init_interior_ratio", "must be >= 0 (0 disables)");
+  sel.check(s.init_interior_contrast >= 0 && std::isfinite(s.init_interior_contrast),
+            "init_interior_contrast", "must be >= 0");
   s.min_row_spacing = sel.get<double>("min_row_spacing", s.min_row_spacing);
   s.max_row_spacing = sel.get<double>("max_row_spacing", s.max_row_spacing);
   sel.check(s.min_row_spacing > 0 && s.max_row_spacing > s.min_row_spacing &&

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "test_helpers.hpp"
 
@@ -212,6 +213,68 @@ TEST(Selector, InitialisesFromBeforeTheRowsOnTheRowsNotTheirExtrapolations) {
   for (int i = 0; i < 10; ++i) s.update(seen);
   ASSERT_EQ(s.selection().status, nav::TrackStatus::Tracking) << s.init_note();
   EXPECT_NEAR(s.selection().row_spacing, 1.0, 0.12);
+}
+
+namespace {
+
+// The period's points of plants at (x, y), each returned by several scans with a little noise.
+engrais::geometry::PointSet returns_of(const std::vector<std::pair<double, double>>& plants,
+                                       unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  engrais::geometry::PointSet out;
+  for (const auto& [x, y] : plants)
+    for (int scan = 0; scan < 8; ++scan) out.push_back({x + noise(rng), y + noise(rng), 1.0});
+  return out;
+}
+
+}  // namespace
+
+TEST(Selector, APairWithARowBetweenItsLinesIsNoLane) {
+  // 2.8 m before rows 1.07 m apart (at -0.5, 0.57 and 1.64 m), the first plants in view: the
+  // right row is fitted, the left one (its plants start later) is not, and four weeds beyond it
+  // line up 1.6 m left of the right row. That pair is a plausible spacing apart, but the left
+  // row's plants stand between its lines.
+  std::vector<std::pair<double, double>> plants;
+  for (double x = 2.8; x <= 4.3; x += 0.32)
+    plants.emplace_back(x, -0.5), plants.emplace_back(x, 1.64);
+  for (double x = 3.4; x <= 4.3; x += 0.32) plants.emplace_back(x, 0.57);
+  for (const double x : {1.7, 2.3, 2.9, 3.5}) plants.emplace_back(x, 1.1);
+  const engrais::geometry::LineList seen{line(0.0, -0.5, 2.8, 4.3, 5), line(0.0, 1.1, 1.7, 3.5, 4)};
+  const auto points = returns_of(plants, 3);
+  nav::Selector checked;
+  for (int i = 0; i < 10; ++i) checked.update(seen, {}, points);
+  EXPECT_EQ(checked.selection().status, nav::TrackStatus::Initialising);
+  EXPECT_NE(checked.init_note().find("1 with a row between them"), std::string::npos)
+      << checked.init_note();
+  // Without the check the robot takes it for its lane, and enters along the left row.
+  nav::SelectorParams unchecked_params;
+  unchecked_params.init_interior_ratio = 0.0;
+  nav::Selector unchecked(unchecked_params);
+  for (int i = 0; i < 10; ++i) unchecked.update(seen, {}, points);
+  ASSERT_EQ(unchecked.selection().status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(unchecked.selection().row_spacing, 1.6, 0.05);
+}
+
+TEST(Selector, WeedsInsideALaneDoNotHideIt) {
+  // Sparse rows (a plant every 0.6 m, 3 m in view ahead) 1.0 m apart with 12 weeds scattered
+  // in the lane: the lane is found on every draw.
+  for (unsigned seed = 1; seed <= 30; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> along(1.0, 4.0), across(-0.4, 0.4);
+    std::vector<std::pair<double, double>> plants;
+    for (double x = 1.0; x <= 4.0; x += 0.6)
+      plants.emplace_back(x, 0.5), plants.emplace_back(x, -0.5);
+    for (int w = 0; w < 12; ++w) plants.emplace_back(along(rng), across(rng));
+    const engrais::geometry::LineList seen{line(0.0, 0.5, 1.0, 4.0, 6),
+                                           line(0.0, -0.5, 1.0, 4.0, 6)};
+    nav::Selector s;
+    const auto points = returns_of(plants, seed);
+    for (int i = 0; i < 10; ++i) s.update(seen, {}, points);
+    ASSERT_EQ(s.selection().status, nav::TrackStatus::Tracking)
+        << "seed " << seed << ": " << s.init_note();
+    EXPECT_NEAR(s.selection().row_spacing, 1.0, 0.02);
+  }
 }
 
 TEST(Selector, RejectsOddLineCount) {

@@ -40,7 +40,7 @@ geometry::PointSet RowTracker::close_window(double time, bool still) {
     motion_.valid = true;
   }
   const bool was_initialised = selector_.initialised();
-  selector_.update(window.lines, motion_);
+  selector_.update(window.lines, motion_, window.points);
   selection_ = selector_.selection();
   update_ = LaneUpdate::None;
   if (selector_.initialised()) {

@@ -46,6 +46,12 @@ Selector::Selector(SelectorParams params) : params_(params) {
     throw std::invalid_argument("selector: need 0 < min_row_spacing < max_row_spacing");
   if (!(params_.init_min_support >= 0.0 && params_.init_min_support <= 1.0))
     throw std::invalid_argument("selector: init_min_support must be in [0, 1]");
+  if (!(params_.init_interior_band > 0.0 && params_.init_interior_band < 1.0) ||
+      !(params_.init_interior_ratio >= 0.0 && std::isfinite(params_.init_interior_ratio)) ||
+      !(params_.init_interior_contrast >= 0.0 && std::isfinite(params_.init_interior_contrast)))
+    throw std::invalid_argument(
+        "selector: need 0 < init_interior_band < 1 m, init_interior_ratio >= 0 and "
+        "init_interior_contrast >= 0");
   if (!(params_.delta_start > 0.0) || !(params_.delta_step > 0.0) ||
       params_.delta_max < params_.delta_start)
     throw std::invalid_argument("selector: delta_start/delta_step/delta_max inconsistent");
@@ -68,10 +74,11 @@ void Selector::reset() {
   unmatched_turn_ = 0.0;
 }
 
-const Selection& Selector::update(const geometry::LineList& candidates, const Motion& motion) {
+const Selection& Selector::update(const geometry::LineList& candidates, const Motion& motion,
+                                  const geometry::PointSet& points) {
   motion_known_ = motion.valid;
   if (sel_.status == TrackStatus::Initialising) {
-    initialise(candidates);
+    initialise(candidates, points);
     sel_.note = init_note_;
   } else {
     if (motion.valid) apply_motion(motion);
@@ -109,7 +116,37 @@ void Selector::count_miss() {
   if (too_far) sel_.status = TrackStatus::Lost;
 }
 
-void Selector::initialise(const geometry::LineList& c) {
+bool Selector::row_inside(const geometry::PointSet& points, double slope, double a,
+                          double b) const {
+  if (points.empty() || !(params_.init_interior_ratio > 0.0)) return false;
+  const double band = params_.init_interior_band;
+  const double norm = std::sqrt(slope * slope + 1.0);
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  std::size_t near_lo = 0, near_hi = 0;
+  std::vector<double> inside;
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const double across = (p.y - slope * p.x) / norm;
+    if (std::abs(across - lo) <= band) ++near_lo;
+    if (std::abs(across - hi) <= band) ++near_hi;
+    if (across > lo + band && across < hi - band) inside.push_back(across);
+  }
+  const std::size_t weaker = std::min(near_lo, near_hi);
+  if (weaker == 0 || inside.empty()) return false;
+  std::sort(inside.begin(), inside.end());
+  std::size_t densest = 0;
+  for (std::size_t i = 0, j = 0; j < inside.size(); ++j) {
+    while (inside[j] - inside[i] > band) ++i;
+    densest = std::max(densest, j - i + 1);
+  }
+  const double width = hi - lo - 2.0 * band;
+  const double average = static_cast<double>(inside.size()) * std::min(1.0, band / width);
+  return static_cast<double>(densest) >=
+             params_.init_interior_ratio * static_cast<double>(weaker) &&
+         static_cast<double>(densest) >= params_.init_interior_contrast * average;
+}
+
+void Selector::initialise(const geometry::LineList& c, const geometry::PointSet& points) {
   // Best support on each side of the robot (left: offset > 0), among lines running roughly along
   // the robot.
   const auto along = [&](const geometry::Line& l) {
@@ -137,7 +174,7 @@ void Selector::initialise(const geometry::LineList& c) {
   // errors into the offsets at the robot and make one row fitted twice look like two.
   std::optional<geometry::Line> best_left, best_right;
   double best = std::numeric_limits<double>::infinity();
-  std::size_t straddling = 0, too_close = 0, bad_spacing = 0, not_parallel = 0;
+  std::size_t straddling = 0, too_close = 0, bad_spacing = 0, not_parallel = 0, row_between = 0;
   for (std::size_t i = 0; i < c.size(); ++i)
     for (std::size_t j = i + 1; j < c.size(); ++j) {
       const auto& p = c[i];
@@ -160,6 +197,10 @@ void Selector::initialise(const geometry::LineList& c) {
         ++bad_spacing;
         continue;
       }
+      if (row_inside(points, a, op, oq)) {
+        ++row_between;
+        continue;
+      }
       const double score = std::max(std::abs(op), std::abs(oq));
       if (score < best) {
         best = score;
@@ -180,7 +221,8 @@ void Selector::initialise(const geometry::LineList& c) {
       init_note_ += "; of " + std::to_string(straddling) + " pairs either side of the robot, " +
                     std::to_string(not_parallel) + " not parallel, " + std::to_string(too_close) +
                     " with a row under a wheel, " + std::to_string(bad_spacing) +
-                    " with an implausible spacing";
+                    " with an implausible spacing, " + std::to_string(row_between) +
+                    " with a row between them";
     else
       init_note_ += "; no pair of rows lies either side of the robot";
     return;

@@ -37,6 +37,18 @@ struct SelectorParams {
   // 1.0 m, beyond what refine_spacing's gate can correct, and the robot followed a lane centre
   // 0.12 m off (rgoppni engrais2 seeds 14 and 17). 0 disables.
   double init_min_support = 0.25;
+  // A lane has no row inside it. Given the period's points, a pair is refused where the densest
+  // band init_interior_band wide between its two lines (leaving out init_interior_band of each
+  // line's side) holds both init_interior_ratio times the returns of the weaker of its two rows
+  // (each counted within init_interior_band of its line) and init_interior_contrast times what
+  // a band holds on average between the lines. A field's first plants seen from before the rows
+  // made such pairs: one row and a line through four weeds beyond the next row, 1.6 m apart on
+  // rows 1.07 m apart (the row between: 39 returns in its band, 3.6 times the average, 0.53
+  // times the weaker line's), and the robot entered along the row between them. Weeds spread
+  // across the lane: their densest band holds under twice the average. 0 disables.
+  double init_interior_band = 0.15;  // m
+  double init_interior_ratio = 0.3;
+  double init_interior_contrast = 3.0;
   // Plausible row spacings: a pair farther apart than max_row_spacing is not one lane. Rows of the
   // crops this robot drives between lie 0.9-1.6 m apart; the bound sits above that and below
   // twice the narrowest, so that a lane whose nearer row is not in view yet (ragged row ends,
@@ -94,7 +106,10 @@ class Selector {
   // One control period: fused robot-frame lines in, the N slots out. `motion`: the robot's
   // motion since the previous period (odometry); when valid, the slots are first carried along
   // with it so that they are matched where the rows now are.
-  const Selection& update(const geometry::LineList& candidates, const Motion& motion = {});
+  // `points`: the period's fused points (robot frame), for the initialisation's check that no
+  // row lies inside a lane; empty skips it.
+  const Selection& update(const geometry::LineList& candidates, const Motion& motion = {},
+                          const geometry::PointSet& points = {});
 
   // The robot has moved `lanes` lanes toward +y (> 0) or -y (< 0): re-index the slots so
   // that N/2-1 and N/2 are again the rows either side of it; new outer slots are predicted.
@@ -111,7 +126,10 @@ class Selector {
   const SelectorParams& params() const { return params_; }
 
  private:
-  void initialise(const geometry::LineList& candidates);
+  void initialise(const geometry::LineList& candidates, const geometry::PointSet& points);
+  // Whether a row lies between the lines at offsets `a` and `b` along slope `slope`
+  // (init_interior_band, _ratio, _contrast).
+  bool row_inside(const geometry::PointSet& points, double slope, double a, double b) const;
   void apply_motion(const Motion& motion);
   void count_miss();
   void track(const geometry::LineList& candidates);
