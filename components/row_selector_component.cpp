@@ -107,11 +107,21 @@ navigation::MountCheckParams read_mount_check(const Parameters& p) {
   navigation::MountCheckParams m;
   for (const auto& [key, value] : {std::pair{"angle_threshold", &m.angle_threshold},
                                    std::pair{"offset_threshold", &m.offset_threshold},
-                                   std::pair{"time_constant", &m.time_constant},
+                                   std::pair{"distance_constant", &m.distance_constant},
                                    std::pair{"max_turn_rate", &m.max_turn_rate}}) {
     *value = p.get<double>(key, *value);
     p.check(*value > 0 && std::isfinite(*value), key, "must be finite and positive");
   }
+  for (const auto& [key, value] :
+       {std::pair{"min_distance", &m.min_distance},
+        std::pair{"persist_distance", &m.persist_distance},
+        std::pair{"speed_without_odometry", &m.speed_without_odometry}}) {
+    *value = p.get<double>(key, *value);
+    p.check(*value >= 0 && std::isfinite(*value), key, "must be finite and >= 0");
+  }
+  // The check once averaged over seconds; a graph still saying so would silently get metres.
+  p.check(!p.has("time_constant"), "time_constant",
+          "the mount check averages over metres driven now: use distance_constant (m)");
   return m;
 }
 
@@ -156,6 +166,7 @@ class RowSelectorComponent final : public composition::Component {
     last_lines_ = context.now();  // silence counts from start-up until the first line set
     tracker_ = std::make_unique<navigation::RowTracker>(params);
     // The lidars' agreement on shared rows (fusion_consistency.hpp), on the mount_check port.
+    // It needs the distance driven: with odometry none it assumes the cruise speed.
     const Parameters check = p.child("mount_check");
     if (check.get<bool>("enabled", true)) {
       mount_check_ =

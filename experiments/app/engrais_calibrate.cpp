@@ -5,11 +5,13 @@
 // (too short, too few rows, turning the whole time), 1 when an output cannot be written.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <utility>
 
 #include "engrais/components/mount_calibration.hpp"
 #include "engrais/composition/error.hpp"
@@ -17,6 +19,7 @@
 #include "engrais/composition/host.hpp"
 #include "engrais/experiments/graph_overlay.hpp"
 #include "engrais/experiments/sim_run.hpp"
+#include "engrais/msgs/messages.hpp"
 #include "engrais/recording/mcap_error.hpp"
 #include "engrais/recording/record_replay.hpp"
 
@@ -37,6 +40,7 @@ struct Options {
   double min_distance = 8.0;
   std::filesystem::path overlay;
   std::filesystem::path write_graph;
+  bool check_mounts = false;
   bool verbose = false;
 };
 
@@ -96,6 +100,97 @@ void print_result(const calibration::CalibrationResult& r) {
               r.pair_angle_rms * 1000.0, r.pair_distance_rms * 1000.0);
 }
 
+// Counts the row selector's mount warnings as a reader of its log sees them; passes errors on.
+class WarningCounter : public composition::LogSink {
+ public:
+  void write(composition::LogLevel level, composition::Time stamp, std::string_view source,
+             std::string_view text) override {
+    if (level == composition::LogLevel::kWarn && text.find("disagree") != std::string_view::npos)
+      ++warnings;
+    else if (level >= composition::LogLevel::kError)
+      errors_.write(level, stamp, source, text);
+  }
+  std::size_t warnings = 0;
+
+ private:
+  composition::StderrSink errors_{composition::LogLevel::kError};
+};
+
+// The row selector's online mount check replayed over a recording: the graph's selector, with
+// its parameters, fed the recorded line sets and wheel status at their recorded times.
+int check_mounts(const Options& o, const composition::GraphSpec& graph,
+                 const composition::ComponentSpec& selector) {
+  composition::GraphSpec to_run;
+  to_run.file = graph.file;
+  to_run.name = "engrais-calibrate --check-mounts";
+  to_run.clock = composition::ClockKind::kVirtual;
+  composition::ComponentSpec c = selector;
+  c.host.clear();
+  recording::RecordReplayOptions replay;
+  replay.replay = o.recording;
+  for (const auto& [port, fallback] :
+       {std::pair{"front_lines", "/front/lines"}, std::pair{"back_lines", "/back/lines"},
+        std::pair{"left_status", "/wheels/left/status"},
+        std::pair{"right_status", "/wheels/right/status"}}) {
+    const std::string topic = remap_or(selector, port, fallback);
+    replay.topics.push_back(topic);
+    if (graph.topics.count(topic)) to_run.topics[topic] = graph.topics.at(topic);
+  }
+  const std::string check_topic = remap_or(selector, "mount_check", "/nav/mount_check");
+  if (graph.topics.count(check_topic)) to_run.topics[check_topic] = graph.topics.at(check_topic);
+  to_run.components.push_back(c);
+  composition::HostOptions options;
+  auto counter = std::make_shared<WarningCounter>();
+  options.log_sink = counter;
+  options.clock = composition::ClockKind::kVirtual;
+  composition::Host host(std::move(to_run), options);
+  composition::Topic* topic = host.bus().find(check_topic);
+  if (!topic)
+    throw composition::GraphError(graph.file + ": the row selector '" + selector.name +
+                                  "' publishes no mount check (mount_check: {enabled: false}?)");
+  struct Summary {
+    std::size_t periods = 0, exceeded = 0;
+    double first_valid = -1, first_exceeded = -1, max_angle = 0, max_offset = 0;
+    engrais_msgs::msg::MountCheck last;
+  } sum;
+  topic->add_subscriber([&sum](const std::shared_ptr<const void>& message) {
+    const auto& m = *static_cast<const engrais_msgs::msg::MountCheck*>(message.get());
+    const double t = composition::to_seconds(composition::from_stamp(m.header().stamp()));
+    ++sum.periods;
+    if (m.valid()) {
+      if (sum.first_valid < 0) sum.first_valid = t;
+      sum.max_angle = std::max(sum.max_angle, std::abs(m.angle()));
+      sum.max_offset = std::max(sum.max_offset, std::abs(m.offset()));
+    }
+    if (m.exceeded()) {
+      if (sum.first_exceeded < 0) sum.first_exceeded = t;
+      ++sum.exceeded;
+    }
+    sum.last = m;
+  });
+  recording::RecordReplay feeding(host, composition::ClockKind::kVirtual, replay, counter);
+  host.run();
+  feeding.finish();
+  if (sum.periods == 0) throw std::invalid_argument(o.recording.string() + ": nothing to check");
+  std::printf("mount check over %s: %zu periods, %.1f s with shared rows\n", o.recording.c_str(),
+              sum.periods, sum.last.observed());
+  if (sum.first_valid < 0) {
+    std::printf("never valid: too little driven along rows both lidars saw\n");
+  } else {
+    std::printf(
+        "valid from %.2f s; largest |angle| %.4f rad, |offset| %.4f m; last angle %+.4f rad, "
+        "offset %+.4f m (thresholds %.4f rad, %.4f m)\n",
+        sum.first_valid, sum.max_angle, sum.max_offset, sum.last.angle(), sum.last.offset(),
+        sum.last.angle_threshold(), sum.last.offset_threshold());
+  }
+  if (sum.first_exceeded < 0)
+    std::printf("exceeded: never; warnings: %zu\n", counter->warnings);
+  else
+    std::printf("exceeded: %zu periods, first at %.2f s; warnings: %zu\n", sum.exceeded,
+                sum.first_exceeded, counter->warnings);
+  return 0;
+}
+
 int run(const Options& o) {
   if (o.recording.empty() == !o.live)
     throw std::invalid_argument("give either --recording FILE.mcap or --live");
@@ -119,6 +214,11 @@ int run(const Options& o) {
                                        ? std::string("no engrais::RowSelector component")
                                        : "no component '" + o.selector + "'") +
                                   " to take the lidar mounts and topics from");
+  if (o.check_mounts) {
+    if (o.live || !o.overlay.empty() || !o.write_graph.empty())
+      throw std::invalid_argument("--check-mounts replays a --recording; it writes no overlay");
+    return check_mounts(o, graph, *selector);
+  }
   const composition::ComponentSpec calibrator = calibration_component(*selector, o);
   const std::string selector_name = selector->name;
 
@@ -231,6 +331,10 @@ int main(int argc, char** argv) {
   app.add_option("--overlay", o.overlay, "write the overlay here (default: standard output)");
   app.add_option("--write-graph", o.write_graph,
                  "also write the graph (with --apply overlays) with the calibration applied");
+  app.add_flag("--check-mounts", o.check_mounts,
+               "instead of calibrating, replay the row selector's online mount check over the "
+               "recording: how far the lidars disagreed, when it was exceeded, how many "
+               "warnings it wrote");
   app.add_flag("-v,--verbose", o.verbose, "log the graph's messages");
   try {
     app.parse(argc, argv);

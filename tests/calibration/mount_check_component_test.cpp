@@ -38,12 +38,14 @@ struct CheckRun {
   std::size_t warnings = 0;
 };
 
-CheckRun drive(const geometry::Pose2& back_mount, double seconds) {
+// Without odometry the check counts the cruise speed, 0.2 m/s: valid after 10 m (50 s).
+CheckRun drive(const geometry::Pose2& back_mount, double seconds,
+               const std::string& parameters = "{period: 0.25}") {
   testing::ComponentRig rig;
   CheckRun run;
   rig.context("probe").subscribe<MountCheck>("/nav/mount_check",
                                              [&](const auto& m) { run.checks.push_back(*m); });
-  auto selector = rig.make("engrais::RowSelector", "selector", "{period: 0.25}",
+  auto selector = rig.make("engrais::RowSelector", "selector", parameters,
                            {{"front_lines", "/front/lines"},
                             {"back_lines", "/back/lines"},
                             {"selection", "/nav/selection"},
@@ -63,8 +65,8 @@ CheckRun drive(const geometry::Pose2& back_mount, double seconds) {
 }
 
 TEST(MountCheckComponent, ALidarOffItsMountIsPublishedAndWarnedOnce) {
-  const auto run = drive({-0.5, 0.05, std::numbers::pi}, 60.0);
-  ASSERT_EQ(run.checks.size(), 240u);  // one per period
+  const auto run = drive({-0.5, 0.05, std::numbers::pi}, 80.0);
+  ASSERT_EQ(run.checks.size(), 320u);  // one per period
   const MountCheck& last = run.checks.back();
   EXPECT_TRUE(last.valid());
   EXPECT_TRUE(last.exceeded());
@@ -73,16 +75,38 @@ TEST(MountCheckComponent, ALidarOffItsMountIsPublishedAndWarnedOnce) {
   EXPECT_DOUBLE_EQ(last.offset_threshold(), 0.03);
   EXPECT_EQ(last.pairs(), 40u);
   EXPECT_FALSE(run.checks.front().valid());
-  // Exceeded for the last 30 s: one line, its repeats counted, not one line per period.
+  // Exceeded from 12 m (10 m to be valid, 2 m beyond the threshold) for the last 20 s: one line,
+  // its repeats counted, not one line per period.
   EXPECT_EQ(run.warnings, 1u);
 }
 
 TEST(MountCheckComponent, TrueMountsRaiseNothing) {
-  const auto run = drive({-0.5, 0.0, std::numbers::pi}, 40.0);
+  const auto run = drive({-0.5, 0.0, std::numbers::pi}, 60.0);
   ASSERT_FALSE(run.checks.empty());
   EXPECT_TRUE(run.checks.back().valid());
   EXPECT_FALSE(run.checks.back().exceeded());
   EXPECT_NEAR(run.checks.back().offset(), 0.0, 1e-6);
+  EXPECT_EQ(run.warnings, 0u);
+}
+
+TEST(MountCheckComponent, TheOldTimeConstantIsRefusedWithTheReason) {
+  try {
+    drive({-0.5, 0.0, std::numbers::pi}, 1.0, "{period: 0.25, mount_check: {time_constant: 30}}");
+    FAIL() << "time_constant accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("distance_constant"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MountCheckComponent, ThresholdsComeFromTheGraph) {
+  // 5 cm of back offset under a 6 cm threshold: measured, not exceeded.
+  const auto run = drive({-0.5, 0.05, std::numbers::pi}, 80.0,
+                         "{period: 0.25, mount_check: {offset_threshold: 0.06, min_distance: 4}}");
+  ASSERT_FALSE(run.checks.empty());
+  EXPECT_TRUE(run.checks.back().valid());
+  EXPECT_FALSE(run.checks.back().exceeded());
+  EXPECT_NEAR(run.checks.back().offset(), 0.05, 1e-6);
+  EXPECT_DOUBLE_EQ(run.checks.back().offset_threshold(), 0.06);
   EXPECT_EQ(run.warnings, 0u);
 }
 
