@@ -123,12 +123,28 @@ TEST(MountCheck, NothingIsReportedBeforeTheMinimumDistance) {
   EXPECT_FALSE(early.valid);
   EXPECT_FALSE(early.exceeded);
   EXPECT_NEAR(early.offset, 0.05, 0.003);  // measured, not yet trusted
-  // Valid from 10 m, reported once beyond the threshold for 2 m more.
+  // Beyond the threshold all along: reported as soon as it is valid, at 10 m.
   const auto valid = drive(check, kFront, {-0.5, 0.05, kPi}, 10.0, 45.0);  // 11 m
   EXPECT_TRUE(valid.valid);
-  EXPECT_FALSE(valid.exceeded);
-  const auto later = drive(check, kFront, {-0.5, 0.05, kPi}, 10.0, 55.0);  // 13 m
-  EXPECT_TRUE(later.exceeded);
+  EXPECT_TRUE(valid.exceeded);
+}
+
+TEST(MountCheck, ANewErrorIsReportedOnlyOnceItLasts) {
+  // The back lidar moves by 5 cm after 16 m of true mounts: the average crosses 3 cm once the
+  // new metres x outweigh the old ones by 3 to 2, (1 - u) = 1.5 (1 - e^(-16 / 20)) u with
+  // u = e^(-x / 20), and is reported 2 m later.
+  nav::MountConsistency check;
+  drive(check, kFront, kBack, 80.0);
+  double crossed = -1.0, reported = -1.0;
+  for (int second = 0; second < 200 && reported < 0; ++second) {
+    const auto c = drive(check, kFront, {-0.5, 0.05, kPi}, 1.0, 80.0 + second);
+    if (crossed < 0 && c.offset > 0.03) crossed = c.distance;
+    if (c.exceeded) reported = c.distance;
+  }
+  ASSERT_GT(crossed, 0.0);
+  const double old_weight = 1.0 - std::exp(-15.95 / 20.0);
+  EXPECT_NEAR(crossed - 15.95, -20.0 * std::log(1.0 / (1.0 + 1.5 * old_weight)), 0.5);
+  EXPECT_NEAR(reported - crossed, 2.0, 0.25);
 }
 
 TEST(MountCheck, StandingStillAddsNoEvidence) {

@@ -145,10 +145,12 @@ const MountCheck& MountConsistency::close_window(double time, const Motion& moti
     state_.angle = angle_.value();
     state_.offset = offset_.value();
     state_.valid = state_.distance >= params_.min_distance;
-    const bool beyond = state_.valid && (std::abs(state_.angle) > params_.angle_threshold ||
-                                         std::abs(state_.offset) > params_.offset_threshold);
+    // Beyond counts before the average is valid too: a lane that ends just as it becomes valid
+    // leaves it beyond a threshold for the last metres, which is the persistence asked for.
+    const bool beyond = std::abs(state_.angle) > params_.angle_threshold ||
+                        std::abs(state_.offset) > params_.offset_threshold;
     beyond_ = beyond ? beyond_ + d : 0.0;
-    state_.exceeded = beyond && beyond_ >= params_.persist_distance;
+    state_.exceeded = state_.valid && beyond && beyond_ >= params_.persist_distance;
   }
   return state_;
 }

@@ -18,13 +18,13 @@
 // straight-line fits of different stems, both extrapolated to the robot centre. Stems stand a few
 // centimetres off their row's line (jitter), and a fit of a handful of them over 2-3 m is off by
 // a few hundredths of a radian, which its lever arm to the robot centre turns into centimetres:
-// single pairs disagree by 3-5 cm and 0.03-0.05 rad with true mounts. That error belongs to the
-// stems in view, so it stays the same while the robot stands and changes only as it drives past
-// them (over about the length a lidar's lines span): the evidence grows with the distance driven
-// along shared rows, not with time. Each pair counts by the inverse of its two fits' variances
-// (points, extent, lever arm to the centre: control_inputs.hpp), so a row's last metres seen
-// ahead, or its first seen behind, count little; a Huber weight about the current estimate keeps
-// a weed line paired with a row from pulling it.
+// single pairs disagree by 6-9 cm and 0.03-0.04 rad (RMS, engrais2 and engrais4) with true mounts.
+// That error belongs to the stems in view, so it stays the same while the robot stands and changes
+// only as it drives past them (over about the length a lidar's lines span): the evidence grows with
+// the distance driven along shared rows, not with time. Each pair counts by the inverse of its two
+// fits' variances (points, extent, lever arm to the centre: control_inputs.hpp), so a row's last
+// metres seen ahead, or its first seen behind, count little; a Huber weight about the current
+// estimate keeps a weed line paired with a row from pulling it.
 #pragma once
 
 #include <cstddef>
@@ -41,21 +41,24 @@ struct MountCheckParams {
   // Beyond these the disagreement is reported as exceeded. What a mount error costs the robot:
   // the fusion weighs both lidars' lines of a row, so a disagreement d shifts (or turns) the
   // lane the robot follows by about d / 2. Below 3 cm and 0.03 rad that is 1.5 cm and 0.015 rad,
-  // the order of the robot's own in-lane error (RMS 0.6-1.9 cm on the paper fields); the issue's
+  // the order of the robot's own in-lane error (RMS 0.6-2.0 cm on the paper fields); the issue's
   // case, a front lidar 2 cm left and turned by 2 deg (0.035 rad at the centre), already put the
-  // robot 1.2 cm off its lane centre and crushed crops between rows 0.75 m apart.
+  // robot 1.2 cm off its lane centre and crushed crops on engrais2 (rows 1 m apart, stems up to
+  // 10 cm off them).
   double angle_threshold = 0.03;   // rad, 1.7 deg
   double offset_threshold = 0.03;  // m, at the robot centre
   // The average forgets with the distance driven along shared rows: a pair seen this many
   // metres ago counts e^-1 of one seen now. Long enough for the stems' jitter to average out
-  // (about 0.3 cm and 3 mrad of scatter left over 20 m), short enough that a mount that moved is
-  // reported within about one such distance.
+  // (with true mounts the average stays within 1.8 cm and 0.016 rad on the paper fields, where
+  // single pairs disagree by 6-9 cm RMS), short enough that a mount that moved is reported within
+  // about one such distance.
   double distance_constant = 20.0;  // m
-  // Nothing is reported before the robot has driven this far along rows both lidars saw (one
-  // 10 m lane of the paper fields).
+  // Nothing is reported before the robot has driven this far along rows both lidars saw (a
+  // 10 m lane of the paper fields gives 5-7 m: the back lidar sees a row only once the robot is
+  // in it, the front one loses it before its end).
   double min_distance = 10.0;  // m
-  // The average must stay beyond a threshold over this distance before it is reported, so that
-  // a lane end seen askew does not raise it for one period.
+  // The average must stay beyond a threshold over this distance before it is reported (counted
+  // before it is valid too), so that a lane end seen askew does not raise it for one period.
   double persist_distance = 2.0;  // m
   // Without a known motion (a graph with no odometry) a period counts as this many metres per
   // second, the robot's cruise speed in a lane.
