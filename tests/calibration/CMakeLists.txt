@@ -41,13 +41,27 @@ add_test(NAME engrais_calibrate_short_drive_recording
 add_test(NAME engrais_calibrate_refuses_a_short_drive
          COMMAND sh ${expect_exit} 2 "no calibration: too short: [0-9.]+ m driven along rows"
                  $<TARGET_FILE:engrais-calibrate> --recording ${calibration_dir}/short.mcap)
+# The mount check replayed: 20 s give less than its 10 m of shared rows, so it never becomes
+# valid and says so; it writes no overlay.
+add_test(NAME engrais_calibrate_check_mounts_short_drive
+         COMMAND sh ${expect_exit} 0 "never valid: too little driven along rows both lidars saw"
+                 $<TARGET_FILE:engrais-calibrate> --recording ${calibration_dir}/short.mcap
+                 --check-mounts)
+add_test(NAME engrais_calibrate_check_mounts_writes_no_overlay
+         COMMAND sh ${expect_exit} 2 "--check-mounts replays a --recording"
+                 $<TARGET_FILE:engrais-calibrate> --recording ${calibration_dir}/short.mcap
+                 --check-mounts --overlay ${calibration_dir}/never.yaml)
 set_tests_properties(engrais_calibrate_short_drive_recording PROPERTIES
                      FIXTURES_SETUP calibration_short_drive)
-set_tests_properties(engrais_calibrate_refuses_a_short_drive PROPERTIES
+set_tests_properties(engrais_calibrate_refuses_a_short_drive
+                     engrais_calibrate_check_mounts_short_drive
+                     engrais_calibrate_check_mounts_writes_no_overlay PROPERTIES
                      FIXTURES_REQUIRED calibration_short_drive)
 set_tests_properties(engrais_calibrate_no_source engrais_calibrate_damaged_recording
                      engrais_sim_overlay_unknown_component engrais_calibrate_short_drive_recording
-                     engrais_calibrate_refuses_a_short_drive PROPERTIES LABELS graphs TIMEOUT 60)
+                     engrais_calibrate_refuses_a_short_drive engrais_calibrate_check_mounts_short_drive
+                     engrais_calibrate_check_mounts_writes_no_overlay PROPERTIES
+                     LABELS graphs TIMEOUT 60)
 
 # The mount check in the row selector component, on a bus.
 add_executable(engrais_mount_check_component_tests mount_check_component_test.cpp)
