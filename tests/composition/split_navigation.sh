@@ -199,14 +199,6 @@ if [ -n "$paused" ]; then
   # sets are silent past operator_resume_after, so the robot must wait, then go on when an
   # operator's automatic-mode command comes from a Cyclone DDS participant (a ROS 2 tool).
   [ -x "${CYCLONE_INTEROP:-}" ] || fail "operator= needs CYCLONE_INTEROP (tests/interop)"
-  cat >"$work/cyclone.xml" <<EOF
-<CycloneDDS xmlns="https://cdds.io/config"><Domain Id="any">
-  <General><Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
-    <AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
-    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-EOF
   (
     for _ in $(seq 600); do grep -q -- "-> Forward" "$work/central.log" && break; sleep 0.1; done
     sleep 1
@@ -217,7 +209,7 @@ EOF
     echo "continued $(date +%s.%N)"
     sleep 5
     echo "operator $(date +%s.%N)"
-    CYCLONEDDS_URI="file://$work/cyclone.xml" "$CYCLONE_INTEROP" mode "$domain" 1 20
+    CYCLONEDDS_URI="file://$src/tests/interop/cyclone_loopback.xml" "$CYCLONE_INTEROP" mode "$domain" 1 20
   ) >"$work/operator.log" 2>&1 &
   pids+=($!)
 fi

@@ -27,3 +27,15 @@ add_test(NAME cyclone_interop
                  $<TARGET_FILE:cyclone_interop> ${ENGRAIS_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cyclone_interop_run)
 set_tests_properties(cyclone_interop PROPERTIES LABELS integration TIMEOUT 90)
+
+# An unauthenticated participant against the secured split navigation graph: no scan read, no
+# wheel command delivered, while the secured hosts exchange both; the same intruder without
+# security reads scans and drives (the control). About 25 s.
+find_program(ENGRAIS_OPENSSL openssl)
+if(ENGRAIS_OPENSSL)
+  add_test(NAME dds_security_navigation
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_navigation_test.sh
+                   $<TARGET_FILE:engrais-host> $<TARGET_FILE:cyclone_interop> ${ENGRAIS_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/dds_security_navigation)
+  set_tests_properties(dds_security_navigation PROPERTIES LABELS integration TIMEOUT 90)
+endif()

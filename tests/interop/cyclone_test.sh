@@ -22,22 +22,7 @@ rm -rf "$work"
 mkdir -p "$work/out"
 take_domain
 
-cat >"$work/cyclone.xml" <<EOF
-<CycloneDDS xmlns="https://cdds.io/config">
-  <Domain Id="any">
-    <General>
-      <Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
-      <AllowMulticast>false</AllowMulticast>
-    </General>
-    <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
-      <Peers><Peer address="127.0.0.1"/></Peers>
-    </Discovery>
-  </Domain>
-</CycloneDDS>
-EOF
-export CYCLONEDDS_URI="file://$work/cyclone.xml"
+export CYCLONEDDS_URI="file://$src/tests/interop/cyclone_loopback.xml"
 export ENGRAIS_DDS_REQUIRE_LOOPBACK=1
 unset ENGRAIS_DDS_SECURITY ROS_DISCOVERY_SERVER
 
