@@ -316,6 +316,20 @@ struct DdsBridge::Impl {
                        ? "; without a discovery server no peer is found"
                        : ""));
     }
+    if (!s.discovery_peers.empty()) {
+      // Port 0: Fast DDS sends to the domain's well-known ports of the first participants of
+      // each peer (maxInitialPeersRange).
+      auto& peers = pqos.wire_protocol().builtin.initialPeersList;
+      std::string list;
+      for (const auto& ip : s.discovery_peers) {
+        rtps::Locator_t locator;
+        if (!rtps::IPLocator::setIPv4(locator, ip))
+          throw GraphError("discovery peer '" + ip + "' is not an IPv4 address");
+        peers.push_back(locator);
+        list += (list.empty() ? "" : " ") + ip;
+      }
+      logger.info("simple discovery also by unicast to " + list);
+    }
     if (!s.security_dir.empty()) {
       // Authentication (PKI-DH against the CA), access control (the signed governance and
       // this host's signed permissions) and AES-GCM-GMAC encryption: a participant without a

@@ -1,3 +1,5 @@
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -200,7 +202,8 @@ constexpr std::size_t kMaxExtendsDepth = 8;
 
 void parse_graph_section(const std::string& file, const YAML::Node& graph, GraphSpec& g) {
   only_keys(file, graph,
-            {"name", "seed", "clock", "duration", "domain_id", "discovery_server", "loopback_only"},
+            {"name", "seed", "clock", "duration", "domain_id", "discovery_server",
+             "discovery_peers", "loopback_only"},
             "'graph'");
   if (graph["name"]) g.name = scalar<std::string>(file, graph["name"], "name");
   if (graph["seed"]) g.seed = scalar<std::uint64_t>(file, graph["seed"], "seed");
@@ -227,6 +230,18 @@ void parse_graph_section(const std::string& file, const YAML::Node& graph, Graph
   }
   if (graph["discovery_server"]) {
     g.discovery_server = scalar<std::string>(file, graph["discovery_server"], "discovery_server");
+  }
+  if (graph["discovery_peers"]) {
+    const YAML::Node& peers = graph["discovery_peers"];
+    if (!peers.IsSequence()) fail(file, peers, "discovery_peers must be a list of IPv4 addresses");
+    g.discovery_peers.clear();  // an overlay's list replaces its base's
+    for (const auto& p : peers) {
+      const auto ip = scalar<std::string>(file, p, "discovery peer");
+      in_addr parsed{};
+      if (inet_pton(AF_INET, ip.c_str(), &parsed) != 1)
+        fail(file, p, "discovery peer '" + ip + "' is not an IPv4 address");
+      g.discovery_peers.push_back(ip);
+    }
   }
   if (graph["loopback_only"])
     g.loopback_only = scalar<bool>(file, graph["loopback_only"], "loopback_only");

@@ -29,6 +29,11 @@ std::string write_graph(const GraphSpec& g) {
   if (g.duration) out << YAML::Key << "duration" << YAML::Value << exact_seconds(*g.duration);
   out << YAML::Key << "domain_id" << YAML::Value << g.domain_id;
   out << YAML::Key << "discovery_server" << YAML::Value << YAML::DoubleQuoted << g.discovery_server;
+  if (!g.discovery_peers.empty()) {
+    out << YAML::Key << "discovery_peers" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& p : g.discovery_peers) out << YAML::DoubleQuoted << p;
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
   if (!g.security_dir.empty()) {
     out << YAML::Key << "security" << YAML::Value << YAML::BeginMap;
@@ -85,6 +90,7 @@ bool same_graph(const GraphSpec& a, const GraphSpec& b, std::string* why) {
   if (!close(a.duration, b.duration)) return differ("duration");
   if (a.domain_id != b.domain_id) return differ("domain_id");
   if (a.discovery_server != b.discovery_server) return differ("discovery_server");
+  if (a.discovery_peers != b.discovery_peers) return differ("discovery_peers");
   if (a.security_dir != b.security_dir) return differ("security");
   if (a.hosts != b.hosts) return differ("hosts");
   if (a.topics.size() != b.topics.size()) return differ("number of topics");

@@ -196,12 +196,27 @@ void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
       "engrais/" + (graph_.name.empty() ? std::string("graph") : graph_.name) + "/" + me;
   settings.discovery_server =
       options_.discovery_server.empty() ? graph_.discovery_server : options_.discovery_server;
+  settings.discovery_peers = graph_.discovery_peers;
   settings.loopback_only = graph_.loopback_only;
   // The variable turns security on for this host alone (a board's /etc/default/engrais).
   const char* security = std::getenv("ENGRAIS_DDS_SECURITY");
   settings.security_dir = security && *security ? std::string(security) : graph_.security_dir;
   settings.security_identity = me;
-  if (!settings.security_dir.empty()) security_files(settings.security_dir, me);
+  if (!settings.security_dir.empty()) {
+    security_files(settings.security_dir, me);
+    // Fast DDS 2.9 cannot secure a discovery server (the server aborts when the RTPS messages
+    // are encrypted, and its clients cannot match the secure discovery endpoints it relays), so
+    // a secured host against one would only ever find nobody: refused before anything runs.
+    const char* ros_server = std::getenv("ROS_DISCOVERY_SERVER");
+    const std::string server = !settings.discovery_server.empty() ? settings.discovery_server
+                               : ros_server                       ? std::string(ros_server)
+                                                                  : std::string();
+    if (!server.empty())
+      throw GraphError("DDS-Security with the discovery server " + server +
+                       ": Fast DDS 2.9 cannot secure a discovery server; remove the graph's "
+                       "discovery_server (or --discovery-server, ROS_DISCOVERY_SERVER) and give "
+                       "the hosts' addresses as graph.discovery_peers");
+  }
   dds_ = std::make_unique<DdsBridge>(settings, sink_, executor_->clock());
   for (auto& [topic, is_export] : crossing) {
     const TopicQos qos = graph_.qos_of(topic->name());

@@ -73,6 +73,14 @@ if(ENGRAIS_OPENSSL)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:engrais-host>
                    ${ENGRAIS_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dds_security)
   set_tests_properties(dds_security PROPERTIES LABELS integration TIMEOUT 90)
+  # A secured host with a discovery server is refused (exit 2); secured hosts in network
+  # namespaces find each other by the graph's discovery_peers and not without. About 15 s.
+  add_test(NAME dds_security_peers
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_peers_test.sh
+                   $<TARGET_FILE:engrais-host> ${ENGRAIS_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/dds_security_peers)
+  set_tests_properties(dds_security_peers PROPERTIES LABELS integration TIMEOUT 90
+                       SKIP_RETURN_CODE 77)
 endif()
 
 # engrais-launch on the demo graph: bad input, prefixed output, every host stopped on SIGTERM.

@@ -184,6 +184,22 @@ TEST(GraphFile, LoopbackOnlyIsReadFromTheGraphSection) {
                   "loopback_only");
 }
 
+TEST(GraphFile, DiscoveryPeersAreIpv4AddressesWrittenBack) {
+  const GraphSpec g = parse_graph(
+      lines({"graph: {discovery_peers: [10.0.0.1, 10.0.0.2]}", "components: []"}), "g.yaml");
+  EXPECT_EQ(g.discovery_peers, (std::vector<std::string>{"10.0.0.1", "10.0.0.2"}));
+  std::string why;
+  EXPECT_TRUE(same_graph(g, parse_graph(write_graph(g), "back.yaml"), &why)) << why;
+  GraphSpec other = g;
+  other.discovery_peers.pop_back();
+  EXPECT_FALSE(same_graph(g, other));
+  EXPECT_CONTAINS(
+      parse_error(lines({"graph: {discovery_peers: [10.0.0.1, robot.local]}", "components: []"})),
+      "g.yaml:1:37: discovery peer 'robot.local' is not an IPv4 address");
+  EXPECT_CONTAINS(parse_error(lines({"graph: {discovery_peers: 10.0.0.1}", "components: []"})),
+                  "discovery_peers must be a list");
+}
+
 TEST(GraphFile, ObservedTopicsAreReadAndWrittenBack) {
   const GraphSpec g =
       parse_graph(lines({"topics:", "  /a: {type: engrais_msgs/msg/Count, observe: true}",

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engrais/composition/bus.hpp"
 #include "engrais/composition/graph.hpp"
@@ -21,6 +22,9 @@ struct DdsSettings {
   // "ip:port" of a Fast DDS discovery server (fast-discovery-server -i 0); empty: the standard
   // ROS_DISCOVERY_SERVER variable if set (Fast DDS reads it itself), else simple discovery.
   std::string discovery_server;
+  // Simple discovery sent by unicast to these IPv4 addresses too (the graph's discovery_peers),
+  // on top of ENGRAIS_DDS_INTERFACE, which alone announces to no one.
+  std::vector<std::string> discovery_peers;
   // UDPv4 through 127.0.0.1 only, unicast discovery (see dds_loopback.hpp); also forced on by
   // ENGRAIS_DDS_LOOPBACK=1.
   bool loopback_only = false;

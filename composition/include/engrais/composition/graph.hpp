@@ -58,6 +58,9 @@ struct GraphSpec {
   int domain_id = 0;
   std::string discovery_server;  // "ip:port"; empty: ROS_DISCOVERY_SERVER or simple discovery
   bool loopback_only = false;    // Fast DDS through 127.0.0.1 only (dds_loopback.hpp)
+  // IPv4 addresses that simple discovery announces itself to by unicast (the boards' own),
+  // for a network without multicast where no discovery server may be used (DDS-Security).
+  std::vector<std::string> discovery_peers;
   // DDS-Security (`security: {directory: DIR}`, relative to the file that says it): the folder
   // that scripts/make-security.sh filled; empty: no security unless ENGRAIS_DDS_SECURITY names one.
   std::string security_dir;
