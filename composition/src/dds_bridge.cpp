@@ -312,7 +312,8 @@ struct DdsBridge::Impl {
     } else if (const char* address = std::getenv(kInterfaceEnv); address && *address) {
       restrict_to_address(pqos, address);
       logger.info(std::string("interface only: UDPv4 on ") + address + ", no multicast" +
-                  (s.discovery_server.empty() && !std::getenv("ROS_DISCOVERY_SERVER")
+                  (s.discovery_server.empty() && s.discovery_peers.empty() &&
+                           !std::getenv("ROS_DISCOVERY_SERVER")
                        ? "; without a discovery server no peer is found"
                        : ""));
     }

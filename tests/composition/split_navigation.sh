@@ -16,8 +16,9 @@
 # 1 s after the FSM enters STATE (Forward): the wheels must stop, and the mission go on by itself
 # (with Forward, the run ends at the lane's end and the truth must show the robot stopped in it).
 #
-# With `secure`, every host runs with DDS-Security (scripts/make-security.sh on the graph) on
-# loopback without the discovery server, which is not secured.
+# With `secure`, every host runs with DDS-Security (scripts/make-security.sh on the graph) without
+# the discovery server, which Fast DDS 2.9 cannot secure: in the namespaces the hosts find each
+# other by the graph's discovery_peers (the four addresses), on loopback by themselves.
 #
 # With `skew`, rasp4's clock runs 2 s behind the others and rasp3's 2 s ahead (libfaketime): the
 # run must pass all the same, and central must warn about both clocks with the offsets measured.
@@ -92,8 +93,7 @@ fail() {
   exit 1
 }
 
-# The discovery server is not secured, so a secured run finds its peers on loopback by itself.
-[ -n "$secure$paused" ] && mode=loopback
+[ -n "$paused" ] && mode=loopback
 if [ "$mode" = auto ]; then
   mode=loopback
   if [ "$(id -u)" = 0 ] && command -v ip >/dev/null && ip netns add "$id-probe" 2>/dev/null; then
@@ -132,6 +132,8 @@ if [ "$mode" = netns ]; then
   done
   server_ip="$subnet.${address[central]}"
   in_ns() { ns_cmd=(ip netns exec "$id-$1"); }
+  peers=""
+  [ -n "$secure" ] && peers=", discovery_peers: [$subnet.1, $subnet.2, $subnet.3, $subnet.4]"
   dds_env() { echo "ENGRAIS_DDS_INTERFACE=$subnet.${address[$1]}"; }
 else
   # A domain of its own, held by a lock as the integration tests do, and a port derived from it.
@@ -143,6 +145,7 @@ else
   port=$((17000 + domain))
   server_ip=127.0.0.1
   in_ns() { ns_cmd=(); }
+  peers=""
   dds_env() { echo "ENGRAIS_DDS_LOOPBACK=1 ENGRAIS_DDS_REQUIRE_LOOPBACK=1"; }
 fi
 
@@ -157,7 +160,7 @@ if [ -n "$outage" ] && [ "$outage_after" = Forward ]; then
 fi
 cat >"$work/graph.yaml" <<EOF
 extends: $src/launch_cfg/sim_split.yaml
-graph: {domain_id: $domain}
+graph: {domain_id: $domain$peers}
 parameters:
   field: {field: $src/tests/composition/data/short_field.csv, output_dir: $work/out, lanes: 1,
           end_states: $end_states}
