@@ -2,7 +2,7 @@
 # Makes the DDS-Security files of a graph (Fast DDS's built-in PKI-DH authentication,
 # Access-Permissions and AES-GCM-GMAC): a certificate authority, one certificate and key per host
 # of the graph, the governance (every participant authenticated, discovery, liveliness and data
-# encrypted, read and write access controlled) and, per host, permissions derived from the graph
+# submessages encrypted, read and write access controlled) and, per host, permissions derived from the graph
 # itself: a host may publish a topic only where the graph puts a publisher of it, and subscribe
 # only where it puts a subscriber. Everything is signed by the CA with openssl.
 #
@@ -41,6 +41,13 @@ fi
 not_before=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
 not_after=$(date -u -d '+10 years' +%Y-%m-%dT%H:%M:%S)
 
+# Whole RTPS messages are not protected (rtps_protection_kind NONE); every submessage of
+# discovery, liveliness and user data still is, with the payloads, so nothing of the graph is
+# readable or writable without the CA's certificate. Fast DDS 2.9 may abort a participant that
+# protects whole messages when one of its writers sends with no remote participant left
+# (SecurityManager::encode_rtps_message asserts a non-empty list of receivers): once in 63 secured
+# runs of scripts/match_time.sh, a host whose peer had just ended, and a fast-discovery-server at
+# once.
 cat >governance.xml <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
@@ -51,7 +58,7 @@ cat >governance.xml <<EOF
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>

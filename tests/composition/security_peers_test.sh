@@ -63,7 +63,7 @@ run() {
     ip netns exec "engpeer$$-$h" env ENGRAIS_DDS_INTERFACE="$subnet.${address[$h]}" \
       "$host_bin" --graph "$work/$1.yaml" --host "$h" >"$work/$1.$h.log" 2>&1 &
     pid=$!
-    pids+=($pid)
+    pids+=("$pid")
     [ -z "$checker" ] && checker=$pid
   done
   wait "$checker"

@@ -1,7 +1,7 @@
 # Every shipped graph builds all its components on every host (engrais-host --check), and the
 # command-line front ends answer bad input with exit code 2 and a message.
 set(expect_exit ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.sh)
-foreach(graph demo sim sim_split robot)
+foreach(graph demo sim sim_split robot robot_secure)
   add_test(NAME graph_check_${graph}
            COMMAND sh ${expect_exit} 0 "OK, [0-9]+ components" $<TARGET_FILE:engrais-host>
                    --graph ${PROJECT_SOURCE_DIR}/launch_cfg/${graph}.yaml --check)

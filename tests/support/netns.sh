@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the tests and tools that run DDS hosts in network namespaces of their own: the hub
 # namespace holds a bridge, each host's namespace its end of a veth pair (eth0, SUBNET.N/24) and
 # loopback, with multicast off on every link. Nothing is created outside these namespaces, so no
