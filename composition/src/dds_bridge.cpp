@@ -312,9 +312,24 @@ struct DdsBridge::Impl {
     } else if (const char* address = std::getenv(kInterfaceEnv); address && *address) {
       restrict_to_address(pqos, address);
       logger.info(std::string("interface only: UDPv4 on ") + address + ", no multicast" +
-                  (s.discovery_server.empty() && !std::getenv("ROS_DISCOVERY_SERVER")
+                  (s.discovery_server.empty() && s.discovery_peers.empty() &&
+                           !std::getenv("ROS_DISCOVERY_SERVER")
                        ? "; without a discovery server no peer is found"
                        : ""));
+    }
+    if (!s.discovery_peers.empty()) {
+      // Port 0: Fast DDS sends to the domain's well-known ports of the first participants of
+      // each peer (maxInitialPeersRange).
+      auto& peers = pqos.wire_protocol().builtin.initialPeersList;
+      std::string list;
+      for (const auto& ip : s.discovery_peers) {
+        rtps::Locator_t locator;
+        if (!rtps::IPLocator::setIPv4(locator, ip))
+          throw GraphError("discovery peer '" + ip + "' is not an IPv4 address");
+        peers.push_back(locator);
+        list += (list.empty() ? "" : " ") + ip;
+      }
+      logger.info("simple discovery also by unicast to " + list);
     }
     if (!s.security_dir.empty()) {
       // Authentication (PKI-DH against the CA), access control (the signed governance and
