@@ -122,11 +122,21 @@ bool Selector::row_inside(const geometry::PointSet& points, double slope, double
   const double band = params_.init_interior_band;
   const double norm = std::sqrt(slope * slope + 1.0);
   const double lo = std::min(a, b), hi = std::max(a, b);
+  // Plants, not returns: a weed near a lidar gives ten times the returns of a row plant across
+  // the lane. Each occupied cell of a plant's size counts once.
+  const double cell = 0.08;
+  std::vector<std::pair<long, long>> cells;
+  cells.reserve(points.size());
+  for (const auto& p : points)
+    if (std::isfinite(p.x) && std::isfinite(p.y))
+      cells.emplace_back(std::lround(p.x / cell), std::lround(p.y / cell));
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   std::size_t near_lo = 0, near_hi = 0;
   std::vector<double> inside;
-  for (const auto& p : points) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-    const double across = (p.y - slope * p.x) / norm;
+  for (const auto& [cx, cy] : cells) {
+    const double x = static_cast<double>(cx) * cell, y = static_cast<double>(cy) * cell;
+    const double across = (y - slope * x) / norm;
     if (std::abs(across - lo) <= band) ++near_lo;
     if (std::abs(across - hi) <= band) ++near_hi;
     if (across > lo + band && across < hi - band) inside.push_back(across);

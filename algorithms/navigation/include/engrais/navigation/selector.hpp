@@ -39,13 +39,13 @@ struct SelectorParams {
   double init_min_support = 0.25;
   // A lane has no row inside it. Given the period's points, a pair is refused where the densest
   // band init_interior_band wide between its two lines (leaving out init_interior_band of each
-  // line's side) holds both init_interior_ratio times the returns of the weaker of its two rows
+  // line's side) holds both init_interior_ratio times the plants of the weaker of its two rows
   // (each counted within init_interior_band of its line) and init_interior_contrast times what
-  // a band holds on average between the lines. A field's first plants seen from before the rows
-  // made such pairs: one row and a line through four weeds beyond the next row, 1.6 m apart on
-  // rows 1.07 m apart (the row between: 39 returns in its band, 3.6 times the average, 0.53
-  // times the weaker line's), and the robot entered along the row between them. Weeds spread
-  // across the lane: their densest band holds under twice the average. 0 disables.
+  // a band holds on average between the lines. Plants are counted as occupied 8 cm cells, since a
+  // weed near a lidar returns ten times the echoes of a row plant across the lane. A field's first
+  // plants seen from before the rows made such pairs: one row and a line through four weeds
+  // beyond the next row, 1.6 m apart on rows 1.07 m apart, and the robot entered along the row
+  // between them. Weeds spread across the lane. 0 disables.
   double init_interior_band = 0.15;  // m
   double init_interior_ratio = 0.3;
   double init_interior_contrast = 3.0;
