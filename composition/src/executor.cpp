@@ -1,5 +1,7 @@
 #include "engrais/composition/executor.hpp"
 
+#include <algorithm>
+
 namespace engrais::composition {
 
 void DeliveryRing::push(Delivery d) {
@@ -12,6 +14,7 @@ void DeliveryRing::push(Delivery d) {
   }
   slots_[(head_ + size_) % slots_.size()] = std::move(d);
   ++size_;
+  peak_ = std::max(peak_, size_);
 }
 
 Delivery DeliveryRing::pop() {
@@ -66,6 +69,11 @@ void VirtualExecutor::request_stop(int exit_code) {
   stop_.store(true);
 }
 
+QueueStats VirtualExecutor::queue_stats() const {
+  return {deliveries_.size(), deliveries_.peak(), deliveries_.capacity(), timers_.scheduled(),
+          timers_.created()};
+}
+
 void VirtualExecutor::drain() {
   while (!deliveries_.empty() && !stop_.load(std::memory_order_relaxed)) {
     Delivery d = deliveries_.pop();
@@ -114,6 +122,12 @@ void RealTimeExecutor::post(Delivery delivery) {
     incoming_.push(std::move(delivery));
   }
   wake_.notify_one();
+}
+
+QueueStats RealTimeExecutor::queue_stats() const {
+  std::lock_guard lock(mutex_);
+  return {incoming_.size(), incoming_.peak(), incoming_.capacity(), timers_.scheduled(),
+          timers_.created()};
 }
 
 void RealTimeExecutor::request_stop(int exit_code) {

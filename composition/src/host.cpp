@@ -205,6 +205,7 @@ void Host::wire_dds(const std::map<std::string, TopicHosts>& usage) {
   dds_ = std::make_unique<DdsBridge>(settings, sink_, executor_->clock());
   for (auto& [topic, is_export] : crossing) {
     const TopicQos qos = graph_.qos_of(topic->name());
+    dds_endpoints_.push_back({topic->name(), is_export, qos.depth});
     if (is_export) {
       dds_->export_topic(*topic, qos);
     } else {
@@ -224,6 +225,21 @@ Component* Host::find_component(std::string_view name) const {
     if (n == name) return c.get();
   }
   return nullptr;
+}
+
+std::string Host::queue_report() const {
+  const QueueStats q = executor_->queue_stats();
+  std::string out = "deliveries queued " + std::to_string(q.deliveries) + " (peak " +
+                    std::to_string(q.deliveries_peak) + ", " + std::to_string(q.delivery_slots) +
+                    " slots), timers " + std::to_string(q.timers_scheduled) + " scheduled (" +
+                    std::to_string(q.timers_created) + " created); DDS ";
+  if (dds_endpoints_.empty()) return out + "none (every topic in this process)";
+  std::string list;
+  for (const DdsEndpoint& e : dds_endpoints_) {
+    list += (list.empty() ? "" : ", ") + std::string(e.writer ? "writer " : "reader ") + e.topic +
+            " depth " + std::to_string(e.depth);
+  }
+  return out + std::to_string(dds_endpoints_.size()) + " endpoints, KEEP_LAST: " + list;
 }
 
 void Host::request_stop(int exit_code) {

@@ -100,6 +100,8 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   sim::SimulationParams params;
   params.physics_rate_hz = p.get<double>("physics_rate", params.physics_rate_hz);
   params.trajectory_rate_hz = p.get<double>("trajectory_rate", params.trajectory_rate_hz);
+  keep_history_ = p.get<bool>("keep_history", true);
+  params.keep_trajectory = keep_history_;
   params.wheel_status_rate_hz = p.get<double>("wheel_status_rate", params.wheel_status_rate_hz);
   params.seed = p.get<std::uint64_t>("seed", context.seed());
   const Parameters start = p.child("start");
@@ -167,7 +169,12 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   for (const auto& topic : p.get<std::vector<std::string>>("timing_topics", {})) {
     context.subscribe<engrais_msgs::msg::LineSet>(
         topic, [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
-          calls_.emplace_back(static_cast<double>(m->input_points()), m->compute_time());
+          const auto points = static_cast<double>(m->input_points());
+          if (keep_history_) calls_.emplace_back(points, m->compute_time());
+          ++call_count_;
+          call_time_sum_ += m->compute_time();
+          call_points_sum_ += points;
+          call_times_.add(m->compute_time());
         });
   }
   context.subscribe<engrais_msgs::msg::NavState>(
@@ -177,6 +184,12 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
 }
 
 void SimulatedFieldComponent::start() {
+  if (!output_dir_.empty()) {
+    std::filesystem::create_directories(output_dir_);
+    trajectory_csv_.emplace(std::filesystem::path(output_dir_) / "trajectory.csv");
+    trajectory_csv_->add(simulation_->last_trajectory_sample());
+  }
+  drawn_path_.add(simulation_->last_trajectory_sample());
   wall_start_ = std::chrono::steady_clock::now();
   auto line = context_.logger().info();
   line << "profile " << profile_ << "; true lidar mounts";
@@ -227,6 +240,13 @@ void SimulatedFieldComponent::finish_summary(double wall_seconds) {
     summary_.extra["findlines_calls"] = count;
     summary_.extra["points_per_scan_mean"] =
         std::accumulate(points.begin(), points.end(), 0.0) / count;
+  } else if (call_count_ > 0) {
+    const auto count = static_cast<double>(call_count_);
+    summary_.extra["findlines_time_mean_s"] = call_time_sum_ / count;
+    summary_.extra["findlines_time_median_s"] = call_times_.percentile(0.5);
+    summary_.extra["findlines_time_p99_s"] = call_times_.percentile(0.99);
+    summary_.extra["findlines_calls"] = count;
+    summary_.extra["points_per_scan_mean"] = call_points_sum_ / count;
   }
   summary_.extra["obstacle_stops"] = static_cast<double>(obstacle_stops_);
   summary_.notes["profile"] = profile_;
@@ -245,12 +265,11 @@ void SimulatedFieldComponent::stop() {
                            << summary_.sim_time << " s simulated in " << summary_.wall_time << " s";
   if (output_dir_.empty()) return;
   const std::filesystem::path dir(output_dir_);
-  std::filesystem::create_directories(dir);
-  sim::write_trajectory_csv(dir / "trajectory.csv", simulation_->trajectory());
+  if (trajectory_csv_) trajectory_csv_->close();
   sim::write_summary_json(dir / "summary.json", summary_);
   const std::string title = summary_.field + (label_.empty() ? "" : " - " + label_) + " - " +
                             (score.success ? "success" : "failure");
-  sim::write_trajectory_svg(dir / "trajectory.svg", simulation_->field(), simulation_->trajectory(),
+  sim::write_trajectory_svg(dir / "trajectory.svg", simulation_->field(), drawn_path_.samples(),
                             score.crushed, title);
 }
 
@@ -265,6 +284,11 @@ void SimulatedFieldComponent::step() {
   }
   simulation_->step();
   ++ticks_;
+  if (simulation_->trajectory_fired()) {
+    const sim::TrajectorySample& sample = simulation_->last_trajectory_sample();
+    if (trajectory_csv_) trajectory_csv_->add(sample);
+    drawn_path_.add(sample);
+  }
   for (std::size_t i : simulation_->fired()) publish_scan(i, now);
   if (simulation_->wheel_status_fired()) {
     const sim::WheelSpeeds& measured = simulation_->wheel_status();

@@ -4,9 +4,13 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/exit_code.hpp"
+#include "engrais/composition/host.hpp"
+#include "engrais/composition/logger.hpp"
 #include "engrais/composition/pacer.hpp"
 #include "engrais/experiments/sim_run.hpp"
 #include "engrais/findlines/line_extractor.hpp"
@@ -72,6 +76,11 @@ int main(int argc, char** argv) {
   app.add_option("--topics", record.topics,
                  "with --record: only these topics (space or comma separated)")
       ->delimiter(',');
+  double queue_report = 0;
+  app.add_option("--queue-report", queue_report,
+                 "log the graph's queues (executor deliveries and timers, DDS history depths) "
+                 "every SECONDS of simulated time (shown with -v) and print them at the end")
+      ->check(CLI::PositiveNumber);
   bool live = false;
   double rate = 1.0;
   int port = 8765;
@@ -138,21 +147,42 @@ int main(int argc, char** argv) {
         std::unique_ptr<recording::RecordReplay> recorder;
         std::uint64_t recorded_messages = 0, recorded_bytes = 0;
         std::size_t recorded_topics = 0;
+        // engrais-sim writes what it keeps to its files as it goes, so a run of any length
+        // holds the same memory (scripts/soak.sh).
+        request.keep_history = false;
+        std::optional<composition::Duration> queue_period;
+        if (queue_report > 0) {
+          try {
+            queue_period = composition::from_seconds(queue_report);
+          } catch (const std::out_of_range& e) {
+            throw std::invalid_argument(std::string("--queue-report: ") + e.what());
+          }
+        }
+        std::string final_queues;
+        std::unique_ptr<composition::Logger> queue_log;
         request.before_run = [&](composition::Host& host) {
+          if (queue_period) {
+            queue_log = std::make_unique<composition::Logger>("queues", &host.executor().clock(),
+                                                              request.log_sink);
+            queue_log->info(host.queue_report());
+            host.executor().add_timer(
+                *queue_period, [&host, &queue_log] { queue_log->info(host.queue_report()); });
+          }
           if (live) composition::pace_to_wall_clock(host.executor(), rate);
           if (!record.record.empty())
             recorder = std::make_unique<recording::RecordReplay>(
                 host, composition::ClockKind::kVirtual, record, request.log_sink);
         };
-        if (!record.record.empty()) {
-          request.after_run = [&](composition::Host&) {
+        request.after_run = [&](composition::Host& host) {
+          if (queue_period) final_queues = host.queue_report();
+          if (!record.record.empty()) {
             recorder->finish();
             recorded_messages = recorder->recorder()->message_count();
             recorded_bytes = recorder->recorder()->bytes_written();
             recorded_topics = recorder->recorder()->topics().size();
             recorder.reset();
-          };
-        }
+          }
+        };
         const experiments::SimRunResult result = experiments::run_simulation(request);
         const auto& s = result.summary;
         std::printf("%s / %s / seed %llu: %s\n", s.field.c_str(), s.label.c_str(),
@@ -176,6 +206,7 @@ int main(int argc, char** argv) {
               s.extra.at("findlines_calls"), s.extra.at("findlines_time_median_s") * 1e6,
               s.extra.at("findlines_time_p99_s") * 1e6, s.extra.at("points_per_scan_mean"));
         }
+        if (!final_queues.empty()) std::printf("  queues at end: %s\n", final_queues.c_str());
         if (!record.record.empty()) {
           std::printf("  recorded %llu messages on %zu topics, %.1f MB: %s\n",
                       static_cast<unsigned long long>(recorded_messages), recorded_topics,

@@ -76,6 +76,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
           r.script.empty() ? r.algorithm : "scripted " + r.script.filename().string();
       if (!r.out_dir.empty())
         c.parameters["output_dir"] = std::filesystem::absolute(r.out_dir).string();
+      if (!r.keep_history) c.parameters["keep_history"] = false;
       if (r.start) {
         c.parameters["start"]["x"] = r.start->x;
         c.parameters["start"]["y"] = r.start->y;

@@ -95,16 +95,66 @@ std::string xml_escape(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+constexpr const char* kTrajectoryHeader = "t,x,y,yaw\n";
+
+void append_sample(std::string& text, const TrajectorySample& s) {
+  char line[128];
+  std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y, s.yaw);
+  text += line;
+}
+
+}  // namespace
+
 void write_trajectory_csv(const std::filesystem::path& path,
                           const std::vector<TrajectorySample>& samples) {
-  std::string text = "t,x,y,yaw\n";
+  std::string text = kTrajectoryHeader;
   text.reserve(samples.size() * 40 + 16);
-  char line[128];
-  for (const TrajectorySample& s : samples) {
-    std::snprintf(line, sizeof line, "%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y, s.yaw);
-    text += line;
-  }
+  for (const TrajectorySample& s : samples) append_sample(text, s);
   write_text(path, text);
+}
+
+TrajectoryCsvWriter::TrajectoryCsvWriter(const std::filesystem::path& path)
+    : path_(path), out_(path, std::ios::binary) {
+  if (!out_) throw std::runtime_error(path.string() + ": cannot open for writing");
+  out_ << kTrajectoryHeader;
+}
+
+void TrajectoryCsvWriter::add(const TrajectorySample& sample) {
+  std::string text;
+  append_sample(text, sample);
+  out_ << text;
+}
+
+void TrajectoryCsvWriter::close() {
+  out_.close();
+  if (!out_) throw std::runtime_error(path_.string() + ": write failed");
+}
+
+ThinnedTrajectory::ThinnedTrajectory(std::size_t capacity)
+    : capacity_(std::max<std::size_t>(capacity, 2)) {
+  kept_.reserve(capacity_);
+}
+
+void ThinnedTrajectory::add(const TrajectorySample& sample) {
+  latest_ = sample;
+  if (seen_++ % stride_ != 0) return;
+  if (kept_.size() == capacity_) {
+    // Keeps samples 0, 2, 4, ... of the kept ones: indices that are multiples of the new stride.
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < kept_.size(); i += 2) kept_[n++] = kept_[i];
+    kept_.resize(n);
+    stride_ *= 2;
+    if ((seen_ - 1) % stride_ != 0) return;
+  }
+  kept_.push_back(sample);
+}
+
+std::vector<TrajectorySample> ThinnedTrajectory::samples() const {
+  std::vector<TrajectorySample> out = kept_;
+  if (seen_ > 0 && (seen_ - 1) % stride_ != 0) out.push_back(latest_);
+  return out;
 }
 
 std::string summary_json(const RunSummary& s) {

@@ -50,7 +50,8 @@ Simulation::Simulation(Field field, SimulationParams params)
   scans_.resize(lidars_.size());
   scans_done_.assign(lidars_.size(), 0);
   scorer_.update(0.0, robot_.pose());
-  trajectory_.push_back({0.0, robot_.pose().x, robot_.pose().y, robot_.pose().yaw});
+  last_sample_ = {0.0, robot_.pose().x, robot_.pose().y, robot_.pose().yaw};
+  if (params_.keep_trajectory) trajectory_.push_back(last_sample_);
   samples_done_ = 1;
 }
 
@@ -82,8 +83,10 @@ void Simulation::step() {
   }
   // Events are due at k / rate; comparing against the tick time avoids accumulating drift.
   constexpr double kSlack = 1e-9;
-  if (t + kSlack >= static_cast<double>(samples_done_) / params_.trajectory_rate_hz) {
-    trajectory_.push_back({t, pose.x, pose.y, pose.yaw});
+  sample_fired_ = t + kSlack >= static_cast<double>(samples_done_) / params_.trajectory_rate_hz;
+  if (sample_fired_) {
+    last_sample_ = {t, pose.x, pose.y, pose.yaw};
+    if (params_.keep_trajectory) trajectory_.push_back(last_sample_);
     ++samples_done_;
   }
   fired_.clear();

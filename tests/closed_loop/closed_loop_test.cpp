@@ -1,9 +1,15 @@
 // The whole simulation graph closed loop on the virtual clock: the robot drives a paper field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include "../support/scratch_dir.hpp"
 
 #include "engrais/composition/error.hpp"
 #include "engrais/experiments/sim_run.hpp"
@@ -74,6 +80,44 @@ TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {
   for (std::size_t i = 0; !differs && i < a.trajectory.size(); ++i)
     differs = a.trajectory[i].y != c.trajectory[i].y;
   EXPECT_TRUE(differs);
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// engrais-sim keeps no history (a soak's memory stays flat); the files it writes must be those of
+// a run that keeps everything.
+TEST(ClosedLoop, RunWithoutHistoryWritesTheSameTrajectoryFiles) {
+  test_support::ScratchDir dir;
+  SimRunRequest request;
+  request.field = "engrais1";
+  request.seed = 2;
+  request.max_time = 30.0;
+  request.out_dir = dir.path() / "kept";
+  const SimRunResult kept = run_simulation(request);
+  request.out_dir = dir.path() / "streamed";
+  request.keep_history = false;
+  const SimRunResult streamed = run_simulation(request);
+  EXPECT_EQ(kept.trajectory.size(), 601u);  // 30 s at 20 Hz and the t = 0 sample
+  EXPECT_TRUE(streamed.trajectory.empty());
+  EXPECT_TRUE(streamed.findlines_calls.empty());
+  EXPECT_FALSE(kept.findlines_calls.empty());
+  const std::string csv = slurp(dir.path() / "kept" / "trajectory.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 602);
+  EXPECT_EQ(slurp(dir.path() / "streamed" / "trajectory.csv"), csv);
+  EXPECT_EQ(slurp(dir.path() / "streamed" / "trajectory.svg"),
+            slurp(dir.path() / "kept" / "trajectory.svg"));
+  const auto& k = kept.summary.extra;
+  const auto& s = streamed.summary.extra;
+  EXPECT_EQ(s.at("findlines_calls"), k.at("findlines_calls"));
+  EXPECT_EQ(s.at("points_per_scan_mean"), k.at("points_per_scan_mean"));
+  // Wall times of two runs differ; the histogram's median is only checked to be a time.
+  EXPECT_GT(s.at("findlines_time_median_s"), 0.0);
+  EXPECT_GE(s.at("findlines_time_p99_s"), s.at("findlines_time_median_s"));
 }
 
 TEST(ClosedLoop, BadRequestsAreErrors) {

@@ -157,6 +157,41 @@ TEST(DeliveryRing, KeepsFifoOrderWhileGrowingAndWrapping) {
   EXPECT_EQ(next_in, next_out);
 }
 
+TEST(DeliveryRing, ReportsItsPeakAndSlotsAfterDraining) {
+  DeliveryRing ring;
+  for (int i = 0; i < 100; ++i) ring.push(Delivery{nullptr, std::make_shared<const int>(i)});
+  for (int i = 0; i < 100; ++i) ring.pop();
+  for (int i = 0; i < 5; ++i) ring.push(Delivery{nullptr, std::make_shared<const int>(i)});
+  EXPECT_EQ(ring.size(), 5u);
+  EXPECT_EQ(ring.peak(), 100u);
+  EXPECT_EQ(ring.capacity(), 128u);  // 64 slots doubled once
+}
+
+// A soak reads these: the graph's queues at the end of a run, and that no DDS endpoint exists
+// when the whole graph runs in one process.
+TEST(Host, QueueReportGivesTheExecutorsQueuesAndNoDds) {
+  const GraphSpec graph = parse_graph(
+      "graph: {name: q, seed: 1, clock: virtual}\n"
+      "components:\n"
+      "  - {name: fast, type: engrais::DemoCounter, parameters: {count: 50, period: 0.003},\n"
+      "     remap: {count: /a}}\n"
+      "  - {name: check, type: engrais::DemoChecker, parameters: {expected: 50},\n"
+      "     remap: {count: /a}}\n",
+      "q.yaml");
+  HostOptions options;
+  options.log_sink = std::make_shared<MemorySink>();
+  Host host(graph, options);
+  ASSERT_EQ(host.run(), 0);
+  const QueueStats q = host.executor().queue_stats();
+  EXPECT_EQ(q.deliveries, 0u);
+  EXPECT_EQ(q.deliveries_peak, 1u);  // each count is delivered before the next timer
+  EXPECT_EQ(q.delivery_slots, 64u);
+  EXPECT_GE(q.timers_created, 2u);
+  const std::string report = host.queue_report();
+  EXPECT_NE(report.find("deliveries queued 0 (peak 1, 64 slots)"), std::string::npos) << report;
+  EXPECT_NE(report.find("DDS none"), std::string::npos) << report;
+}
+
 std::vector<std::string> run_demo_log(const GraphSpec& graph) {
   auto sink = std::make_shared<MemorySink>();
   HostOptions options;

@@ -6,6 +6,8 @@
 #include "engrais/experiments/bench_paper.hpp"
 #include "engrais/experiments/bench_progress.hpp"
 #include "engrais/experiments/bench_stats.hpp"
+#include "engrais/statistics/log_histogram.hpp"
+#include "engrais/statistics/percentile.hpp"
 
 namespace ex = engrais::experiments;
 
@@ -102,4 +104,31 @@ TEST(Progress, FormatsDurations) {
   EXPECT_EQ(ex::format_duration(65.4), "1:05");
   EXPECT_EQ(ex::format_duration(3723), "1:02:03");
   EXPECT_EQ(ex::format_duration(-1), "?");
+}
+
+// engrais-sim's findlines median and p99 over hours of scans, without keeping each scan's time:
+// within half a 1 % bin of the exact percentile of the same samples.
+TEST(LogHistogram, PercentilesWithinHalfABinOfTheExactOnes) {
+  std::mt19937_64 rng(5);
+  std::lognormal_distribution<double> time(std::log(2e-4), 0.6);
+  engrais::statistics::LogHistogram h(1e-7, 10.0, 0.01);
+  std::vector<double> all;
+  for (int i = 0; i < 20000; ++i) {
+    all.push_back(time(rng));
+    h.add(all.back());
+  }
+  EXPECT_EQ(h.count(), 20000u);
+  for (const double q : {0.0, 0.1, 0.5, 0.9, 0.99, 1.0}) {
+    const double exact = engrais::statistics::percentile(all, q);
+    EXPECT_NEAR(h.percentile(q) / exact, 1.0, 0.006) << "q " << q;
+  }
+  // Out of range values land in the end bins, an empty histogram has no percentile.
+  engrais::statistics::LogHistogram edges(1e-3, 1.0, 0.01);
+  edges.add(0.0);
+  edges.add(-1.0);
+  edges.add(50.0);
+  EXPECT_NEAR(edges.percentile(0.0), 1e-3, 1e-5);
+  EXPECT_NEAR(edges.percentile(1.0), 1.0, 0.02);
+  EXPECT_TRUE(std::isnan(engrais::statistics::LogHistogram(1e-3, 1.0, 0.01).percentile(0.5)));
+  EXPECT_THROW(engrais::statistics::LogHistogram(0.0, 1.0, 0.01), std::invalid_argument);
 }

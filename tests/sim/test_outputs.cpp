@@ -23,6 +23,67 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
+// A long run need not keep its trajectory: each sample is handed out as it is taken, the same
+// samples a kept trajectory holds.
+TEST(Simulation, TrajectoryNotKeptIsHandedOutSampleBySample) {
+  const es::Field field = es::load_field("engrais1", kFields);
+  es::SimulationParams params;
+  params.seed = 3;
+  es::Simulation kept(field, params);
+  params.keep_trajectory = false;
+  es::Simulation streamed(field, params);
+  std::vector<es::TrajectorySample> taken{streamed.last_trajectory_sample()};
+  for (int i = 0; i < 2000; ++i) {
+    kept.set_command({0.4, 0.42});
+    streamed.set_command({0.4, 0.42});
+    kept.step();
+    streamed.step();
+    if (streamed.trajectory_fired()) taken.push_back(streamed.last_trajectory_sample());
+  }
+  EXPECT_TRUE(streamed.trajectory().empty());
+  ASSERT_EQ(taken.size(), kept.trajectory().size());
+  ASSERT_EQ(taken.size(), 201u);  // 10 s at 20 Hz and the t = 0 sample
+  for (std::size_t i = 0; i < taken.size(); ++i) {
+    EXPECT_EQ(taken[i].t, kept.trajectory()[i].t);
+    EXPECT_EQ(taken[i].x, kept.trajectory()[i].x);
+    EXPECT_EQ(taken[i].yaw, kept.trajectory()[i].yaw);
+  }
+}
+
+TEST(RunOutputs, StreamedTrajectoryCsvIsTheWholeWritersBytes) {
+  engrais::test_support::ScratchDir dir;
+  const std::vector<es::TrajectorySample> samples{
+      {0, 0, 0, 0}, {0.05, 0.1, -0.2, 0.3}, {0.1, 1.0 / 3.0, -2.5e-7, -3.14159}};
+  es::write_trajectory_csv(dir.path() / "whole.csv", samples);
+  {
+    es::TrajectoryCsvWriter writer(dir.path() / "streamed.csv");
+    for (const auto& s : samples) writer.add(s);
+    writer.close();
+  }
+  EXPECT_EQ(slurp(dir.path() / "streamed.csv"), slurp(dir.path() / "whole.csv"));
+  EXPECT_THROW(es::TrajectoryCsvWriter("/nonexistent/dir/t.csv"), std::runtime_error);
+}
+
+TEST(RunOutputs, ThinnedTrajectoryIsWholeUpToItsCapacityThenEvenlySpaced) {
+  const auto sample = [](std::size_t i) {
+    return es::TrajectorySample{static_cast<double>(i), 0.0, 0.0, 0.0};
+  };
+  es::ThinnedTrajectory short_path(8);
+  for (std::size_t i = 0; i < 8; ++i) short_path.add(sample(i));
+  ASSERT_EQ(short_path.samples().size(), 8u);
+  EXPECT_EQ(short_path.stride(), 1u);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(short_path.samples()[i].t, double(i));
+
+  es::ThinnedTrajectory path(8);
+  for (std::size_t i = 0; i < 1001; ++i) path.add(sample(i));
+  const auto kept = path.samples();
+  // 1001 samples into 8: every 128th (0, 128, ..., 896) and the latest, 1000.
+  EXPECT_EQ(path.stride(), 128u);
+  ASSERT_EQ(kept.size(), 9u);
+  for (std::size_t i = 0; i + 1 < kept.size(); ++i) EXPECT_EQ(kept[i].t, 128.0 * double(i));
+  EXPECT_EQ(kept.back().t, 1000.0);
+}
+
 TEST(Simulation, IdenticalSeedsGiveIdenticalOutputs) {
   const es::Field field = es::load_field("engrais2", kFields);
   es::SimulationParams params;

@@ -26,6 +26,9 @@ class DeliveryRing {
  public:
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
+  // The most ever queued at once, and the slots held (it never shrinks): a soak reads both.
+  std::size_t peak() const { return peak_; }
+  std::size_t capacity() const { return slots_.size(); }
   void push(Delivery d);
   Delivery pop();
 
@@ -33,6 +36,7 @@ class DeliveryRing {
   std::vector<Delivery> slots_;
   std::size_t head_ = 0;
   std::size_t size_ = 0;
+  std::size_t peak_ = 0;
 };
 
 // Timers ordered by (due time, creation order): equal due times fire in the order the timers were
@@ -47,6 +51,9 @@ class TimerQueue {
   Time next_due();
   // Pops the earliest timer, reschedules it one period later and returns its callback.
   std::function<void()>* pop_due();
+  // Heap entries (cancelled ones not yet dropped included) and timers ever added.
+  std::size_t scheduled() const { return heap_.size(); }
+  std::size_t created() const { return states_.size(); }
 
  private:
   struct Entry {
@@ -67,6 +74,16 @@ class TimerQueue {
   std::uint64_t order_ = 0;
 };
 
+// What the executor holds queued: a graph whose queues grow while it runs is falling behind or
+// leaking. Deliveries: messages waiting for a subscriber callback; timers: scheduled entries.
+struct QueueStats {
+  std::size_t deliveries = 0;
+  std::size_t deliveries_peak = 0;
+  std::size_t delivery_slots = 0;
+  std::size_t timers_scheduled = 0;
+  std::size_t timers_created = 0;
+};
+
 class Executor {
  public:
   virtual ~Executor() = default;
@@ -79,6 +96,8 @@ class Executor {
   // Asks the run loop to return; thread- and signal-handler-safe.
   virtual void request_stop(int exit_code) = 0;
   virtual int exit_code() const = 0;
+  // From the executor's thread (a timer callback) or once it has stopped running.
+  virtual QueueStats queue_stats() const = 0;
 };
 
 // Deterministic single-threaded executor on a virtual clock. Queued messages are delivered first,
@@ -100,6 +119,7 @@ class VirtualExecutor final : public Executor, private Clock {
   // Delivers every queued message at the current time without advancing it.
   void drain();
   bool stopped() const { return stop_.load(); }
+  QueueStats queue_stats() const override;
 
  private:
   Time now_{0};
@@ -126,11 +146,12 @@ class RealTimeExecutor final : public Executor, private Clock {
 
   // Runs until a stop request or until `until` on this clock.
   void run_until(Time until);
+  QueueStats queue_stats() const override;
 
  private:
   std::chrono::steady_clock::time_point steady_start_;
   Time epoch_offset_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable wake_;
   DeliveryRing incoming_;  // guarded by mutex_
   TimerQueue timers_;      // executor thread only

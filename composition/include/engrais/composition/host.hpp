@@ -63,6 +63,10 @@ class Host {
   // engrais-sim read a run's results from it once run() has returned.
   Component* find_component(std::string_view name) const;
   const DdsBridge* dds() const { return dds_.get(); }
+  // One line on what the graph holds queued: the executor's deliveries (now, peak, slots) and
+  // timers, and each DDS endpoint's history bound (KEEP_LAST depth), or that none exists. From
+  // the executor's thread (a timer) or once run() has returned.
+  std::string queue_report() const;
 
  private:
   std::map<std::string, TopicHosts> survey_all_hosts();
@@ -80,6 +84,12 @@ class Host {
   std::vector<std::unique_ptr<Context>> contexts_;
   std::vector<std::pair<std::string, std::unique_ptr<Component>>> components_;
   std::unique_ptr<DdsBridge> dds_;
+  struct DdsEndpoint {
+    std::string topic;
+    bool writer;
+    int depth;
+  };
+  std::vector<DdsEndpoint> dds_endpoints_;
   std::vector<std::string> warnings_;
 };
 

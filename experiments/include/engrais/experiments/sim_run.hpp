@@ -39,6 +39,9 @@ struct SimRunRequest {
   // script's last command, or at max_time).
   std::filesystem::path script;
   std::shared_ptr<composition::LogSink> log_sink;  // default: a MemorySink (quiet)
+  // false: the result has no trajectory nor findlines calls, and the run holds nothing that
+  // grows with its length (engrais-sim: the files have them).
+  bool keep_history = true;
   // Front ends' hooks: add to the composed graph (the live view), attach to the built host before
   // it runs (a recorder, a pacer) and finish after it ran (close the recording).
   std::function<void(composition::GraphSpec&)> extend_graph;

@@ -26,6 +26,9 @@ struct MountError {
 struct SimulationParams {
   double physics_rate_hz = 200.0;    // >= 200
   double trajectory_rate_hz = 20.0;  // true-pose log
+  // false: trajectory() stays empty and a caller takes each sample as it comes
+  // (trajectory_fired()), so that a run of any length holds no growing log.
+  bool keep_trajectory = true;
   RobotParams robot;
   std::vector<LidarParams> lidars{front_lidar_params(), back_lidar_params()};
   MountError mount_error;
@@ -63,7 +66,11 @@ class Simulation {
   // The lidars' true mounts, mount errors included.
   const LidarParams& lidar(std::size_t i) const { return lidars_.at(i).params(); }
   std::size_t lidar_count() const { return lidars_.size(); }
+  // Every sample so far, unless keep_trajectory is false.
   const std::vector<TrajectorySample>& trajectory() const { return trajectory_; }
+  // Whether the last step() took a trajectory sample; the latest one (at construction, t = 0).
+  bool trajectory_fired() const { return sample_fired_; }
+  const TrajectorySample& last_trajectory_sample() const { return last_sample_; }
   // The scorer's, with the obstacle contacts: touching one fails the run.
   Score score() const;
   // What the obstacles occupy now (empty without obstacles).
@@ -89,6 +96,8 @@ class Simulation {
   bool status_fired_ = false;
   std::vector<std::size_t> fired_;
   std::vector<TrajectorySample> trajectory_;
+  TrajectorySample last_sample_;
+  bool sample_fired_ = false;
   ObstacleShapes shapes_;
   Footprint footprint_;
   std::vector<ObstacleContact> contacts_;

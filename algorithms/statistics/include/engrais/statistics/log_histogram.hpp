@@ -1,0 +1,62 @@
+// Percentiles of a stream too long to keep (a findlines time per scan over hours of driving):
+// counts in bins of equal ratio, so a percentile is known to within half a bin, relative, in a
+// memory fixed by the range and the resolution, not by the stream's length.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace engrais::statistics {
+
+class LogHistogram {
+ public:
+  // Bins of ratio (1 + resolution) from lo to hi (0 < lo < hi, resolution > 0); values below lo
+  // (zero and negatives included) count in the first bin, above hi in the last.
+  LogHistogram(double lo, double hi, double resolution)
+      : lo_(lo), log_ratio_(std::log1p(resolution)) {
+    if (!(lo > 0) || !(hi > lo) || !(resolution > 0) || !std::isfinite(hi)) {
+      throw std::invalid_argument("LogHistogram: needs 0 < lo < hi and resolution > 0");
+    }
+    counts_.assign(static_cast<std::size_t>(std::ceil(std::log(hi / lo) / log_ratio_)) + 1, 0);
+  }
+
+  void add(double value) {
+    std::size_t bin = 0;
+    if (value > lo_) {
+      const double b = std::floor(std::log(value / lo_) / log_ratio_);
+      bin = b >= static_cast<double>(counts_.size() - 1) ? counts_.size() - 1
+                                                         : static_cast<std::size_t>(b);
+    }
+    ++counts_[bin];
+    ++count_;
+  }
+
+  std::size_t count() const { return count_; }
+  std::size_t bins() const { return counts_.size(); }
+
+  // The geometric centre of the bin that holds the value of rank q * (count - 1) (q clamped to
+  // [0, 1]), which statistics::percentile would return to within half a bin; NaN when empty.
+  double percentile(double q) const {
+    if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
+    q = q < 0 ? 0 : (q > 1 ? 1 : q);
+    const auto rank = static_cast<std::size_t>(std::llround(q * static_cast<double>(count_ - 1)));
+    std::size_t seen = 0;
+    std::size_t bin = 0;
+    for (; bin + 1 < counts_.size(); ++bin) {
+      seen += counts_[bin];
+      if (seen > rank) break;
+    }
+    return lo_ * std::exp((static_cast<double>(bin) + 0.5) * log_ratio_);
+  }
+
+ private:
+  double lo_;
+  double log_ratio_;
+  std::vector<std::size_t> counts_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace engrais::statistics
