@@ -81,3 +81,22 @@ add_test(NAME engrais_launch
                  ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/engrais-launch ${ENGRAIS_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/engrais_launch)
 set_tests_properties(engrais_launch PROPERTIES LABELS integration TIMEOUT 90)
+
+# Fast DDS 2.9 (Debian's libfastrtps) frees its statistics reader with a size other than the one it
+# allocated, in its own code when a participant is deleted, which AddressSanitizer's
+# new-delete-type-mismatch check aborts on. The engrais-host processes these scripts start are
+# allowed it; every other check stays on, and the gtest suites keep this one too.
+if(ENGRAIS_SANITIZE MATCHES "address")
+  foreach(t split_navigation_plain split_navigation_skew split_navigation_outage dds_security engrais_launch)
+    if(TEST ${t})
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT_MODIFICATION
+                   "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
+    endif()
+  endforeach()
+  # The skewed clocks come from libfaketime, preloaded ahead of the ASan runtime, which ASan then
+  # refuses at start unless told not to check the order.
+  if(TEST split_navigation_skew)
+    set_property(TEST split_navigation_skew APPEND PROPERTY ENVIRONMENT_MODIFICATION
+                 "ASAN_OPTIONS=string_append::verify_asan_link_order=0")
+  endif()
+endif()

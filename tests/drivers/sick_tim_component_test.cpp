@@ -84,7 +84,8 @@ class ReplayServer {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
-      const std::size_t limit = at < hold_at_ ? hold_at_ : stream_.size();
+      // The hold may lie past the end (no hold): the last chunk stops at the stream's end.
+      const std::size_t limit = std::min(at < hold_at_ ? hold_at_ : stream_.size(), stream_.size());
       const std::size_t n = std::min(chunk, limit - at);
       if (::send(fd, stream_.data() + at, n, MSG_NOSIGNAL) <= 0) break;
       at += n;

@@ -27,3 +27,9 @@ add_test(NAME cyclone_interop
                  $<TARGET_FILE:cyclone_interop> ${ENGRAIS_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cyclone_interop_run)
 set_tests_properties(cyclone_interop PROPERTIES LABELS integration TIMEOUT 90)
+# As for the split scripts (tests/composition/CMakeLists.txt): Fast DDS 2.9's own mismatched
+# delete of its statistics reader when engrais-host deletes its participant.
+if(ENGRAIS_SANITIZE MATCHES "address")
+  set_property(TEST cyclone_interop APPEND PROPERTY ENVIRONMENT_MODIFICATION
+               "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
+endif()

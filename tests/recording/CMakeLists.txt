@@ -5,6 +5,12 @@ target_link_libraries(engrais_recording_tests PRIVATE engrais::recording engrais
   engrais_drivers GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_recording_tests PRIVATE ENGRAIS_SOURCE_TREE="${ENGRAIS_SOURCE_DIR}")
 gtest_discover_tests(engrais_recording_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS recording)
+# GCC 12 under AddressSanitizer reports the std::function inside libstdc++'s own std::regex states
+# as maybe used uninitialized (in <bits/regex_automaton.h>, not in this file); -Werror would make
+# that a broken asan build. The release build keeps the warning for this file too.
+if(ENGRAIS_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(ros2_definitions_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 # One recorded simulated run (20 s of engrais1) shared by the tests below.
 set(rec_dir ${CMAKE_CURRENT_BINARY_DIR}/sim_run)
