@@ -39,3 +39,14 @@ if(ENGRAIS_OPENSSL)
                    ${CMAKE_CURRENT_BINARY_DIR}/dds_security_navigation)
   set_tests_properties(dds_security_navigation PROPERTIES LABELS integration TIMEOUT 90)
 endif()
+
+# As for the split scripts (tests/composition/CMakeLists.txt): Fast DDS 2.9's own mismatched
+# delete of its statistics reader when engrais-host deletes its participant.
+if(ENGRAIS_SANITIZE MATCHES "address")
+  set_property(TEST cyclone_interop APPEND PROPERTY ENVIRONMENT_MODIFICATION
+               "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
+  if(TEST dds_security_navigation)
+    set_property(TEST dds_security_navigation APPEND PROPERTY ENVIRONMENT_MODIFICATION
+                 "ASAN_OPTIONS=string_append::new_delete_type_mismatch=0")
+  endif()
+endif()
