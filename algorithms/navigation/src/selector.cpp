@@ -116,14 +116,11 @@ void Selector::count_miss() {
   if (too_far) sel_.status = TrackStatus::Lost;
 }
 
-bool Selector::row_inside(const geometry::PointSet& points, double slope, double a,
-                          double b) const {
-  if (points.empty() || !(params_.init_interior_ratio > 0.0)) return false;
-  const double band = params_.init_interior_band;
-  const double norm = std::sqrt(slope * slope + 1.0);
-  const double lo = std::min(a, b), hi = std::max(a, b);
-  // Plants, not returns: a weed near a lidar gives ten times the returns of a row plant across
-  // the lane. Each occupied cell of a plant's size counts once.
+namespace {
+
+// Plants, not returns: a weed near a lidar gives ten times the returns of a row plant across the
+// lane. Each occupied cell of a plant's size counts once, at its centre.
+geometry::PointSet occupied_cells(const geometry::PointSet& points) {
   const double cell = 0.08;
   std::vector<std::pair<long, long>> cells;
   cells.reserve(points.size());
@@ -132,11 +129,25 @@ bool Selector::row_inside(const geometry::PointSet& points, double slope, double
       cells.emplace_back(std::lround(p.x / cell), std::lround(p.y / cell));
   std::sort(cells.begin(), cells.end());
   cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  geometry::PointSet out;
+  out.reserve(cells.size());
+  for (const auto& [cx, cy] : cells)
+    out.push_back({static_cast<double>(cx) * cell, static_cast<double>(cy) * cell, 1.0});
+  return out;
+}
+
+}  // namespace
+
+bool Selector::row_inside(const geometry::PointSet& plants, double slope, double a,
+                          double b) const {
+  if (plants.empty() || !(params_.init_interior_ratio > 0.0)) return false;
+  const double band = params_.init_interior_band;
+  const double norm = std::sqrt(slope * slope + 1.0);
+  const double lo = std::min(a, b), hi = std::max(a, b);
   std::size_t near_lo = 0, near_hi = 0;
   std::vector<double> inside;
-  for (const auto& [cx, cy] : cells) {
-    const double x = static_cast<double>(cx) * cell, y = static_cast<double>(cy) * cell;
-    const double across = (y - slope * x) / norm;
+  for (const auto& q : plants) {
+    const double across = (q.y - slope * q.x) / norm;
     if (std::abs(across - lo) <= band) ++near_lo;
     if (std::abs(across - hi) <= band) ++near_hi;
     if (across > lo + band && across < hi - band) inside.push_back(across);
@@ -185,6 +196,7 @@ void Selector::initialise(const geometry::LineList& c, const geometry::PointSet&
   std::optional<geometry::Line> best_left, best_right;
   double best = std::numeric_limits<double>::infinity();
   std::size_t straddling = 0, too_close = 0, bad_spacing = 0, not_parallel = 0, row_between = 0;
+  std::optional<geometry::PointSet> plants;
   for (std::size_t i = 0; i < c.size(); ++i)
     for (std::size_t j = i + 1; j < c.size(); ++j) {
       const auto& p = c[i];
@@ -207,7 +219,8 @@ void Selector::initialise(const geometry::LineList& c, const geometry::PointSet&
         ++bad_spacing;
         continue;
       }
-      if (row_inside(points, a, op, oq)) {
+      if (!plants) plants = occupied_cells(points);  // once a pair is otherwise a lane
+      if (row_inside(*plants, a, op, oq)) {
         ++row_between;
         continue;
       }

@@ -81,12 +81,12 @@ Blob measure(const std::vector<geometry::Point2>& members, geometry::Point2 sens
   if (norm > 0.0) ux /= norm, uy /= norm;
   double lo = 1e300, hi = -1e300, nearest = 1e300, range = 1e300;
   std::vector<double> acrosses, ranges;
+  acrosses.reserve(members.size()), ranges.reserve(members.size());
   for (const auto& q : members) {
-    const double across = -uy * (q.x - sensor.x) + ux * (q.y - sensor.y);
-    lo = std::min(lo, across), hi = std::max(hi, across);
-    nearest = std::min(nearest, direction * q.x - p.body_end);
+    acrosses.push_back(-uy * (q.x - sensor.x) + ux * (q.y - sensor.y));
     ranges.push_back(std::hypot(q.x - sensor.x, q.y - sensor.y));
-    acrosses.push_back(across);
+    lo = std::min(lo, acrosses.back()), hi = std::max(hi, acrosses.back());
+    nearest = std::min(nearest, direction * q.x - p.body_end);
     range = std::min(range, ranges.back());
   }
   // Half a beam's footprint: the outermost returns lie on average that far inside the thing's

@@ -128,8 +128,9 @@ class Selector {
  private:
   void initialise(const geometry::LineList& candidates, const geometry::PointSet& points);
   // Whether a row lies between the lines at offsets `a` and `b` along slope `slope`
-  // (init_interior_band, _ratio, _contrast).
-  bool row_inside(const geometry::PointSet& points, double slope, double a, double b) const;
+  // (init_interior_band, _ratio, _contrast); `plants`: the period's points, one per occupied
+  // plant-sized cell.
+  bool row_inside(const geometry::PointSet& plants, double slope, double a, double b) const;
   void apply_motion(const Motion& motion);
   void count_miss();
   void track(const geometry::LineList& candidates);
