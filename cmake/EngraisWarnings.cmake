@@ -8,6 +8,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(ENGRAIS_WERROR)
   target_compile_options(engrais_warnings INTERFACE -Werror)
+  # Boost.Asio (the Foxglove server) uses std::atomic_thread_fence, which ThreadSanitizer does not
+  # model; GCC 12 says so with -Wtsan. The warning stays visible in a thread-sanitized build but does
+  # not break it: the code is third-party, and a race report through such a fence would need a look.
+  if(ENGRAIS_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+     AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+    target_compile_options(engrais_warnings INTERFACE -Wno-error=tsan)
+  endif()
 endif()
 
 if(ENGRAIS_SANITIZE)
