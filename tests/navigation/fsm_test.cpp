@@ -547,9 +547,21 @@ TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
   const auto aligned = rows_at(0.02);
   out = d.step(initialising, std::nullopt, std::nullopt, &aligned);
   EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
+  // With the rows' direction in view, a lone weed in the wheels' path does not hold the robot
+  // (it would for good: weeds do not move), a row running under a wheel does.
+  auto weed_ahead = aligned;
+  weed_ahead.push_back({0.5, 0.1, 1.0});
+  out = d.step(initialising, std::nullopt, std::nullopt, &weed_ahead);
+  EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
+  auto row_under_a_wheel = aligned;
+  for (double along = 0.5; along <= 2.5; along += 0.4)
+    row_under_a_wheel.push_back({along, 0.3, 1.0});
+  out = d.step(initialising, std::nullopt, std::nullopt, &row_under_a_wheel);
+  EXPECT_EQ(out.command.left, 0.0);
+  EXPECT_NE(out.reason.find("in the wheels' path"), std::string::npos) << out.reason;
   // At most approach_distance in all (measured wheel speeds count the distance).
   const nav::WheelSpeeds creeping{p.approach_speed, p.approach_speed};
-  int moving = 0;
+  int moving = 2;  // the two periods above that crept (rows aligned, a lone weed ahead)
   for (int i = 0; i < 400; ++i) {
     out = d.step(initialising, creeping, std::nullopt, &far_plants);
     if (out.command.left > 0.0) ++moving;

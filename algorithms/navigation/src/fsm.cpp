@@ -205,8 +205,8 @@ void StateMachine::approach(double time, const Selection& sel,
   // metre, which takes it out of a narrow lane before it has found it. The rows' direction
   // comes from the plants themselves: the lines the selector sees before it has a lane are as
   // often weed lines or lines across the rows, sparse rows giving a few plants per line.
-  if (const auto heading = row_direction(*points_, params_.row_direction);
-      heading && std::abs(*heading) > params_.entry_heading) {
+  const auto heading = row_direction(*points_, params_.row_direction);
+  if (heading && std::abs(*heading) > params_.entry_heading) {
     if (const auto r = nearest_within(*points_, params_.entry_keepout)) {
       out.reason += fmt("; a plant %.2f m away, within reach of a spin: not turning", *r);
       return;
@@ -215,7 +215,9 @@ void StateMachine::approach(double time, const Selection& sel,
     out.reason += fmt("; turning along the rows in view (%.1f deg)", *heading * kDeg);
     return;
   }
-  if (const auto d = nearest_in_path(*points_, +1, params_.path)) {
+  // With the rows' direction seen, only a plant of a row holds the robot: a lone weed before
+  // the rows, where no crop row runs under the wheels, would hold it for good (weeds do not move).
+  if (const auto d = nearest_in_path(*points_, +1, params_.path, heading)) {
     out.reason += fmt("; a plant %.2f m ahead in the wheels' path: not creeping on", *d);
     return;
   }
