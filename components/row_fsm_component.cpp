@@ -40,6 +40,8 @@ navigation::LaneGuidanceParams read_guidance(const Parameters& p) {
   c.near = cl.get<double>("near", c.near);
   c.far = cl.get<double>("far", c.far);
   c.band = cl.get<double>("band", c.band);
+  c.reach_inside = cl.get<double>("reach_inside", c.reach_inside);
+  cl.check(c.reach_inside >= 0, "reach_inside", "must be >= 0 (m)");
   c.wheel_outer = cl.get<double>("wheel_outer", c.wheel_outer);
   c.margin = cl.get<double>("margin", c.margin);
   c.max_shift = cl.get<double>("max_shift", c.max_shift);

@@ -88,6 +88,33 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
   EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
 }
 
+TEST(Navigator, InANarrowLaneAPlantBeyondTheRowBandStillCountsNearAWheel) {
+  // Rows 1.0 m apart: a centred wheel's outer edge (0.35 m) is 0.15 m from each row, and the
+  // band that counts as a row is 0.125 m. A left-row plant 0.16 m into the lane, 0.01 m from
+  // that edge, lies beyond the band: it still moves the target right, by max_shift.
+  engrais::geometry::LineList narrow;
+  for (double b : {1.5, 0.5, -0.5, -1.5}) narrow.push_back(line(0.0, b, 0.2, 3.0, 20));
+  const engrais::geometry::PointSet plants{{0.6, 0.34}, {0.8, -0.5}, {1.0, 0.5}};
+  const auto ratio_with = [&](double reach_inside) {
+    auto p = params();
+    p.clearance.reach_inside = reach_inside;
+    nav::Navigator n(p);
+    nav::NavOutput out;
+    double t = 0;
+    for (int i = 0; i < 40; ++i) {
+      n.add_lines(nav::LidarId::Front, t, narrow, i >= 12 ? plants : engrais::geometry::PointSet{});
+      out = n.step(t += 0.25);
+    }
+    EXPECT_EQ(out.nav.state, "Forward");
+    return out.nav.ratio.value_or(NAN);
+  };
+  const double shift = params().clearance.max_shift;
+  // The whole shift, to within the estimate's few millimetres (see the test above).
+  EXPECT_LT(ratio_with(0.05), (0.5 - shift + 0.005) / (0.5 + shift - 0.005) - 1.0);
+  // Counted only down to the wheel's edge (0.15 m into the lane): nothing moves.
+  EXPECT_NEAR(ratio_with(0.0), 0.0, 0.02);
+}
+
 TEST(Navigator, RatioGainScalesAndSaturatesTheLaneRatio) {
   // Rows seen 0.1 m to the right of where a centred robot sees them.
   engrais::geometry::LineList off;

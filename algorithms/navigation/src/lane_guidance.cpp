@@ -8,9 +8,9 @@ namespace engrais::navigation {
 
 LaneGuidance::LaneGuidance(LaneGuidanceParams params) : params_(params) {
   if (!(params_.ratio_gain > 0.0) || !(params_.clearance.gain > 0.0) ||
-      !(params_.clearance.gain <= 1.0))
+      !(params_.clearance.gain <= 1.0) || !(params_.clearance.reach_inside >= 0.0))
     throw std::invalid_argument(
-        "lane guidance: ratio_gain must be positive, clearance gain in (0, 1]");
+        "lane guidance: ratio_gain must be positive, clearance gain in (0, 1], reach_inside >= 0");
 }
 
 std::optional<double> LaneGuidance::clearance_shift(const Selection& sel, double centre,
@@ -21,8 +21,10 @@ std::optional<double> LaneGuidance::clearance_shift(const Selection& sel, double
   const double half_d = 0.5 * sel.row_spacing;
   const double ca = std::cos(angle), sa = std::sin(angle);
   // A plant counts as a row's within `band` of its line, and at most a quarter of the half
-  // spacing: in a narrow lane a wider band takes the weeds between the rows for crops.
+  // spacing: in a narrow lane a wider band takes the weeds between the rows for crops. Inside
+  // the row it counts down to reach_inside within a centred wheel's edge (see the params).
   const double band = std::min(c.band, 0.25 * half_d);
+  const double inner = std::max(band, half_d - (c.wheel_outer - c.reach_inside));
   double inner_left = half_d + band, inner_right = -half_d - band;
   bool left = false, right = false;
   for (const auto& p : points) {
@@ -30,10 +32,10 @@ std::optional<double> LaneGuidance::clearance_shift(const Selection& sel, double
     const double along = motion * (ca * p.x + sa * p.y);
     const double across = -sa * p.x + ca * p.y - centre;
     if (along < c.near || along > c.far) continue;
-    if (std::abs(across - half_d) <= band) {
+    if (across - half_d <= band && half_d - across <= inner) {
       inner_left = std::min(inner_left, across);
       left = true;
-    } else if (std::abs(across + half_d) <= band) {
+    } else if (-across - half_d <= band && half_d + across <= inner) {
       inner_right = std::max(inner_right, across);
       right = true;
     }

@@ -22,14 +22,20 @@ namespace engrais::navigation {
 // wheels 0.05 m in the worst case; on wide lanes (engrais1, engrais3) nothing moves.
 struct ClearanceParams {
   bool enabled = true;
-  double near = 0.5;          // m ahead of the robot centre
-  double far = 1.8;           // m
-  double band = 0.2;          // m, half-width around a lane row that counts as that row
-  double wheel_outer = 0.35;  // m, track / 2 + wheel width / 2
-  double margin = 0.10;       // m wanted between a wheel's outer edge and a plant centre (at
-                              // most half the free space of a centred wheel, see update())
-  double max_shift = 0.03;    // m
-  double gain = 0.3;          // low-pass weight of a new shift per period, (0, 1]
+  double near = 0.5;  // m ahead of the robot centre
+  double far = 1.8;   // m
+  double band = 0.2;  // m, half-width around a lane row that counts as that row
+  // A plant counts as its side's however far it stands inside the row, as long as it is at most
+  // this far inside a centred wheel's outer edge: in a narrow lane the innermost plants, the
+  // ones a wheel can touch, stand beyond the row's band (scatter, the stem's radius, the
+  // estimate's own error), and a band wide enough to hold them would take the weeds between the
+  // rows of a wider lane for crops.
+  double reach_inside = 0.05;  // m
+  double wheel_outer = 0.35;   // m, track / 2 + wheel width / 2
+  double margin = 0.10;        // m wanted between a wheel's outer edge and a plant centre (at
+                               // most half the free space of a centred wheel, see update())
+  double max_shift = 0.03;     // m
+  double gain = 0.3;           // low-pass weight of a new shift per period, (0, 1]
 };
 
 struct LaneGuidanceParams {
