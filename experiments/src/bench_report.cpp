@@ -19,6 +19,7 @@ namespace engrais::experiments {
 
 namespace {
 
+using report_text::csv_exact;
 using report_text::csv_number;
 using report_text::csv_text;
 using report_text::fmt;
@@ -126,8 +127,8 @@ std::string runs_csv(const std::vector<RunRecord>& records) {
            std::to_string(r->findlines_calls) + "," + csv_number(r->points_per_scan) + "," +
            csv_number(r->points_first500) + "," + csv_number(r->sim_time_s) + "," +
            csv_text(r->final_state) + "," + csv_text(r->error) + "," + csv_text(r->final_reason) +
-           "," + csv_number(r->distance_m) + "," + csv_number(r->start.x) + "," +
-           csv_number(r->start.y) + "," + csv_number(r->start.yaw) + "," +
+           "," + csv_number(r->distance_m) + "," + csv_exact(r->start.x) + "," +
+           csv_exact(r->start.y) + "," + csv_exact(r->start.yaw) + "," +
            csv_number(r->time_mean_ms) + "," + csv_number(r->time_median_ms) + "," +
            csv_number(r->time_p99_ms) + "," + csv_number(r->time_first500_mean_ms) + "," +
            csv_number(r->time_per_100_points_ms) + "," + csv_number(r->wall_time_s) + "\n";

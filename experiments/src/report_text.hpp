@@ -29,6 +29,13 @@ inline std::string csv_number(double v) {
   return std::isfinite(v) ? fmt("%.9g", v) : std::string();
 }
 
+// Every digit a double needs to read back the same: a start pose written so that
+// `engrais-sim --start X,Y,YAW` repeats the run bit for bit (nine digits start another run,
+// and a closed loop on a field soon parts from it).
+inline std::string csv_exact(double v) {
+  return std::isfinite(v) ? fmt("%.17g", v) : std::string();
+}
+
 inline std::string csv_text(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";

@@ -13,6 +13,7 @@
 namespace engrais::experiments {
 namespace {
 
+using report_text::csv_exact;
 using report_text::csv_number;
 using report_text::csv_text;
 using report_text::fmt;
@@ -154,8 +155,8 @@ std::string stress_runs_csv(const std::vector<RunRecord>& records,
       << (r->success ? 1 : 0) << ',' << r->crops_crushed << ',' << csv_text(crushed) << ','
       << r->lanes_driven << ',' << lanes_to_drive(*r) << ',' << r->lane_count << ','
       << csv_number(r->distance_m) << ',' << csv_number(xtrack_rms(*r)) << ',' << r->mse_samples
-      << ',' << csv_number(r->start.x) << ',' << csv_number(r->start.y) << ','
-      << csv_number(r->start.yaw) << ',' << csv_number(r->start_along) << ','
+      << ',' << csv_exact(r->start.x) << ',' << csv_exact(r->start.y) << ','
+      << csv_exact(r->start.yaw) << ',' << csv_number(r->start_along) << ','
       << csv_number(r->start_offset) << ',' << csv_number(r->start_yaw) << ','
       << csv_text(r->final_state) << ',' << csv_text(r->final_reason) << ','
       << csv_number(r->final_pose.x) << ',' << csv_number(r->final_pose.y) << ','
