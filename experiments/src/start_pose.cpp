@@ -46,10 +46,34 @@ StartPose draw_start_pose(const sim::Field& field, std::uint64_t seed, const Sta
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
   const double m = max_start_offset(field, bounds);
-  const double along = uniform(-bounds.before, 0.0);
-  const double offset = uniform(-m, m);
-  const double yaw = uniform(-bounds.yaw, bounds.yaw);
-  return start_pose_in(field, along, offset, yaw);
+  StartPose pose;
+  for (int draw = 0; draw < std::max(bounds.max_draws, 1); ++draw) {
+    const double along = uniform(-bounds.before, 0.0);
+    const double offset = uniform(-m, m);
+    const double yaw = uniform(-bounds.yaw, bounds.yaw);
+    pose = start_pose_in(field, along, offset, yaw);
+    if (!wheel_on_a_crop(field, pose.pose, bounds)) break;
+  }
+  return pose;
+}
+
+bool wheel_on_a_crop(const sim::Field& field, const geometry::Pose2& pose,
+                     const StartBounds& bounds) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double half_w = 0.5 * bounds.wheel_width;
+  const double wheel_centre = bounds.wheel_edge - half_w;
+  for (const auto& p : field.plants) {
+    if (p.kind != sim::PlantKind::crop) continue;
+    const double dx = p.x - pose.x, dy = p.y - pose.y;
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+    const double reach = p.radius + bounds.plant_clearance;
+    for (const double side : {-wheel_centre, wheel_centre}) {
+      const double qx = std::max(std::abs(lx) - bounds.wheel_half_length, 0.0);
+      const double qy = std::max(std::abs(ly - side) - half_w, 0.0);
+      if (qx * qx + qy * qy < reach * reach) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace engrais::experiments

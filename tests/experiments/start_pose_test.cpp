@@ -75,3 +75,20 @@ TEST(StartPose, OnABentLaneTheOffsetIsAcrossTheLane) {
     EXPECT_LE(std::abs(s.offset), p.row_spacing / 2 - 0.40 + 1e-9);
   }
 }
+
+TEST(StartPose, NeverPutsAWheelOnACrop) {
+  // engrais2's plants stand up to 0.10 m inside their row lines, and a start 0.10 m off centre
+  // leaves a wheel's edge 0.05 m from the line: clear of the line, not always of its plants.
+  const es::Field f = es::load_field("engrais2", ex::bench_fields_dir());
+  ex::StartBounds once;
+  once.max_draws = 1;
+  int on_a_crop_at_first_draw = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    EXPECT_FALSE(ex::wheel_on_a_crop(f, ex::draw_start_pose(f, seed).pose)) << seed;
+    if (ex::wheel_on_a_crop(f, ex::draw_start_pose(f, seed, once).pose)) ++on_a_crop_at_first_draw;
+  }
+  EXPECT_GT(on_a_crop_at_first_draw, 0);  // the redraw is needed
+  // A start that touches a stem is one: a wheel's strip over the first plant of a row.
+  const auto& first = f.plants.front();
+  EXPECT_TRUE(ex::wheel_on_a_crop(f, {first.x, first.y - 0.275, 0.0}));
+}

@@ -15,6 +15,13 @@ struct StartBounds {
   double yaw = 0.35;           // rad: either way from the lane's heading
   double wheel_edge = 0.35;    // m: the wheels' outer edge from the robot centre
   double wheel_margin = 0.05;  // m: kept between a wheel edge and a row line
+  // The wheels' contact strips (the simulated robot's): a start is redrawn while a crop's stem
+  // lies within plant_clearance of one. Scattered plants stand inside their row line, so a pose
+  // clear of the lines can still put a wheel on a plant (a crushed crop before the first move).
+  double wheel_half_length = 0.22;  // m
+  double wheel_width = 0.15;        // m
+  double plant_clearance = 0.02;    // m
+  int max_draws = 100;
 };
 
 // A start relative to lane 0 at its first plants (its centre line's point and heading there):
@@ -38,8 +45,13 @@ double max_start_offset(const sim::Field& field, const StartBounds& bounds = {})
 
 // along uniform in [-before, 0], offset in [-max, +max], yaw in [-yaw, +yaw], from a generator
 // seeded by the run's seed and the field's name (two fields with the same run seed get different
-// starts).
+// starts); drawn again from the same generator while a wheel would stand on a crop (max_draws at
+// most, then the last draw).
 StartPose draw_start_pose(const sim::Field& field, std::uint64_t seed,
                           const StartBounds& bounds = {});
+
+// Whether a crop's stem lies within bounds.plant_clearance of a wheel's contact strip at `pose`.
+bool wheel_on_a_crop(const sim::Field& field, const geometry::Pose2& pose,
+                     const StartBounds& bounds = {});
 
 }  // namespace engrais::experiments
