@@ -5,4 +5,11 @@ target_link_libraries(closed_loop_test PRIVATE engrais_experiments engrais_compo
 target_compile_definitions(closed_loop_test PRIVATE
   ENGRAIS_FIELDS_DIR="${PROJECT_SOURCE_DIR}/launch_cfg/fields"
   ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg")
-gtest_discover_tests(closed_loop_test PROPERTIES TIMEOUT 300 LABELS closed_loop)
+# A closed-loop test simulates minutes of driving as fast as the CPU allows; a sanitizer build
+# runs it several times slower (ThreadSanitizer most: the Ruby run below 300 s in release took
+# longer than 300 s under it on a loaded 2-core machine), so those builds give it longer.
+set(closed_loop_timeout 300)
+if(ENGRAIS_SANITIZE)
+  set(closed_loop_timeout 1200)
+endif()
+gtest_discover_tests(closed_loop_test PROPERTIES TIMEOUT ${closed_loop_timeout} LABELS closed_loop)
