@@ -181,6 +181,22 @@ TEST(Selector, RefinesTheRowSpacingWhileTracking) {
   EXPECT_NEAR(fixed.selection().row_spacing, 1.2, 1e-9);
 }
 
+TEST(Selector, RefinesTheSpacingFromTheRowsWhereTheyAreSeenNotTheirExtrapolations) {
+  // Rows 1.0 m apart seen only 2-4 m ahead (before the first plants, or at a row end), each fit
+  // with a slope a few hundredths of a radian off, the outer ones one way and the inner ones the
+  // other: extrapolated to the robot along their own slopes they fit a spacing of 1.04 m (1.03
+  // learnt).
+  const double xc = 3.0;
+  const auto seen = [&](double slope, double y) {
+    return line(slope, y - slope * xc, 2.0, 4.0, 30);
+  };
+  const engrais::geometry::LineList far_rows{seen(-0.03, 1.5), seen(0.03, 0.5), seen(-0.03, -0.5),
+                                             seen(0.03, -1.5)};
+  auto s = initialised(1.0);
+  for (int i = 0; i < 200; ++i) s.update(far_rows);
+  EXPECT_NEAR(s.selection().row_spacing, 1.0, 0.01);
+}
+
 TEST(Selector, ALoneLineThatMovesTheLaneByHalfASpacingIsHeldOff) {
   auto s = initialised();
   // A row-end stub while spinning: one short line 0.55 m from where slot 0's row is.

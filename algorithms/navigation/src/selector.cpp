@@ -447,7 +447,14 @@ void Selector::reject_inconsistent() {
 
 void Selector::refine_spacing() {
   if (!params_.refine_spacing || sel_.found_count < 2 || !(sel_.row_spacing > 0.0)) return;
-  // Weighted least squares of offset_i = c + place_i d over the found slots.
+  // Weighted least squares of offset_i = c + place_i d over the found slots. Each row's offset
+  // is taken through its own segment's centre along the field's direction: extrapolated to the
+  // robot along its own slope, a row seen only metres ahead (before the first plants, at a row
+  // end) carries a few hundredths of a radian of slope error into centimetres of offset, and the
+  // spacing learnt from such rows misplaces every lane centre drawn from it.
+  const auto angle = field_angle(sel_);
+  if (!angle) return;
+  const double field_slope = std::tan(*angle);
   const double half = static_cast<double>(sel_.lines.size()) / 2.0 - 0.5;
   double sw = 0.0, sp = 0.0, so = 0.0, spp = 0.0, spo = 0.0;
   for (std::size_t i = 0; i < sel_.lines.size(); ++i) {
@@ -455,7 +462,7 @@ void Selector::refine_spacing() {
     if (!s.found) continue;
     const double w = offset_weight(s.line);
     const double place = half - static_cast<double>(i);
-    const double o = s.line.perpendicular_offset();
+    const double o = offset_with_slope(s.line, field_slope);
     sw += w;
     sp += w * place;
     so += w * o;
