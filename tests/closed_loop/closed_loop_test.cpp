@@ -53,7 +53,9 @@ TEST(ClosedLoop, Engrais2WithRgoppniSeed14FollowsTheTrueLaneCentre) {
 // Once steered into a row where it ends ahead of the robot: a line through its last stems and a
 // weed restarted the lane filter.
 TEST(ClosedLoop, Engrais4WithRubySeed4KeepsOutOfTheEndingRow) {
-  expect_clean_drive("engrais4", "ruby", 4, 4.2e-4);  // measured 2.8e-4 (realistic world)
+  // Measured 4.5e-4 in the realistic world (2.8e-4 before the wheel clearance counted the
+  // plants standing inside their rows: the robot now keeps off them, away from the centre line).
+  expect_clean_drive("engrais4", "ruby", 4, 6.7e-4);
 }
 
 TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {

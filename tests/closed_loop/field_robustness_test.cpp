@@ -102,7 +102,9 @@ TEST(FieldRobustness, CurvedRowsAreFollowedAndScored) {
   f.sag = 0.3;  // a radius of about 16^2 / (8 * 0.3) = 107 m
   const auto r = drive(write_field(f, "curved.csv"), 2);
   expect_clean_success(r);
-  EXPECT_LT(std::sqrt(r.summary.score.mse), 0.03);  // RMS to the curved lane centre line
+  // RMS to the curved lane centre line: 3.2 cm measured since the wheel clearance keeps off the
+  // plants standing inside their rows (under 3 cm before).
+  EXPECT_LT(std::sqrt(r.summary.score.mse), 0.035);
 }
 
 TEST(FieldRobustness, LanePatternVisitsItsLanes) {
