@@ -1,6 +1,7 @@
 // engrais::RowSelector: the line sets (and optionally points) of both lidars fused in the robot
-// frame over each control period (seed 5.1), then row selection and prediction (seed 3.1-3.2);
-// publishes the selection at the close of every period for the row FSM.
+// frame over each control period (docs/design/navigation.md, section 1), then row selection and
+// prediction (sections 2-3); publishes the selection at the close of every period for the row
+// FSM.
 #include <chrono>
 #include <cmath>
 #include <utility>

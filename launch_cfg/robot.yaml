@@ -1,9 +1,10 @@
-# The real robot (seed 6.2, fig. 6.3): one graph spread over six hosts. Start each board with
+# The real robot (docs/design/navigation.md, section 6): one graph spread over six hosts.
+# Start each board with
 #   engrais-host --graph launch_cfg/robot.yaml --host <rasp1|rasp2|rasp3|rasp4|central|pc>
 #
-# Boards (seed table 6.1): rasp1 192.168.10.101 (right wheel), rasp2 .102 (left wheel),
-# rasp3 .103 (back lidar .111), rasp4 .104 (front lidar .112), central = the Jetson TX2 .105 or
-# the PC .110 (navigation, heartbeat, mode mixer), pc .110 (teleoperation).
+# Boards (docs/design/navigation.md, section 6): rasp1 192.168.10.101 (right wheel), rasp2 .102
+# (left wheel), rasp3 .103 (back lidar .111), rasp4 .104 (front lidar .112), central = the Jetson
+# TX2 .105 or the PC .110 (navigation, heartbeat, mode mixer), pc .110 (teleoperation).
 #
 # Topic plan
 #   lidar -> /back|front/scan -> LidarFilter -> /back|front/points -> Findlines -> /back|front/lines
@@ -61,12 +62,12 @@ components:
     host: rasp1
     parameters:
       wheel: right
-      # Clockwise is seen from the back of the wheel (seed fig. 6.5). If that is the inner side,
-      # forward is counter-clockwise on the right and clockwise on the left. CHECK ON THE ROBOT
-      # with the wheels lifted before the first run.
+      # Clockwise is seen from behind the wheel (docs/design/navigation.md, section 6). If that
+      # is the inner side, forward is counter-clockwise on the right and clockwise on the left.
+      # CHECK ON THE ROBOT with the wheels lifted before the first run.
       forward_is_clockwise: false
       device: /dev/ttyUSB0
-      baud: 115200          # CHECK: the seed does not state the Ez-Wheel's baud rate
+      baud: 115200          # CHECK: the Ez-Wheel's baud rate is not documented in this project
       max_speed: 0.7        # m/s rim speed
       send_period: 0.02     # zero-order hold; the wheel needs a command at least every 0.1 s
       poll_period: 0.25     # velocity, battery and wheel structure
@@ -113,7 +114,8 @@ components:
     parameters:
       algorithm: rgop
       diagnostics_period: 1.0  # findlines time against its budget, on /diagnostics
-      # Loop on each scan until 70 % of the period has elapsed (seed 6.2); TiM at 15 Hz.
+      # Loop on each scan until 70 % of the period has elapsed (docs/design/findlines.md, section
+      # 8); TiM at 15 Hz.
       repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
     remap: {points: /back/points, lines: /back/lines}
 

@@ -1,5 +1,6 @@
-// Alpha-expansion on eq. 2.1. The original "expansion" was a greedy nearest-line labelling that
-// ignored the smoothness term; these tests check the real one.
+// Alpha-expansion on the energy of equation (1) (docs/design/findlines.md). The original
+// "expansion" was a greedy nearest-line labelling that ignored the smoothness term; these tests
+// check the real one.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -50,9 +50,10 @@ TEST(LineFit, NeverNaNOnRandomSmallSets) {
 }
 
 TEST(LineFit, OrthogonalFitIsUnbiasedOnASteepLineWhereOrdinaryIsNot) {
-  // Points of y = 2x + 1 offset by +-15 cm across the line, the error eq. 2.3 measures; on this
-  // steep line that is mostly an error in x, which attenuates the slope of y regressed on x
-  // (to 1.87 here) while the total least squares recovers the line exactly.
+  // Points of y = 2x + 1 offset by +-15 cm across the line, the error equation (3) of
+  // docs/design/findlines.md measures; on this steep line that is mostly an error in x, which
+  // attenuates the slope of y regressed on x (to 1.87 here) while the total least squares recovers
+  // the line exactly.
   PointSet pts;
   const double nx = -2.0 / std::sqrt(5.0), ny = 1.0 / std::sqrt(5.0);
   for (int i = 0; i < 20; ++i) {

@@ -1,4 +1,5 @@
-// The loop shared by the six algorithms, configured by a Variant. Internal.
+// The loop shared by the six energy methods (docs/design/findlines.md, sections 3-6),
+// configured by a Variant. Internal.
 #pragma once
 
 #include <cmath>
@@ -30,9 +31,9 @@ struct Variant {
   bool split_sides = false;    // positive / negative sampling (rgoppn, rgoppni)
   bool shared_points = false;  // points are never consumed (rgoppni)
   Selection selection = Selection::kFitness;
-  // Pearl's step 3: the procedure ends at the first iteration that does not lower
-  // the energy; Ruby "in every other way behaves just like Pearl". The genetic variants
-  // (algorithm 1) restore the best configuration and go on to max_iterations.
+  // Pearl ends at the first iteration that does not lower the energy, and Ruby behaves as Pearl
+  // (docs/design/findlines.md, sections 3 and 4); the genetic variants (section 5) restore the
+  // best configuration and go on to max_iterations.
   bool stop_when_no_decrease = false;
 };
 

@@ -1,7 +1,7 @@
-// Labelling of points to lines by the energy of eq. 2.1:
+// Labelling of points to lines by the energy of equation (1) of docs/design/findlines.md:
 //   E = sum_p D_p(L(p)) + sum_{(p,q) in N} w_pq [L(p) != L(q)]        (Potts smoothness)
 // with D_p(line) = perpendicular distance when it is below outlier_distance (a point farther than
-// that may not take the line: the seed's threshold, kept as a hard constraint) and
+// that may not take the line: the method's outlier threshold, kept as a hard constraint) and
 // D_p(L_empty) = outlier_penalty. L_empty is a label like any other.
 #pragma once
 

@@ -1,6 +1,6 @@
-// The neighbourhood N of eq. 2.1: the symmetric k-nearest-neighbour graph (Euclidean), each edge
-// weighted w_pq = lambda * exp(-|p - q|^2 / zeta^2). Restricting the pair penalty to N keeps it
-// O(n k) instead of all pairs' O(n^2).
+// The neighbourhood N of the energy (docs/design/findlines.md, section 2): the symmetric
+// k-nearest-neighbour graph (Euclidean), each edge weighted w_pq = lambda * exp(-|p - q|^2 /
+// zeta^2). Restricting the pair penalty to N keeps it O(n k) instead of all pairs' O(n^2).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
-// The real robot's mode (seed section 6.2): findlines runs again and again on the same scan until
-// a fraction of the scan period is used, and every run's lines are published.
+// The real robot's mode (docs/design/findlines.md, section 8): findlines runs again and again on
+// the same scan until a fraction of the scan period is used, and every run's lines are published.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +16,7 @@ using NanosecondClock = std::function<std::int64_t()>;
 
 struct RepeatOptions {
   std::int64_t period_ns = 25'000'000;  // 40 Hz scans
-  double budget_fraction = 0.7;         // the code's 70 % (READ_ME.pdf says 80 %)
+  double budget_fraction = 0.7;         // the original code's 70 %
   std::size_t max_runs = 1000;          // bound in case the clock does not advance
 
   void validate() const;  // throws std::invalid_argument naming the field
