@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(ENGRAIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENGRAIS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ENGRAIS_BUILD_FUZZ "Build the libFuzzer targets (clang only; the fuzz preset)" OFF)
+option(ENGRAIS_WITH_PCL "Use PCL when found (findlines' pcl-ransac, the PCL benchmarks)" ON)
 set(ENGRAIS_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 
 include(GNUInstallDirs)

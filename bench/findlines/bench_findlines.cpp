@@ -1,5 +1,5 @@
-// Time per scan and accuracy of the six findlines algorithms and PCL's sequential RANSAC on the
-// same scans of the four paper fields. Counters: median_us / p99_us per scan (thread CPU time),
+// Time per scan and accuracy of the findlines algorithms (the six and, with PCL, pcl-ransac) on
+// the same scans of the four paper fields. Counters: median_us / p99_us per scan (thread CPU time),
 // points (input after clustering), top10_median_us / top10_points (the tenth of the scans with
 // the most points), max_points, recall (lane_recall: of the nearest visible row on each side) /
 // precision of the true rows (intercept within 5 cm, angle within 2 deg), icpt_err_cm (mean
@@ -17,9 +17,8 @@
 #include <numbers>
 #include <string>
 
-#include "engrais/findlines/clustering.hpp"
 #include "engrais/findlines/line_extractor.hpp"
-#include "pcl_baseline.hpp"
+#include "engrais/findlines/pcl_ransac.hpp"
 #include "scenarios.hpp"
 
 namespace {
@@ -117,8 +116,8 @@ void run(benchmark::State& state, const std::function<Runner()>& make,
     points += static_cast<double>(r.input_points);
   }
   std::sort(us.begin(), us.end());
-  // The largest scans: how the time grows with the number of points (the seed argues Pearl and
-  // Ruby grow super-linearly), and the figure for the biggest inputs.
+  // The largest scans: how the time grows with the number of points (the original's measurements
+  // suggested Pearl and Ruby grow super-linearly), and the figure for the biggest inputs.
   std::sort(by_points.begin(), by_points.end());
   const std::size_t top = std::max<std::size_t>(by_points.size() / 10, 1);
   std::vector<double> top_us;
@@ -142,18 +141,6 @@ void run(benchmark::State& state, const std::function<Runner()>& make,
   state.counters["digest"] = static_cast<double>(digest.hash);
 }
 
-// The algorithms push returns by pi/4 r_stem to the stem centre; PCL gets the same points so
-// that its accuracy is comparable.
-engrais::geometry::PointSet corrected(const engrais::geometry::PointSet& in, bool cluster) {
-  const double push = std::numbers::pi / 4 * engrais::findlines::Params{}.stem_radius;
-  engrais::geometry::PointSet out;
-  for (const auto& p : in) {
-    const double k = 1.0 + push / std::hypot(p.x, p.y);
-    out.push_back({p.x * k, p.y * k, p.weight});
-  }
-  return cluster ? engrais::findlines::cluster_center_of_mass(out, 0.10) : out;
-}
-
 // One benchmark over a scan set; every scan is one timed call. The set is rendered on first use,
 // so a filter that leaves out the dense field does not pay for it.
 void register_bench(const std::string& label, std::function<Runner()> make, ScanSet scans,
@@ -171,16 +158,6 @@ std::function<Runner()> extractor(std::string_view name, const engrais::findline
     auto back = std::shared_ptr(engrais::findlines::make_line_extractor(name, params, 2));
     return Runner([front, back](const ScanCase& c) {
       return (c.lidar == 0 ? front : back)->extract(c.points);
-    });
-  };
-}
-
-std::function<Runner()> pcl_ransac(bool cluster) {
-  return [cluster] {
-    return Runner([cluster](const ScanCase& c) {
-      engrais::findlines::bench::RansacOptions opt;
-      opt.min_inliers = cluster ? 4 : 8;
-      return engrais::findlines::bench::pcl_sequential_ransac(corrected(c.points, cluster), opt);
     });
   };
 }
@@ -204,13 +181,20 @@ int main(int argc, char** argv) {
   for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
     register_bench(std::string(name) + "+greedy", extractor(name, greedy), scans, scan_count);
   }
-  register_bench("pcl-ransac", pcl_ransac(false), scans, scan_count);
-  register_bench("pcl-ransac-clustered", pcl_ransac(true), scans, scan_count);
+  // pcl-ransac on the one-point variants' clusters (its default fits the raw returns).
+  if (engrais::findlines::pcl_ransac_available()) {
+    engrais::findlines::Params clustered;
+    clustered.pcl_ransac.clustered = true;
+    clustered.pcl_ransac.min_inliers = 4;
+    register_bench("pcl-ransac+clustered", extractor("pcl-ransac", clustered), scans, scan_count);
+  }
   // The 360-point inputs for the raw-point algorithms, PCL beside them.
   for (const std::string_view name : {"pearl", "ruby", "ruby-genetic"}) {
     register_bench(std::string(name) + "@dense", extractor(name, {}), dense, dense_count);
   }
-  register_bench("pcl-ransac@dense", pcl_ransac(false), dense, dense_count);
+  if (engrais::findlines::pcl_ransac_available()) {
+    register_bench("pcl-ransac@dense", extractor("pcl-ransac", {}), dense, dense_count);
+  }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -14,6 +14,7 @@
 #include "engrais/composition/pacer.hpp"
 #include "engrais/experiments/sim_run.hpp"
 #include "engrais/findlines/line_extractor.hpp"
+#include "engrais/findlines/pcl_ransac.hpp"
 #include "engrais/recording/mcap_error.hpp"
 #include "engrais/recording/record_replay.hpp"
 #include "engrais/sim/field.hpp"
@@ -35,7 +36,13 @@ int main(int argc, char** argv) {
                  "optionally row), generated:engraisN[:SEED] (a new field drawn with paper field "
                  "N's rule) or generated:family[:SEED] (one of the parametric field family)")
       ->capture_default_str();
-  app.add_option("--algorithm", request.algorithm, "pearl|ruby|ruby-genetic|rgop|rgoppn|rgoppni")
+  std::string algorithms;
+  for (const auto name : findlines::algorithm_names())
+    algorithms += (algorithms.empty() ? "" : "|") + std::string(name);
+  app.add_option("--algorithm", request.algorithm,
+                 algorithms + (findlines::pcl_ransac_available()
+                                   ? ""
+                                   : " (pcl-ransac: not in this build, it needs PCL)"))
       ->capture_default_str();
   app.add_option("--seed", request.seed, "seed of every random draw of the run")
       ->capture_default_str()

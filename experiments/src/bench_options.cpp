@@ -98,7 +98,8 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
                "default with --suite stress)");
   app.add_option("--out", out, "output folder (runs.csv, report.md, SVG plots)")->required();
   app.add_option("--algorithms", algorithms,
-                 "comma-separated list (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni)");
+                 "comma-separated list of " + known_algorithms() +
+                     " (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni, the paper's six)");
   app.add_option(
       "--fields", fields,
       "comma-separated engrais1..engrais4, CSV paths, generated:engraisN[:SEED] (a new field "

@@ -13,6 +13,7 @@
 
 #include "engrais/composition/error.hpp"
 #include "engrais/experiments/sim_run.hpp"
+#include "engrais/findlines/pcl_ransac.hpp"
 
 namespace engrais::experiments {
 namespace {
@@ -54,6 +55,23 @@ TEST(ClosedLoop, Engrais2WithRgoppniSeed14FollowsTheTrueLaneCentre) {
 // weed restarted the lane filter.
 TEST(ClosedLoop, Engrais4WithRubySeed4KeepsOutOfTheEndingRow) {
   expect_clean_drive("engrais4", "ruby", 4, 4.2e-4);  // measured 2.8e-4 (realistic world)
+}
+
+// pcl-ransac is selectable in the product: the graph's findlines run it and the robot follows a
+// lane with its lines (measured on seed 1: 1 lane, nothing crushed, MSE 2.4e-5).
+TEST(ClosedLoop, Engrais1WithPclRansacDrivesALaneWithoutCrushing) {
+  if (!findlines::pcl_ransac_available()) GTEST_SKIP() << "this build has no PCL";
+  SimRunRequest request;
+  request.field = "engrais1";
+  request.algorithm = "pcl-ransac";
+  request.lanes = 1;
+  const SimRunResult result = run_simulation(request);
+  const auto& score = result.summary.score;
+  EXPECT_TRUE(score.success);
+  EXPECT_EQ(score.lanes_driven_count(), 1U);
+  EXPECT_TRUE(score.crushed.empty()) << score.crushed.size() << " crops crushed";
+  EXPECT_LE(score.mse, 4e-5);
+  EXPECT_EQ(result.summary.notes.at("final_state"), "End");
 }
 
 TEST(ClosedLoop, SameSeedGivesTheSameTrajectoryBitForBit) {

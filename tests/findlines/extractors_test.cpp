@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engrais/findlines/line_extractor.hpp"
+#include "engrais/findlines/pcl_ransac.hpp"
 #include "scenes.hpp"
 
 using namespace engrais::findlines;
@@ -177,11 +178,11 @@ TEST(OnePointVariants, ClusterTheInput) {
             scene.points.size());
 }
 
-TEST(PosNegSplit, NeverCrossesModelsInTheFigure23Case) {
-  // Seed figure 2.3: the sensor turned 20 degrees to the left, so the row on its left (positive
-  // intercept) reaches y < 0 at about 2.2 m. Seeding lines from "y >= 0" and "y < 0" points
-  // would mix its far points with the right row's; the split along the rows must not, and the
-  // left row must keep its far, y < 0, points.
+TEST(PosNegSplit, NeverCrossesTheLaneWithTheSensorTurned) {
+  // docs/design/findlines.md, section 6.2: the sensor turned 20 degrees to the left, so the row on
+  // its left (positive intercept) reaches y < 0 at about 2.2 m. Seeding lines from "y >= 0" and "y
+  // < 0" points would mix its far points with the right row's; the split along the rows must not,
+  // and the left row must keep its far, y < 0, points.
   for (const auto* name : {"rgoppn", "rgoppni"}) {
     for (std::uint64_t seed : {1U, 2U, 3U, 4U}) {
       const Scene scene = make_scene({1.5, 0.0, 20.0, 0, 0.0, 0.0, seed});
@@ -199,7 +200,7 @@ TEST(PosNegSplit, NeverCrossesModelsInTheFigure23Case) {
         };
         bool reaches_far = false;
         for (const auto& l : r.lines) {
-          // A crossing model (figure 2.3) goes from one side of the lane to the other where it
+          // A crossing model goes from one side of the lane to the other where it
           // has points.
           EXPECT_GT(side(l, l.x_min) * side(l, l.x_max), 0.0)
               << name << " seed " << seed << " call " << call << ": a=" << l.slope
@@ -215,7 +216,7 @@ TEST(PosNegSplit, NeverCrossesModelsInTheFigure23Case) {
 
 TEST(Factory, KnowsTheSixNamesAndListsThemForAnUnknownOne) {
   const auto names = algorithm_names();
-  ASSERT_EQ(names.size(), 6U);
+  ASSERT_EQ(names.size(), pcl_ransac_available() ? 7U : 6U);
   for (const auto n : names) EXPECT_EQ(make_line_extractor(n)->name(), n);
   try {
     make_line_extractor("ransac");

@@ -1,6 +1,21 @@
 #include "engrais/findlines/clustering.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace engrais::findlines {
+
+void push_to_stem_centres(std::span<const geometry::Point2> points, double stem_radius,
+                          geometry::PointSet& out) {
+  out.clear();
+  const double push = std::numbers::pi / 4.0 * stem_radius;
+  for (const auto& p : points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const double r = std::hypot(p.x, p.y);
+    const double k = r > 0.0 ? 1.0 + push / r : 1.0;
+    out.push_back({p.x * k, p.y * k, p.weight});
+  }
+}
 
 void cluster_center_of_mass(std::span<const geometry::Point2> points, double epsilon,
                             geometry::PointSet& out) {

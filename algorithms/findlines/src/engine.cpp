@@ -43,14 +43,7 @@ void Engine::reset() {
 }
 
 void Engine::prepare(std::span<const geometry::Point2> raw) {
-  corrected_.clear();
-  const double push = std::numbers::pi / 4.0 * params_.stem_radius;
-  for (const auto& p : raw) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-    const double r = std::hypot(p.x, p.y);
-    const double k = r > 0.0 ? 1.0 + push / r : 1.0;
-    corrected_.push_back({p.x * k, p.y * k, p.weight});
-  }
+  push_to_stem_centres(raw, params_.stem_radius, corrected_);
   points_.clear();
   if (variant_.cluster) {
     cluster_center_of_mass(corrected_, params_.cluster_epsilon, points_);
@@ -112,11 +105,11 @@ void Engine::build_pools() {
     if (variant_.shared_points || label_[p] == kOutlierLabel) pool_.push_back(p);
   }
   if (!variant_.split_sides) return;
-  // Figure 2.3: a line that takes points from both sides of the robot crosses the rows, so a
-  // line seeded on one side may only take points of that side (as the method puts it, "those models
-  // can only pick positive and negative points"). The sides are split by a line through the sensor
-  // along the rows (the previous call's lines, or the estimate in side_slope()), not by the sign of
-  // y: with the robot at an angle, the far points of the row on the left have y < 0.
+  // docs/design/findlines.md, section 6.2: a line that takes points from both sides of the robot
+  // crosses the lane, so a line seeded on one side may only take points of that side. The sides are
+  // split by a line through the sensor along the rows (the previous call's lines, or the estimate
+  // in side_slope()), not by the sign of y: with the robot at an angle, the far points of the row
+  // on the left have y < 0.
   pos_pool_.clear();
   neg_pool_.clear();
   for (const std::uint32_t p : pool_) (point_side_[p] > 0 ? pos_pool_ : neg_pool_).push_back(p);
@@ -353,7 +346,8 @@ void Engine::update_stats() {
 void Engine::refit(const std::vector<char>* only) {
   const std::size_t m = models_.size();
   // Pass 0 is least squares; each further pass reweights by 1 / distance (IRLS), which moves the
-  // fit towards eq. 2.3's sum of distances and away from weeds inside the outlier band.
+  // fit towards the sum of distances of equation (3) (docs/design/findlines.md) and away from weeds
+  // inside the outlier band.
   for (std::size_t pass = 0; pass <= params_.l1_refit_passes; ++pass) {
     acc_.assign(m, LineAccumulator{});
     const auto add = [&](std::size_t j, const geometry::Point2& pt, double w) {
@@ -419,7 +413,8 @@ void Engine::select() {
       count_parallels();
       for (auto& model : models_) {
         const double n = static_cast<double>(model.support);
-        // eq. 2.4; lower is better, the b^2 term favours the rows next to the robot.
+        // Equation (4) of docs/design/findlines.md; lower is better, the b^2 term favours the rows
+        // next to the robot.
         model.fitness = (model.b * model.b + params_.fitness_energy_weight * model.energy) /
                         (model.parallel * n * n);
       }
@@ -499,9 +494,10 @@ Result Engine::run(std::span<const geometry::Point2> raw) {
     return r;
   }
 
-  // Acceptance as the seed means it (algorithm 1): a configuration is kept only when it lowers
-  // the best energy of this call, which starts at +infinity and is lowered on every improvement
-  // (accepting worse configurations, or never lowering the bar, leaves the result to chance).
+  // Acceptance (docs/design/findlines.md, section 3, step 7): a configuration is kept only when it
+  // lowers the best energy of this call, which starts at +infinity and is lowered on every
+  // improvement (accepting worse configurations, or never lowering the bar, leaves the result to
+  // chance).
   double best_energy = std::numeric_limits<double>::infinity();
   best_models_.clear();
   std::size_t stalled = 0;  // consecutive iterations that did not lower the energy

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine.hpp"
+#include "pcl_ransac_extractor.hpp"
 
 namespace engrais::findlines {
 namespace {
@@ -12,26 +13,35 @@ namespace {
 using detail::Selection;
 using detail::Variant;
 
-// The seed's chapter 2, one row per section.
+// One row per method of docs/design/findlines.md (sections 3-6).
 constexpr std::array<Variant, 6> kVariants{{
-    // 2.1: raw points, fresh models each call, floor(N/6) candidates, ratio erase, ends when the
+    // Section 3: raw points, fresh models each call, floor(N/6) candidates, ratio erase, ends when
+    // the
     // energy stops decreasing.
     {"pearl", false, false, false, false, false, Selection::kEnergyRatio, true},
-    // 2.2: pearl that remembers its lines and values parallel ones.
+    // Section 4: pearl that remembers its lines and values parallel ones.
     {"ruby", false, true, false, false, false, Selection::kEnergyRatioParallel, true},
-    // 2.3: population of 40, fitness (eq. 2.4) keeps the best.
+    // Section 5: population of 40, fitness (equation (4)) keeps the best.
     {"ruby-genetic", false, true, true, false, false, Selection::kFitness},
-    // 2.4: the same on centre-of-mass clusters.
+    // Section 6.1: the same on centre-of-mass clusters.
     {"rgop", true, true, true, false, false, Selection::kFitness},
-    // 2.5: candidates seeded from one side of the robot only.
+    // Section 6.2: candidates seeded from one side of the robot only.
     {"rgoppn", true, true, true, true, false, Selection::kFitness},
-    // 2.6: and points are never consumed (a point may belong to several lines).
+    // Section 6.3: and points are never consumed (a point may belong to several lines).
     {"rgoppni", true, true, true, true, true, Selection::kFitness},
 }};
 
+constexpr std::string_view kPclRansac = "pcl-ransac";
+
+#ifdef ENGRAIS_FINDLINES_HAVE_PCL
+constexpr std::array<std::string_view, 7> kNames{
+    kVariants[0].name, kVariants[1].name, kVariants[2].name, kVariants[3].name,
+    kVariants[4].name, kVariants[5].name, kPclRansac};
+#else
 constexpr std::array<std::string_view, 6> kNames{kVariants[0].name, kVariants[1].name,
                                                  kVariants[2].name, kVariants[3].name,
                                                  kVariants[4].name, kVariants[5].name};
+#endif
 
 class EngineExtractor final : public LineExtractor {
  public:
@@ -49,6 +59,14 @@ class EngineExtractor final : public LineExtractor {
 
 }  // namespace
 
+bool pcl_ransac_available() {
+#ifdef ENGRAIS_FINDLINES_HAVE_PCL
+  return true;
+#else
+  return false;
+#endif
+}
+
 std::span<const std::string_view> algorithm_names() {
   return kNames;
 }
@@ -57,6 +75,15 @@ std::unique_ptr<LineExtractor> make_line_extractor(std::string_view name, const 
                                                    std::uint64_t seed) {
   for (const auto& v : kVariants) {
     if (v.name == name) return std::make_unique<EngineExtractor>(v, params, seed);
+  }
+  if (name == kPclRansac) {
+#ifdef ENGRAIS_FINDLINES_HAVE_PCL
+    return detail::make_pcl_ransac(params, seed);
+#else
+    throw std::invalid_argument(
+        "findlines: 'pcl-ransac' is not in this build: PCL (libpcl-dev) was not found when it "
+        "was configured (scripts/install-deps.sh installs it)");
+#endif
   }
   std::string known;
   for (const auto n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);

@@ -46,4 +46,17 @@ void Params::validate() const {
   require(alpha_max_cycles >= 1, "alpha_max_cycles", "must be >= 1");
 }
 
+void PclRansacParams::validate() const {
+  const auto check = [](bool ok, const char* field, const char* rule) {
+    if (!ok) throw std::invalid_argument(std::string("pcl-ransac params: ") + field + " " + rule);
+  };
+  check(positive(distance_threshold), "distance_threshold", "must be finite and > 0");
+  check(max_iterations >= 1, "max_iterations", "must be >= 1");
+  // PCL counts its iterations in an int.
+  check(max_iterations <= 1000000, "max_iterations", "must be <= 1000000");
+  // PCL refits a line from three inliers on (with two it warns and keeps the sampled line).
+  check(min_inliers >= 3, "min_inliers", "must be >= 3");
+  check(max_lines >= 1, "max_lines", "must be >= 1");
+}
+
 }  // namespace engrais::findlines

@@ -41,7 +41,13 @@ struct Neighbourhood {
 // are at most `scan_order` apart in the input order. The kNN alone leaves one stem's dozen raw
 // returns as an island linked to nothing else; consecutive returns of a scan join neighbouring
 // stems of the row being swept, and a pair across rows costs nothing (w ~ 0 beyond 3 zeta).
-// The kNN is found by a sweep over the points sorted along their wider axis (no tree).
+// The kNN is found by a sweep over the points sorted along their wider axis, not with PCL's
+// kd-tree: on bench_neighbourhood's scans (CPU time per scan, this 2-core machine) the whole
+// neighbourhood takes 27 us on the paper fields' raw returns (114 points on average), 9 us on their
+// clusters (46) and 97 us on the dense field's scans (338), where pcl::KdTreeFLANN's tree build and
+// k-nearest searches alone take 328, 140 and 974 us, 10-15 times as long; and its float
+// coordinates pick other neighbours at near ties (3 of the 1060 raw scans), which would change
+// the extractors' results.
 void build_knn_neighbourhood(std::span<const geometry::Point2> points, std::size_t k, double zeta,
                              double lambda, Neighbourhood& out, std::size_t scan_order = 0);
 

@@ -1,14 +1,17 @@
-// Tuning of the six findlines algorithms. Defaults are the original code's constants (reference
-// section 1.2) except where the original contradicts the seed; each such case is noted.
+// Tuning of the findlines algorithms (the method: docs/design/findlines.md). Defaults are the
+// original ENGRAIS code's constants except where that code contradicts the method as the design
+// document states it; each such case is noted.
 #pragma once
 
 #include <cstddef>
+
+#include "engrais/findlines/pcl_ransac.hpp"
 
 namespace engrais::findlines {
 
 enum class Labelling {
   kGreedy,          // each point to its nearest line within outlier_distance (the original)
-  kAlphaExpansion,  // minimises eq. 2.1 with alpha-expansion moves (graph cuts)
+  kAlphaExpansion,  // minimises the energy, equation (1), with alpha-expansion moves
 };
 
 struct Params {
@@ -40,7 +43,7 @@ struct Params {
   std::size_t population_size = 40;     // candidates after each (re)population
   std::size_t keep_best = 6;            // the method's "6 best"
   double keep_fraction = 0.25;          // keep max(floor(keep_fraction * count), keep_best)
-  double fitness_energy_weight = 10.0;  // eq. 2.4: (b^2 + 10 E) / (p n^2)
+  double fitness_energy_weight = 10.0;  // equation (4): (b^2 + 10 E) / (p n^2)
 
   // --- sensor model ---
   // A lidar sees the near surface of a stem, biasing every row towards the sensor by about a
@@ -53,7 +56,7 @@ struct Params {
   // --- centre-of-mass clustering (one-point variants) ---
   double cluster_epsilon = 0.10;  // m, between consecutive points: one stem's returns
 
-  // --- neighbourhood N of eq. 2.1 (see neighbourhood.hpp) ---
+  // --- the neighbourhood N of equation (1) (see neighbourhood.hpp) ---
   std::size_t neighbourhood_k = 4;           // symmetric k nearest neighbours (Euclidean)
   std::size_t neighbourhood_scan_order = 1;  // plus the next points in scan order
 
@@ -66,20 +69,25 @@ struct Params {
   Labelling clustered_labelling = Labelling::kGreedy;
   std::size_t alpha_max_cycles = 4;  // sweeps over all labels; stops earlier when none changes
   // After a call's first iteration the expansion starts from the labels the previous iteration
-  // left (PEARL "uses the last iteration when computing the new one") instead of
+  // left (Pearl's own idea: start from the last iteration's result) instead of
   // from the greedy labelling: the same per-scan accuracy on bench_findlines' scans for ~25 %
   // less time, but off by default (see stall_iterations: the closed-loop failures were with
   // both on).
   bool warm_start = false;
 
   // --- line fits ---
-  bool orthogonal_fit = true;  // total least squares (eq. 2.3 is perpendicular); false = OLS y(x)
+  bool orthogonal_fit = true;  // total least squares (equation (3) is perpendicular); else OLS
   bool weighted_fit = false;   // weight clustered points by the returns they stand for
-  // Eq. 2.3 minimises the sum of distances (L1), not of their squares: after the least-squares
-  // refit this many reweighted passes approach it (0: plain least squares, as the original).
+  // Equation (3) minimises the sum of distances (L1), not of their squares: after the least
+  // squares refit this many reweighted passes approach it (0: plain least squares, as the
+  // original).
   std::size_t l1_refit_passes = 2;
 
-  // Throws std::invalid_argument naming the first bad field.
+  // --- pcl-ransac (its own; it shares stem_radius, cluster_epsilon and outlier_penalty) ---
+  PclRansacParams pcl_ransac;
+
+  // Throws std::invalid_argument naming the first bad field (pcl_ransac's are checked by
+  // PclRansacParams::validate, when pcl-ransac is made).
   void validate() const;
 };
 
