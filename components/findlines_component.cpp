@@ -58,8 +58,17 @@ findlines::Params read_params(const Parameters& p) {
   f.warm_start = p.get<bool>("warm_start", f.warm_start);
   f.orthogonal_fit = p.get<bool>("orthogonal_fit", f.orthogonal_fit);
   f.weighted_fit = p.get<bool>("weighted_fit", f.weighted_fit);
+  // pcl-ransac's own block (findlines/pcl_ransac.hpp).
+  const Parameters r = p.child("pcl_ransac");
+  auto& ransac = f.pcl_ransac;
+  ransac.distance_threshold = r.get<double>("distance_threshold", ransac.distance_threshold);
+  ransac.max_iterations = read_count(r, "max_iterations", ransac.max_iterations);
+  ransac.min_inliers = read_count(r, "min_inliers", ransac.min_inliers);
+  ransac.max_lines = read_count(r, "max_lines", ransac.max_lines);
+  ransac.clustered = r.get<bool>("clustered", ransac.clustered);
   try {
     f.validate();
+    ransac.validate();
   } catch (const std::invalid_argument& e) {
     p.fail("tuning", e.what());
   }
