@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
           std::string names;
           for (auto name : findlines::algorithm_names())
             names += (names.empty() ? "" : ", ") + std::string(name);
+          if (!findlines::pcl_ransac_available()) names += "; pcl-ransac needs a build with PCL";
           throw std::invalid_argument("unknown algorithm '" + request.algorithm +
                                       "' (known: " + names + ")");
         }

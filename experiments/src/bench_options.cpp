@@ -11,6 +11,7 @@
 #include "engrais/composition/clock.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/findlines/line_extractor.hpp"
+#include "engrais/findlines/pcl_ransac.hpp"
 
 namespace engrais::experiments {
 
@@ -69,6 +70,7 @@ std::string known_algorithms() {
   std::string names;
   for (auto name : findlines::algorithm_names())
     names += (names.empty() ? "" : ", ") + std::string(name);
+  if (!findlines::pcl_ransac_available()) names += "; pcl-ransac needs a build with PCL";
   return names;
 }
 
