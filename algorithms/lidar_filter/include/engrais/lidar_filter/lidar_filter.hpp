@@ -1,5 +1,5 @@
-// The robot's lidar filter (seed section 6.2): a box and an annulus, combined by union or
-// intersection, applied to the points of a planar scan in the sensor frame.
+// The robot's lidar filter (docs/design/navigation.md, section 6): a box and an annulus, combined
+// by union or intersection, applied to the points of a planar scan in the sensor frame.
 #pragma once
 
 #include <limits>
