@@ -11,8 +11,9 @@ namespace engrais::findlines {
 struct PclRansacParams {
   double distance_threshold = 0.05;  // m; a point within this of a line is one of its inliers
   std::size_t max_iterations = 200;  // RANSAC hypotheses per line at most
-  // A line needs this many inliers; the search ends at the first that has fewer. 8 raw returns
-  // are one or two stems; on centre-of-mass points (`clustered`) 4 is the six's min_model_points.
+  // A line needs this many inliers (at least 3, PCL's minimum to refit one); the search ends at
+  // the first that has fewer. 8 raw returns are one or two stems; on centre-of-mass points
+  // (`clustered`) 4 is the six's min_model_points.
   std::size_t min_inliers = 8;
   std::size_t max_lines = 8;  // the search ends after this many lines
   // Fit the centre-of-mass clusters of the one-point variants (Params::cluster_epsilon) instead
