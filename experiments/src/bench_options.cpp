@@ -11,6 +11,7 @@
 #include "engrais/composition/clock.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/findlines/line_extractor.hpp"
+#include "engrais/findlines/pcl_ransac.hpp"
 
 namespace engrais::experiments {
 
@@ -69,6 +70,7 @@ std::string known_algorithms() {
   std::string names;
   for (auto name : findlines::algorithm_names())
     names += (names.empty() ? "" : ", ") + std::string(name);
+  if (!findlines::pcl_ransac_available()) names += "; pcl-ransac needs a build with PCL";
   return names;
 }
 
@@ -98,7 +100,8 @@ ParsedBenchArgs parse_bench_args(const std::vector<std::string>& args) {
                "default with --suite stress)");
   app.add_option("--out", out, "output folder (runs.csv, report.md, SVG plots)")->required();
   app.add_option("--algorithms", algorithms,
-                 "comma-separated list (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni)");
+                 "comma-separated list of " + known_algorithms() +
+                     " (default: pearl,ruby,ruby-genetic,rgop,rgoppn,rgoppni, the paper's six)");
   app.add_option(
       "--fields", fields,
       "comma-separated engrais1..engrais4, CSV paths, generated:engraisN[:SEED] (a new field "
