@@ -10,6 +10,7 @@ add_library(engrais_composition STATIC
   src/host.cpp
   src/logger.cpp
   src/pacer.cpp
+  src/parameter_table.cpp
   src/parameters.cpp
   src/registry.cpp
   src/repeat_limited_log.cpp

@@ -5,6 +5,7 @@ add_executable(engrais_composition_tests
   bus_test.cpp
   executor_test.cpp
   parameters_test.cpp
+  parameter_table_test.cpp
   graph_test.cpp
   graph_overlay_test.cpp
   clock_offset_test.cpp
