@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/diagnostics.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/findlines/line_extractor.hpp"
 #include "engrais/findlines/repeat.hpp"
 
@@ -17,53 +22,263 @@ using composition::Parameters;
 
 namespace {
 
-findlines::Labelling read_labelling(const Parameters& p, const std::string& key,
-                                    findlines::Labelling fallback) {
-  const auto text = p.get<std::string>(
-      key, fallback == findlines::Labelling::kGreedy ? "greedy" : "alpha_expansion");
-  if (text == "greedy") return findlines::Labelling::kGreedy;
-  if (text == "alpha_expansion") return findlines::Labelling::kAlphaExpansion;
-  p.fail(key, "must be 'greedy' or 'alpha_expansion', got '" + text + "'");
+using composition::ParameterDoc;
+using composition::ParameterTable;
+using composition::Range;
+
+const std::vector<std::pair<std::string, findlines::Labelling>> kLabellings{
+    {"greedy", findlines::Labelling::kGreedy},
+    {"alpha_expansion", findlines::Labelling::kAlphaExpansion}};
+
+// Every field of findlines::Params. The ranges are the ones Params::validate() enforces, so that
+// --describe can show them; validate() still runs after the read, as the algorithm's contract.
+ParameterTable<findlines::Params> tuning_table() {
+  using P = findlines::Params;
+  ParameterTable<P> t;
+  t.integer<std::size_t>("samples_per_model", &P::samples_per_model, Range::at_least(2), "points",
+                         "points drawn to seed one candidate line");
+  t.integer<std::size_t>("max_iterations", &P::max_iterations, Range::at_least(1), "",
+                         "iterations of one call");
+  t.integer<std::size_t>("stall_iterations", &P::stall_iterations, Range::any(), "",
+                         "end after this many iterations that do not lower the energy (0: off)");
+  t.integer<std::size_t>("divide_factor", &P::divide_factor, Range::at_least(1), "",
+                         "floor(outliers / divide_factor) new candidates per iteration");
+  t.number("outlier_penalty", &P::outlier_penalty, Range::at_least(0), "",
+           "energy of one point labelled outlier");
+  t.number("outlier_distance", &P::outlier_distance, Range::above(0), "m",
+           "a point may join a line only closer than this");
+  t.number("zeta", &P::zeta, Range::above(0), "m", "kernel width of the pair penalty w_pq");
+  t.number("lambda", &P::lambda, Range::at_least(0), "", "weight of the pair penalty");
+  t.number("same_slope_threshold", &P::same_slope_threshold, Range::at_least(0), "",
+           "slopes closer than this are one line (fusion) or parallel");
+  t.number("same_intercept_threshold", &P::same_intercept_threshold, Range::at_least(0), "m",
+           "intercepts closer than this are one line (fusion)");
+  t.number("worst_energy_size_ratio", &P::worst_energy_size_ratio, Range::above(0), "",
+           "a model is erased when energy / (points * parallels) reaches this");
+  t.integer<std::size_t>("min_model_points", &P::min_model_points, Range::at_least(2), "points",
+                         "models with fewer points die");
+  t.integer<std::size_t>("population_size", &P::population_size, Range::closed(1, 64), "",
+                         "candidates after each (re)population");
+  t.integer<std::size_t>("keep_best", &P::keep_best, Range::at_least(1), "",
+                         "the fittest kept at least");
+  t.number("keep_fraction", &P::keep_fraction, Range::closed(0, 1), "",
+           "keep max(floor(keep_fraction * count), keep_best) fittest");
+  t.number("fitness_energy_weight", &P::fitness_energy_weight, Range::at_least(0), "",
+           "weight of the energy in the fitness (b^2 + w E) / (p n^2)");
+  t.number("stem_radius", &P::stem_radius, Range::at_least(0), "m",
+           "each return is pushed away from the sensor by pi/4 of it (0: off)");
+  t.number("cluster_epsilon", &P::cluster_epsilon, Range::at_least(0), "m",
+           "consecutive points closer than this are one object's (centre-of-mass clustering)");
+  t.integer<std::size_t>("neighbourhood_k", &P::neighbourhood_k, Range::closed(1, 16), "",
+                         "symmetric k nearest neighbours of the pair penalty");
+  t.integer<std::size_t>("neighbourhood_scan_order", &P::neighbourhood_scan_order, Range::any(), "",
+                         "plus this many next points in scan order");
+  t.choice("raw_labelling", &P::raw_labelling, kLabellings,
+           "labelling of raw points (pearl, ruby, ruby-genetic)");
+  t.choice("clustered_labelling", &P::clustered_labelling, kLabellings,
+           "labelling of clustered points (rgop, rgoppn)");
+  t.integer<std::size_t>("alpha_max_cycles", &P::alpha_max_cycles, Range::at_least(1), "",
+                         "alpha-expansion sweeps over all labels at most");
+  t.flag("warm_start", &P::warm_start,
+         "the expansion starts from the previous iteration's labels (alpha_expansion only)");
+  t.flag("orthogonal_fit", &P::orthogonal_fit, "total least squares (false: y(x) least squares)");
+  t.flag("weighted_fit", &P::weighted_fit, "weight clustered points by the returns they stand for");
+  t.integer<std::size_t>("l1_refit_passes", &P::l1_refit_passes, Range::any(), "",
+                         "reweighted passes towards the sum of distances (0: least squares)");
+  t.validator([](const P& params) { params.validate(); }, "samples_per_model");
+  return t;
 }
 
-std::size_t read_count(const Parameters& p, const std::string& key, std::size_t fallback) {
-  return static_cast<std::size_t>(p.get<std::uint64_t>(key, fallback));
+// Which tuning keys each algorithm uses beyond the common ones (the Variant table of
+// algorithms/findlines/src/line_extractor.cpp: energy-ratio selection and divide_factor for the
+// Pearl family, population and fitness for the genetic ones, clustering for the one-point ones;
+// rgoppni shares points between lines, so no labelling runs). A key no algorithm lists here is
+// common to all of them and goes directly in `tuning`.
+const std::map<std::string, std::vector<std::string>, std::less<>>& algorithm_keys() {
+  static const std::vector<std::string> pearl{"stall_iterations",        "divide_factor",
+                                              "worst_energy_size_ratio", "raw_labelling",
+                                              "alpha_max_cycles",        "warm_start"};
+  static const std::vector<std::string> genetic{"population_size", "keep_best", "keep_fraction",
+                                                "fitness_energy_weight"};
+  const auto join = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  static const std::vector<std::string> clustered =
+      join(genetic, {"cluster_epsilon", "weighted_fit"});
+  static const std::map<std::string, std::vector<std::string>, std::less<>> keys{
+      {"pearl", pearl},
+      {"ruby", pearl},
+      {"ruby-genetic", join(genetic, {"raw_labelling", "alpha_max_cycles", "warm_start"})},
+      {"rgop", join(clustered, {"clustered_labelling", "alpha_max_cycles", "warm_start"})},
+      {"rgoppn", join(clustered, {"clustered_labelling", "alpha_max_cycles", "warm_start"})},
+      {"rgoppni", clustered},
+  };
+  return keys;
 }
 
-findlines::Params read_params(const Parameters& p) {
-  findlines::Params f;
-  f.samples_per_model = read_count(p, "samples_per_model", f.samples_per_model);
-  f.max_iterations = read_count(p, "max_iterations", f.max_iterations);
-  f.stall_iterations = read_count(p, "stall_iterations", f.stall_iterations);
-  f.divide_factor = read_count(p, "divide_factor", f.divide_factor);
-  f.outlier_penalty = p.get<double>("outlier_penalty", f.outlier_penalty);
-  f.outlier_distance = p.get<double>("outlier_distance", f.outlier_distance);
-  f.zeta = p.get<double>("zeta", f.zeta);
-  f.lambda = p.get<double>("lambda", f.lambda);
-  f.same_slope_threshold = p.get<double>("same_slope_threshold", f.same_slope_threshold);
-  f.same_intercept_threshold =
-      p.get<double>("same_intercept_threshold", f.same_intercept_threshold);
-  f.worst_energy_size_ratio = p.get<double>("worst_energy_size_ratio", f.worst_energy_size_ratio);
-  f.min_model_points = read_count(p, "min_model_points", f.min_model_points);
-  f.population_size = read_count(p, "population_size", f.population_size);
-  f.keep_best = read_count(p, "keep_best", f.keep_best);
-  f.keep_fraction = p.get<double>("keep_fraction", f.keep_fraction);
-  f.fitness_energy_weight = p.get<double>("fitness_energy_weight", f.fitness_energy_weight);
-  f.cluster_epsilon = p.get<double>("cluster_epsilon", f.cluster_epsilon);
-  f.neighbourhood_k = read_count(p, "neighbourhood_k", f.neighbourhood_k);
-  f.raw_labelling = read_labelling(p, "raw_labelling", f.raw_labelling);
-  f.clustered_labelling = read_labelling(p, "clustered_labelling", f.clustered_labelling);
-  f.stem_radius = p.get<double>("stem_radius", f.stem_radius);
-  f.alpha_max_cycles = read_count(p, "alpha_max_cycles", f.alpha_max_cycles);
-  f.warm_start = p.get<bool>("warm_start", f.warm_start);
-  f.orthogonal_fit = p.get<bool>("orthogonal_fit", f.orthogonal_fit);
-  f.weighted_fit = p.get<bool>("weighted_fit", f.weighted_fit);
-  try {
-    f.validate();
-  } catch (const std::invalid_argument& e) {
-    p.fail("tuning", e.what());
+bool listed(const std::vector<std::string>& list, std::string_view key) {
+  return std::find(list.begin(), list.end(), key) != list.end();
+}
+
+// Keys some algorithm uses and another does not: they go in that algorithm's block.
+bool algorithm_specific(std::string_view key) {
+  for (const auto& [name, keys] : algorithm_keys()) {
+    if (listed(keys, key)) return true;
   }
-  return f;
+  return false;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+std::vector<std::string> users_of(std::string_view key) {
+  std::vector<std::string> out;
+  for (const auto name : findlines::algorithm_names()) {
+    const auto it = algorithm_keys().find(name);
+    if (it != algorithm_keys().end() && listed(it->second, key)) out.emplace_back(name);
+  }
+  return out;
+}
+
+// `tuning`: the keys every algorithm uses, and one block per algorithm (`tuning: {rgop: {...}}`)
+// with the keys only some use. A block's keys must be ones its algorithm uses; the chosen
+// algorithm's block is applied, the others' are checked and kept for a graph that switches
+// algorithm (engrais-sim --algorithm).
+findlines::Params read_tuning(const Parameters& tuning, const std::string& algorithm) {
+  static const ParameterTable<findlines::Params> table = tuning_table();
+  std::vector<std::string> names;
+  for (const auto n : findlines::algorithm_names()) names.emplace_back(n);
+  for (const auto& key : tuning.keys()) {
+    if (algorithm_specific(key) && !listed(names, key)) {
+      const auto users = users_of(key);
+      tuning.fail(key, "not every algorithm uses it: give it in the block of the algorithm (" +
+                           joined(users) + "), e.g. tuning: {" +
+                           (users.empty() ? algorithm : users.front()) + ": {" + key + ": ...}}");
+    }
+  }
+  findlines::Params chosen;
+  table.read_entries(tuning, chosen, [](std::string_view key) { return !algorithm_specific(key); });
+  const auto check_block = [&](const Parameters& block, const std::string& name,
+                               findlines::Params& params) {
+    const auto it = algorithm_keys().find(name);
+    const std::vector<std::string> none;
+    const auto& own = it == algorithm_keys().end() ? none : it->second;
+    for (const auto& key : block.keys()) {
+      if (!listed(own, key) && (algorithm_specific(key) || listed(table.keys(), key))) {
+        block.fail(key, "algorithm '" + name + "' does not use it" +
+                            (own.empty() ? std::string(" (it takes no block)")
+                                         : " (its block takes: " + joined(own) + ")") +
+                            (algorithm_specific(key) ? "" : "; common keys go directly in tuning"));
+      }
+    }
+    table.read_entries(block, params, [&](std::string_view key) { return listed(own, key); });
+  };
+  // One Parameters per block: a second child of the same key would count none of its keys used.
+  std::optional<Parameters> own;
+  for (const auto& name : names) {
+    if (!tuning.has(name)) continue;
+    const Parameters block = tuning.child(name);
+    if (name == algorithm) {
+      check_block(block, name, chosen);
+      own = block;
+    } else {
+      findlines::Params other = chosen;
+      check_block(block, name, other);
+      table.check(block, other);
+    }
+  }
+  try {
+    chosen.validate();
+  } catch (const std::invalid_argument& e) {
+    std::string key = composition::key_named_in(e.what(), table.keys());
+    if (key.empty()) key = "samples_per_model";  // every message of validate() names its field
+    if (algorithm_specific(key) && own) own->fail(key, e.what());
+    tuning.fail(key, e.what());
+  }
+  return chosen;
+}
+
+struct RepeatSettings {
+  bool enabled = false;
+  findlines::RepeatOptions options;
+};
+
+ParameterTable<RepeatSettings> repeat_table() {
+  ParameterTable<RepeatSettings> t;
+  t.flag("enabled", &RepeatSettings::enabled,
+         "rerun on the same scan within a share of the scan period (the robot's mode)");
+  t.number(
+      "budget_fraction", [](RepeatSettings& s) -> double& { return s.options.budget_fraction; },
+      Range::open_closed(0, 1), "", "share of the scan period the reruns may use");
+  t.custom(
+      "scan_period",
+      [](const Parameters& p, RepeatSettings& s) {
+        s.options.period_ns =
+            composition::from_seconds(p.get_seconds("scan_period", 0.025)).count();
+      },
+      {"scan_period", "seconds", "", "> 0", "s", "the lidar's scan period"},
+      [](const RepeatSettings& s) {
+        return composition::format_number(static_cast<double>(s.options.period_ns) * 1e-9);
+      });
+  t.integer<std::size_t>(
+      "max_runs", [](RepeatSettings& s) -> std::size_t& { return s.options.max_runs; },
+      Range::at_least(1), "", "reruns of one scan at most (a bound should the clock not advance)");
+  // period_ns is the graph's scan_period.
+  t.validator([](const RepeatSettings& s) { s.options.validate(); }, "scan_period");
+  return t;
+}
+
+// The tuning and repeat values a block resolves to, for its algorithm.
+std::vector<ParameterDoc> effective_findlines(const Parameters& p) {
+  const auto algorithm = p.get<std::string>("algorithm", "rgop");
+  std::vector<ParameterDoc> rows;
+  for (auto row : tuning_table().describe(read_tuning(p.child("tuning"), algorithm))) {
+    row.key = "tuning." + row.key;
+    rows.push_back(row);
+  }
+  for (auto row : repeat_table().describe(repeat_table().read(p.child("repeat")))) {
+    row.key = "repeat." + row.key;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+composition::ParameterSchema describe_findlines() {
+  composition::ParameterSchema schema;
+  std::vector<std::string> names;
+  for (const auto n : findlines::algorithm_names()) names.emplace_back(n);
+  schema.rows.push_back(
+      {"algorithm", "one of: " + joined(names), "rgop", "", "", "the line extractor"});
+  schema.rows.push_back({"seed", "count", "the graph's seed", "", "", "seed of its random draws"});
+  schema.rows.push_back(
+      {"tuning", "block", "", "", "", "keys every algorithm uses; the others in tuning.ALGORITHM"});
+  const findlines::Params defaults;
+  auto tuning = tuning_table().describe(defaults);
+  std::stable_partition(tuning.begin(), tuning.end(),
+                        [](const ParameterDoc& row) { return !algorithm_specific(row.key); });
+  for (auto row : tuning) {
+    const auto users = users_of(row.key);
+    if (algorithm_specific(row.key)) {
+      row.doc += " (used by " + joined(users) + ")";
+      row.key = "tuning.ALGORITHM." + row.key;
+    } else {
+      row.key = "tuning." + row.key;
+    }
+    schema.rows.push_back(row);
+  }
+  schema.rows.push_back({"repeat", "block", "", "", "", "rerunning on the same scan"});
+  for (auto row : repeat_table().describe()) {
+    row.key = "repeat." + row.key;
+    schema.rows.push_back(row);
+  }
+  schema.notes.push_back(
+      "a key in tuning.ALGORITHM that the algorithm does not use is an error; the chosen "
+      "algorithm's block applies, the other algorithms' blocks are checked and kept");
+  return schema;
 }
 
 }  // namespace
@@ -74,25 +289,23 @@ class FindlinesComponent final : public composition::Component {
       : context_(context), publisher_(context.publisher<engrais_msgs::msg::LineSet>("lines")) {
     const Parameters& p = context.parameters();
     algorithm_ = p.get<std::string>("algorithm", "rgop");
-    const auto seed = p.get<std::uint64_t>("seed", context.seed());
-    try {
-      extractor_ = findlines::make_line_extractor(algorithm_, read_params(p.child("tuning")), seed);
-    } catch (const std::invalid_argument& e) {
-      p.fail("algorithm", e.what());
+    const auto names = findlines::algorithm_names();
+    if (std::find(names.begin(), names.end(), algorithm_) == names.end()) {
+      try {
+        (void)findlines::make_line_extractor(algorithm_);
+      } catch (const std::invalid_argument& e) {
+        p.fail("algorithm", e.what());
+      }
     }
+    const auto seed = p.get<std::uint64_t>("seed", context.seed());
+    extractor_ = findlines::make_line_extractor(algorithm_,
+                                                read_tuning(p.child("tuning"), algorithm_), seed);
     // The real robot's mode: rerun on the same scan within a share of the scan period, so that a
     // randomised algorithm uses the time the next scan leaves it.
-    const Parameters repeat = p.child("repeat");
-    repeat_ = repeat.get<bool>("enabled", false);
-    repeat_options_.budget_fraction =
-        repeat.get<double>("budget_fraction", repeat_options_.budget_fraction);
-    repeat_options_.period_ns =
-        composition::from_seconds(repeat.get<double>("scan_period", 0.025)).count();
-    try {
-      repeat_options_.validate();
-    } catch (const std::invalid_argument& e) {
-      repeat.fail("budget_fraction", e.what());
-    }
+    static const ParameterTable<RepeatSettings> repeat_settings = repeat_table();
+    const RepeatSettings repeat = repeat_settings.read(p.child("repeat"));
+    repeat_ = repeat.enabled;
+    repeat_options_ = repeat.options;
     context.subscribe<engrais_msgs::msg::PointSet>(
         "points",
         [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) { on_points(*m); });
@@ -175,3 +388,5 @@ class FindlinesComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(
     engrais::components::FindlinesComponent, "engrais::Findlines",
     "points -> crop rows with one of six algorithms (algorithm, seed, tuning, repeat)")
+ENGRAIS_REGISTER_PARAMETERS("engrais::Findlines", engrais::components::describe_findlines,
+                            engrais::components::effective_findlines)

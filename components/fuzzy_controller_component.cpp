@@ -5,8 +5,10 @@
 #include <limits>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/data_path.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
 
 namespace engrais::components {
@@ -14,16 +16,40 @@ namespace engrais::components {
 using composition::Context;
 using composition::Parameters;
 
+namespace {
+
+using composition::ParameterTable;
+using composition::Range;
+
+const ParameterTable<navigation::FuzzyParams>& table() {
+  static const ParameterTable<navigation::FuzzyParams> t = [] {
+    using F = navigation::FuzzyParams;
+    ParameterTable<F> t;
+    // The default is a file of the data folder, which differs between the sources and an
+    // install: the schema names it relative to that folder.
+    t.custom(
+        "fll",
+        [](const Parameters& p, F& f) {
+          f.fll_path = p.get<std::string>(
+              "fll", composition::data_path("launch_cfg/fuzzy/engrais_controller.fll").string());
+        },
+        {"fll", "string", "launch_cfg/fuzzy/engrais_controller.fll (in the data folder)", "", "",
+         "the fuzzylite engine (FLL file)"});
+    t.number("max_speed", &F::max_speed, Range::above(0), "m/s",
+             "rim speed that an engine output of 1 stands for");
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
+
 class FuzzyControllerComponent final : public composition::Component {
  public:
   explicit FuzzyControllerComponent(Context& context)
       : command_publisher_(context.publisher<engrais_msgs::msg::WheelCommand>("command")) {
     const Parameters& p = context.parameters();
-    navigation::FuzzyParams params;
-    params.fll_path = p.get<std::string>(
-        "fll", composition::data_path("launch_cfg/fuzzy/engrais_controller.fll").string());
-    params.max_speed = p.get<double>("max_speed", params.max_speed);
-    p.check(params.max_speed > 0, "max_speed", "must be positive (m/s)");
+    const navigation::FuzzyParams params = table().read(p);
     try {
       controller_ = std::make_unique<navigation::FuzzyController>(params);
     } catch (const std::exception& e) {
@@ -58,3 +84,4 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::FuzzyControllerComponent,
                            "engrais::FuzzyController",
                            "control inputs (ratio, angle) -> lane-following wheel command: the "
                            "fuzzylite engine of an FLL file")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::FuzzyController", engrais::components::table)

@@ -1,6 +1,8 @@
 // engrais::LidarFilter: laser scan in, the points kept by the box/annulus filter out.
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/lidar_filter/lidar_filter.hpp"
 
 namespace engrais::components {
@@ -10,33 +12,57 @@ using composition::Parameters;
 
 namespace {
 
-lidar_filter::Interval read_interval(const Parameters& p, const std::string& lo,
-                                     const std::string& hi) {
-  return {p.get<double>(lo, -lidar_filter::kUnbounded),
-          p.get<double>(hi, lidar_filter::kUnbounded)};
+using composition::ParameterTable;
+using composition::Range;
+using lidar_filter::Config;
+
+// An interval's two ends under their keys; an end left out is unbounded.
+ParameterTable<Config> box_table() {
+  ParameterTable<Config> t;
+  const Range any = Range::any().allow_infinite();
+  t.number(
+      "x_min", [](Config& c) -> double& { return c.x.min; }, any, "m", "box, lidar frame");
+  t.number(
+      "x_max", [](Config& c) -> double& { return c.x.max; }, any, "m", "box, lidar frame");
+  t.number(
+      "y_min", [](Config& c) -> double& { return c.y.min; }, any, "m", "box, lidar frame");
+  t.number(
+      "y_max", [](Config& c) -> double& { return c.y.max; }, any, "m", "box, lidar frame");
+  t.rule(
+      "x_max", [](const Config& c) { return c.x.min <= c.x.max; }, "must be >= x_min");
+  t.rule(
+      "y_max", [](const Config& c) { return c.y.min <= c.y.max; }, "must be >= y_min");
+  return t;
 }
 
-lidar_filter::Config read_config(const Parameters& p) {
-  lidar_filter::Config config;
-  const Parameters box = p.child("box");
-  config.x = read_interval(box, "x_min", "x_max");
-  config.y = read_interval(box, "y_min", "y_max");
-  const Parameters annulus = p.child("annulus");
-  config.r = read_interval(annulus, "r_min", "r_max");
-  const auto combination = p.get<std::string>("combination", "intersection");
-  if (combination == "union") {
-    config.combination = lidar_filter::Combination::kUnion;
-  } else if (combination == "intersection") {
-    config.combination = lidar_filter::Combination::kIntersection;
-  } else {
-    p.fail("combination", "must be 'union' or 'intersection', got '" + combination + "'");
-  }
-  try {
-    config.validate();
-  } catch (const std::invalid_argument& e) {
-    p.fail("box", e.what());
-  }
-  return config;
+ParameterTable<Config> annulus_table() {
+  ParameterTable<Config> t;
+  const Range any = Range::any().allow_infinite();
+  t.number(
+      "r_min", [](Config& c) -> double& { return c.r.min; }, any, "m", "distance to the sensor");
+  t.number(
+      "r_max", [](Config& c) -> double& { return c.r.max; }, any, "m", "distance to the sensor");
+  t.rule(
+      "r_max", [](const Config& c) { return c.r.min <= c.r.max; }, "must be >= r_min");
+  return t;
+}
+
+ParameterTable<Config> filter_table() {
+  ParameterTable<Config> t;
+  const auto self = [](Config& c) -> Config& { return c; };
+  t.block<Config>("box", self, box_table(), "points kept inside x_min..x_max and y_min..y_max");
+  t.block<Config>("annulus", self, annulus_table(), "points kept at r_min..r_max from the sensor");
+  t.choice<lidar_filter::Combination>(
+      "combination", &Config::combination,
+      {{"intersection", lidar_filter::Combination::kIntersection},
+       {"union", lidar_filter::Combination::kUnion}},
+      "a point is kept inside both the box and the annulus, or inside either");
+  return t;
+}
+
+const ParameterTable<Config>& table() {
+  static const ParameterTable<Config> t = filter_table();
+  return t;
 }
 
 }  // namespace
@@ -45,7 +71,7 @@ class LidarFilterComponent final : public composition::Component {
  public:
   explicit LidarFilterComponent(Context& context)
       : context_(context),
-        filter_(read_config(context.parameters())),
+        filter_(table().read(context.parameters())),
         publisher_(context.publisher<engrais_msgs::msg::PointSet>("points")) {
     context.subscribe<sensor_msgs::msg::LaserScan>(
         "scan",
@@ -81,3 +107,4 @@ class LidarFilterComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(
     engrais::components::LidarFilterComponent, "engrais::LidarFilter",
     "laser scan -> points inside a box and/or annulus (box, annulus, combination)")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::LidarFilter", engrais::components::table)

@@ -8,6 +8,8 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/diagnostics.hpp"
+#include "engrais/components/mount_parameters.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/obstacle/corridor.hpp"
 
@@ -18,33 +20,73 @@ using composition::Parameters;
 
 namespace {
 
-geometry::Pose2 read_mount(const Parameters& p, geometry::Pose2 pose) {
-  return {p.get<double>("x", pose.x), p.get<double>("y", pose.y), p.get<double>("yaw", pose.yaw)};
+using composition::ParameterTable;
+using composition::Range;
+
+ParameterTable<obstacle::CorridorParams> corridor_table() {
+  using C = obstacle::CorridorParams;
+  ParameterTable<C> t;
+  t.number("half_width", &C::half_width, Range::above(0), "m", "half the corridor's width");
+  t.number("body_end", &C::body_end, Range::at_least(0), "m",
+           "the corridor starts this far from the robot centre");
+  t.number("range", &C::range, Range::above(0), "m", "the corridor's length beyond body_end");
+  t.number("cluster_gap", &C::cluster_gap, Range::above(0), "m",
+           "returns closer than this along the scan are one blob");
+  t.integer<int>("max_missing", &C::max_missing, Range::at_least(0), "beams",
+                 "missing returns a blob may span");
+  t.integer<int>("min_points", &C::min_points, Range::at_least(1), "returns",
+                 "fewer returns are noise, not a thing");
+  t.number("depth_step", &C::depth_step, Range::above(0), "m",
+           "a jump in range larger than this splits a blob");
+  t.number("stem_width", &C::stem_width, Range::above(0), "m", "a wider blob is an obstacle");
+  t.number("leg_min_width", &C::leg_min_width, Range::at_least(0), "m",
+           "a person's leg is at least this wide");
+  t.number("leg_max_width", &C::leg_max_width, Range::above(0), "m",
+           "and narrower than this (more than leg_min_width)");
+  t.number("leg_pair_distance", &C::leg_pair_distance, Range::above(0), "m",
+           "two legs are at most this far apart");
+  t.number("wheel_outer", &C::wheel_outer, Range::at_least(0), "m",
+           "the wheels' outer edges from the centre line (at most half_width)");
+  t.number("min_row_gap", &C::min_row_gap, Range::at_least(0), "m",
+           "closer returns of a row may be the same plant");
+  t.number("row_gap", &C::row_gap, Range::above(0), "m",
+           "a row's plants are at most this far apart (more than min_row_gap)");
+  t.number("row_angle", &C::row_angle, Range::closed_open(0, 1.5707963267948966), "rad",
+           "a row runs within this of the rows' direction");
+  // The cross-field rules (leg and row gaps, wheel_outer within half_width) are the library's.
+  t.validator([](const C& c) { obstacle::validate(c); }, "half_width");
+  return t;
 }
 
-obstacle::CorridorParams read_corridor(const Parameters& p) {
-  obstacle::CorridorParams c;
-  c.half_width = p.get<double>("half_width", c.half_width);
-  c.body_end = p.get<double>("body_end", c.body_end);
-  c.range = p.get<double>("range", c.range);
-  c.cluster_gap = p.get<double>("cluster_gap", c.cluster_gap);
-  c.max_missing = p.get<int>("max_missing", c.max_missing);
-  c.depth_step = p.get<double>("depth_step", c.depth_step);
-  c.min_points = p.get<int>("min_points", c.min_points);
-  c.stem_width = p.get<double>("stem_width", c.stem_width);
-  c.leg_min_width = p.get<double>("leg_min_width", c.leg_min_width);
-  c.leg_max_width = p.get<double>("leg_max_width", c.leg_max_width);
-  c.leg_pair_distance = p.get<double>("leg_pair_distance", c.leg_pair_distance);
-  c.wheel_outer = p.get<double>("wheel_outer", c.wheel_outer);
-  c.min_row_gap = p.get<double>("min_row_gap", c.min_row_gap);
-  c.row_gap = p.get<double>("row_gap", c.row_gap);
-  c.row_angle = p.get<double>("row_angle", c.row_angle);
-  try {
-    obstacle::validate(c);
-  } catch (const std::invalid_argument& e) {
-    p.fail("range", e.what());
-  }
-  return c;
+struct DetectorSettings {
+  geometry::Pose2 front{0.50, 0.0, 0.0};
+  geometry::Pose2 back{-0.50, 0.0, 3.141592653589793};
+  obstacle::CorridorParams corridor;
+  std::string frame_id = "base_link";
+  double rows_timeout = 1.0;
+};
+
+ParameterTable<DetectorSettings> mounts_table() {
+  ParameterTable<DetectorSettings> t;
+  t.block<geometry::Pose2>("front", &DetectorSettings::front, mount_table(), "the front lidar");
+  t.block<geometry::Pose2>("back", &DetectorSettings::back, mount_table(), "the back lidar");
+  return t;
+}
+
+const ParameterTable<DetectorSettings>& table() {
+  static const ParameterTable<DetectorSettings> t = [] {
+    using D = DetectorSettings;
+    ParameterTable<D> t;
+    t.block<D>(
+        "lidars", [](D& d) -> D& { return d; }, mounts_table(), "the lidars' mounts");
+    t.block<obstacle::CorridorParams>("corridor", &D::corridor, corridor_table(),
+                                      "the corridor checked on each side and its blobs");
+    t.text("frame_id", &D::frame_id, "frame of the published checks");
+    t.number("rows_timeout", &D::rows_timeout, Range::closed(0, 3600), "s",
+             "older row directions (or none) are taken as along the robot");
+    return t;
+  }();
+  return t;
 }
 
 }  // namespace
@@ -55,11 +97,11 @@ class ObstacleDetectorComponent final : public composition::Component {
       : context_(context),
         publisher_(context.publisher<engrais_msgs::msg::CorridorCheck>("corridor")) {
     const Parameters& p = context.parameters();
-    const Parameters mounts = p.child("lidars");
-    mounts_[0] = read_mount(mounts.child("front"), {0.50, 0.0, 0.0});
-    mounts_[1] = read_mount(mounts.child("back"), {-0.50, 0.0, 3.141592653589793});
-    params_ = read_corridor(p.child("corridor"));
-    frame_id_ = p.get<std::string>("frame_id", "base_link");
+    const DetectorSettings settings = table().read(p);
+    mounts_[0] = settings.front;
+    mounts_[1] = settings.back;
+    params_ = settings.corridor;
+    frame_id_ = settings.frame_id;
     context.subscribe<sensor_msgs::msg::LaserScan>(
         "front_scan",
         [this](const std::shared_ptr<const sensor_msgs::msg::LaserScan>& m) { on_scan(0, *m); });
@@ -69,10 +111,7 @@ class ObstacleDetectorComponent final : public composition::Component {
     // The rows' direction in the robot frame, from the row selector: the lane estimate's, or while
     // it initialises the direction of the rows it sees. Older than rows_timeout (or none yet),
     // the rows are taken to run along the robot.
-    const double rows_timeout = p.get<double>("rows_timeout", 1.0);
-    p.check(rows_timeout >= 0.0 && rows_timeout <= 3600.0, "rows_timeout",
-            "must be within 0..3600 s");
-    rows_timeout_ = composition::from_seconds(rows_timeout);
+    rows_timeout_ = composition::from_seconds(settings.rows_timeout);
     context.subscribe<engrais_msgs::msg::RowSelection>(
         "selection", [this](const std::shared_ptr<const engrais_msgs::msg::RowSelection>& m) {
           const double angle = m->estimate().valid() ? m->estimate().angle() : m->init_heading();
@@ -175,3 +214,5 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::ObstacleDetectorComponent,
                            "front/back laser scans, row selection -> corridor checks: anything "
                            "ahead or behind that is not a stem or a row's plant (lidars, "
                            "corridor, rows_timeout)")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::ObstacleDetector", engrais::components::table,
+                                 engrais::components::diagnostics_docs())

@@ -17,7 +17,9 @@
 
 #include "engrais/components/diagnostics.hpp"
 #include "engrais/components/navigation_conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/navigation/control_cycle.hpp"
 #include "engrais/navigation/drive_guard.hpp"
 #include "engrais/safety/watchdog.hpp"
@@ -29,105 +31,245 @@ using composition::Parameters;
 
 namespace {
 
-navigation::LaneGuidanceParams read_guidance(const Parameters& p) {
-  navigation::LaneGuidanceParams g;
-  g.ratio_gain = p.get<double>("ratio_gain", g.ratio_gain);
-  p.check(g.ratio_gain > 0, "ratio_gain", "must be positive");
+using composition::ParameterDoc;
+using composition::ParameterTable;
+using composition::Range;
 
-  const Parameters cl = p.child("clearance");
-  auto& c = g.clearance;
-  c.enabled = cl.get<bool>("enabled", c.enabled);
-  c.near = cl.get<double>("near", c.near);
-  c.far = cl.get<double>("far", c.far);
-  c.band = cl.get<double>("band", c.band);
-  c.reach_inside = cl.get<double>("reach_inside", c.reach_inside);
-  cl.check(c.reach_inside >= 0, "reach_inside", "must be >= 0 (m)");
-  c.wheel_outer = cl.get<double>("wheel_outer", c.wheel_outer);
-  c.margin = cl.get<double>("margin", c.margin);
-  c.max_shift = cl.get<double>("max_shift", c.max_shift);
-  c.gain = cl.get<double>("gain", c.gain);
-  cl.check(c.gain > 0 && c.gain <= 1, "gain", "must be in (0, 1]");
-  return g;
+ParameterTable<navigation::ClearanceParams> clearance_table() {
+  using C = navigation::ClearanceParams;
+  ParameterTable<C> t;
+  t.flag("enabled", &C::enabled, "shift the lane target away from plants near a wheel");
+  t.number("near", &C::near, Range::any(), "m", "plants from this far ahead of the robot centre");
+  t.number("far", &C::far, Range::any(), "m", "to this far");
+  t.number("band", &C::band, Range::at_least(0), "m",
+           "half-width around a lane row that counts as that row");
+  t.number("reach_inside", &C::reach_inside, Range::at_least(0), "m",
+           "a plant counts as its side's up to this far inside a centred wheel's outer edge");
+  t.number("wheel_outer", &C::wheel_outer, Range::above(0), "m",
+           "the wheels' outer edges from the centre line (also the FSM's path.wheel_outer)");
+  t.number("margin", &C::margin, Range::at_least(0), "m",
+           "wanted between a wheel's outer edge and a plant centre");
+  t.number("max_shift", &C::max_shift, Range::at_least(0), "m", "largest shift of the target");
+  t.number("gain", &C::gain, Range::open_closed(0, 1), "",
+           "low-pass weight of a new shift per period");
+  return t;
 }
 
-navigation::FsmParams read_fsm(const Parameters& fsm) {
-  navigation::FsmParams f;
-  f.turn_times = fsm.get<int>("lanes", f.turn_times);
-  fsm.check(f.turn_times >= 1, "lanes", "must be at least 1");
-  f.body_length = fsm.get<double>("body_length", f.body_length);
-  f.wheel_separation = fsm.get<double>("wheel_separation", f.wheel_separation);
-  fsm.check(f.wheel_separation > 0, "wheel_separation", "must be positive (m)");
-  f.end_of_row_margin = fsm.get<double>("end_of_row_margin", f.end_of_row_margin);
-  f.end_of_row_hits = fsm.get<int>("end_of_row_hits", f.end_of_row_hits);
-  f.end_of_row_band = fsm.get<double>("end_of_row_band", f.end_of_row_band);
-  f.end_of_row_points = fsm.get<int>("end_of_row_points", f.end_of_row_points);
-  f.turn_clearance = fsm.get<double>("turn_clearance", f.turn_clearance);
-  f.turn_begin_angle = fsm.get<double>("turn_begin_angle", f.turn_begin_angle);
-  f.turn_merge_angle = fsm.get<double>("turn_merge_angle", f.turn_merge_angle);
-  f.mid_centre_precision = fsm.get<double>("mid_centre_precision", f.mid_centre_precision);
-  f.spin_speed = fsm.get<double>("spin_speed", f.spin_speed);
-  f.mid_speed = fsm.get<double>("mid_speed", f.mid_speed);
-  f.unit_speed = fsm.get<double>("unit_speed", f.unit_speed);
-  f.stop_dwell = fsm.get<double>("stop_dwell", f.stop_dwell);
-  f.stop_timeout = fsm.get<double>("stop_timeout", f.stop_timeout);
-  f.lost_timeout = fsm.get<double>("lost_timeout", f.lost_timeout);
-  f.acquire_timeout = fsm.get<double>("acquire_timeout", f.acquire_timeout);
-  fsm.check(f.lost_timeout > 0 && f.acquire_timeout > 0, "lost_timeout",
-            "lost_timeout and acquire_timeout must be positive (s)");
-  f.slow_sigma = fsm.get<double>("slow_sigma", f.slow_sigma);
-  f.stop_sigma = fsm.get<double>("stop_sigma", f.stop_sigma);
-  fsm.check(f.slow_sigma > 0 && f.stop_sigma > f.slow_sigma, "stop_sigma",
-            "must exceed slow_sigma, both positive (m)");
-  f.min_speed_factor = fsm.get<double>("min_speed_factor", f.min_speed_factor);
-  fsm.check(f.min_speed_factor > 0 && f.min_speed_factor <= 1, "min_speed_factor",
-            "must be in (0, 1]");
-  f.blind_sigma = fsm.get<double>("blind_sigma", f.blind_sigma);
-  fsm.check(f.blind_sigma >= f.stop_sigma, "blind_sigma",
-            "must be at least stop_sigma (equal: never creep on an uncertain estimate)");
-  f.approach_speed = fsm.get<double>("approach_speed", f.approach_speed);
-  fsm.check(f.approach_speed > 0, "approach_speed", "must be positive (m/s)");
-  f.approach_distance = fsm.get<double>("approach_distance", f.approach_distance);
-  fsm.check(f.approach_distance >= 0, "approach_distance", "must be >= 0 (m; 0: never creep)");
-  const Parameters path = fsm.child("path");
-  f.path.margin = path.get<double>("margin", f.path.margin);
-  path.check(f.path.margin >= 0, "margin", "must be >= 0 (m)");
-  f.path.lookahead = path.get<double>("lookahead", f.path.lookahead);
-  path.check(f.path.lookahead > 0, "lookahead", "must be positive (m)");
-  f.lane_shift_side = fsm.get<int>("lane_shift_side", f.lane_shift_side);
-  const std::string pattern = fsm.get<std::string>("pattern", "");
-  if (!pattern.empty()) {
-    try {
-      f.pattern = navigation::parse_lane_pattern(pattern);
-    } catch (const std::invalid_argument& e) {
-      fsm.fail("pattern", e.what());
-    }
-  }
-  fsm.check(f.lane_shift_side == 1 || f.lane_shift_side == -1, "lane_shift_side",
-            "must be +1 or -1");
-  return f;
+ParameterTable<navigation::PathClearance> path_table() {
+  using P = navigation::PathClearance;
+  ParameterTable<P> t;
+  // wheel_outer is clearance.wheel_outer: one robot.
+  t.number("margin", &P::margin, Range::at_least(0), "m",
+           "kept beyond the wheels' outer edges while creeping");
+  t.number("lookahead", &P::lookahead, Range::above(0), "m", "the path checked ahead");
+  t.number("min_row_gap", &P::min_row_gap, Range::at_least(0), "m",
+           "a plant with a neighbour between min_row_gap and row_gap along row_angle is a row's");
+  t.number("row_gap", &P::row_gap, Range::above(0), "m", "see min_row_gap");
+  t.number("row_angle", &P::row_angle, Range::at_least(0), "rad", "see min_row_gap");
+  return t;
+}
+
+ParameterTable<navigation::RowDirectionParams> row_direction_table() {
+  using R = navigation::RowDirectionParams;
+  ParameterTable<R> t;
+  t.number("max_angle", &R::max_angle, Range::above(0), "rad",
+           "directions tried from the robot's heading");
+  t.number("step", &R::step, Range::above(0), "rad", "between the directions tried");
+  t.number("band", &R::band, Range::above(0), "m", "width of the bands across a direction");
+  t.integer<std::size_t>("min_points", &R::min_points, Range::any(), "points",
+                         "fewer points show no direction");
+  t.number("min_contrast", &R::min_contrast, Range::at_least(0), "",
+           "the best direction's concentration over the median");
+  return t;
+}
+
+ParameterTable<navigation::FsmParams> fsm_table() {
+  using F = navigation::FsmParams;
+  ParameterTable<F> t;
+  t.integer<int>("lanes", &F::turn_times, Range::at_least(1), "lanes", "lanes to drive");
+  t.number("body_length", &F::body_length, Range::above(0), "m", "the robot's length");
+  t.number("wheel_separation", &F::wheel_separation, Range::above(0), "m",
+           "for the yaw rate of measured wheel speeds");
+  t.number("end_of_row_margin", &F::end_of_row_margin, Range::any(), "m",
+           "a lane ends when every row ends this much plus body_length / 2 behind the centre");
+  t.integer<int>("end_of_row_hits", &F::end_of_row_hits, Range::at_least(1), "periods", "in a row");
+  t.number("end_of_row_band", &F::end_of_row_band, Range::at_least(0), "m",
+           "plants within this of a row still ahead hold the robot in the lane");
+  t.integer<int>("end_of_row_points", &F::end_of_row_points, Range::any(), "plants",
+                 "that many of them");
+  t.number("turn_clearance", &F::turn_clearance, Range::at_least(0), "m",
+           "the robot centre stays this far beyond the row ends through a turn (0: off)");
+  t.number("turn_begin_angle", &F::turn_begin_angle, Range::above(0), "rad",
+           "heading of the turns' diagonal");
+  t.number("turn_merge_angle", &F::turn_merge_angle, Range::at_least(0), "rad",
+           "the merge spin ends within this (less than turn_begin_angle)");
+  t.number("mid_centre_precision", &F::mid_centre_precision, Range::above(0), "m",
+           "the diagonal ends this close to the target lane's centre");
+  t.number("spin_speed", &F::spin_speed, Range::any(), "units", "spins (units of unit_speed)");
+  t.number("mid_speed", &F::mid_speed, Range::any(), "units", "the diagonal (units of unit_speed)");
+  t.number("heading_gain", &F::heading_gain, Range::at_least(0), "1/s",
+           "diagonal drives hold their heading: yaw rate = gain * heading error");
+  t.number("max_heading_rate", &F::max_heading_rate, Range::at_least(0), "rad/s",
+           "at most this yaw rate");
+  t.number("overrun_factor", &F::overrun_factor, Range::at_least(1), "",
+           "a diagonal this many times its plan (plus a body length) stops");
+  t.number("stop_counter_speed", &F::stop_counter_speed, Range::any(), "units",
+           "counter-command of the stop states (only with measured wheel speeds)");
+  t.number("unit_speed", &F::unit_speed, Range::above(0), "m/s", "one original command unit");
+  t.number("stop_linear_speed", &F::stop_linear_speed, Range::at_least(0), "m/s",
+           "stopped below this speed for stop_dwell");
+  t.number("stop_angular_speed", &F::stop_angular_speed, Range::at_least(0), "rad/s",
+           "and below this yaw rate");
+  t.number("stop_dwell", &F::stop_dwell, Range::above(0), "s", "for this long");
+  t.number("stop_timeout", &F::stop_timeout, Range::above(0), "s",
+           "after this long of zero command the robot is taken as stopped (>= stop_dwell)");
+  t.number("slow_sigma", &F::slow_sigma, Range::above(0), "m",
+           "above this lane-centre uncertainty the speed falls");
+  t.number("stop_sigma", &F::stop_sigma, Range::above(0), "m",
+           "above this the robot holds still (more than slow_sigma)");
+  t.number("min_speed_factor", &F::min_speed_factor, Range::open_closed(0, 1), "",
+           "speed factor at stop_sigma");
+  t.number("lost_timeout", &F::lost_timeout, Range::above(0), "s",
+           "held still this long without an estimate: Lost");
+  t.number("blind_sigma", &F::blind_sigma, Range::above(0), "m",
+           "up to this uncertainty a clear path is crept along (at least stop_sigma)");
+  t.block<navigation::PathClearance>("path", &F::path, path_table(),
+                                     "the path a creeping robot keeps clear");
+  t.number("approach_speed", &F::approach_speed, Range::above(0), "m/s",
+           "creeping towards the rows before a lane is found");
+  t.number("approach_distance", &F::approach_distance, Range::at_least(0), "m",
+           "at most this far (0: off)");
+  t.block<navigation::RowDirectionParams>("row_direction", &F::row_direction, row_direction_table(),
+                                          "the rows' direction from the plants in view (approach)");
+  t.number("acquire_timeout", &F::acquire_timeout, Range::above(0), "s",
+           "waiting this long for a lane is reported");
+  t.number("entry_offset", &F::entry_offset, Range::at_least(0), "m",
+           "entering a lane farther than this off its centre: spin, back away, spin back");
+  t.number("entry_heading", &F::entry_heading, Range::at_least(0), "rad",
+           "or turned more than this from the rows");
+  t.number("entry_angle", &F::entry_angle, Range::at_least(0), "rad", "heading of that manoeuvre");
+  t.number("entry_keepout", &F::entry_keepout, Range::at_least(0), "m",
+           "only with no plant this close to the robot centre");
+  t.integer<int>("lane_shift_side", &F::lane_shift_side, Range::any(), "",
+                 "+1: the next lane is to the left (+y), -1: to the right");
+  t.rule(
+      "lane_shift_side", [](const F& f) { return f.lane_shift_side * f.lane_shift_side == 1; },
+      "must be +1 or -1");
+  t.custom("pattern",
+           [](const Parameters& p, F& f) {
+             const std::string pattern = p.get<std::string>("pattern", "");
+             if (pattern.empty()) return;
+             try {
+               f.pattern = navigation::parse_lane_pattern(pattern);
+             } catch (const std::invalid_argument& e) {
+               p.fail("pattern", e.what());
+             }
+           },
+           {"pattern", "string", "(none)", "", "",
+            "lane pattern, e.g. S-2L-1R-F: replaces lanes and lane_shift_side"});
+  t.rule(
+      "lost_timeout", [](const F& f) { return f.lost_timeout > 0 && f.acquire_timeout > 0; },
+      "lost_timeout and acquire_timeout must be positive (s)");
+  t.rule(
+      "stop_sigma", [](const F& f) { return f.stop_sigma > f.slow_sigma; },
+      "must exceed slow_sigma");
+  t.rule(
+      "blind_sigma", [](const F& f) { return f.blind_sigma >= f.stop_sigma; },
+      "must be at least stop_sigma (equal: never creep on an uncertain estimate)");
+  t.rule(
+      "turn_merge_angle", [](const F& f) { return f.turn_merge_angle < f.turn_begin_angle; },
+      "must be less than turn_begin_angle");
+  t.rule(
+      "stop_timeout", [](const F& f) { return f.stop_timeout >= f.stop_dwell; },
+      "must be at least stop_dwell");
+  return t;
 }
 
 // Everything that may stop or slow the FSM's command (navigation/drive_guard.hpp); each part is
 // off unless the graph turns it on.
-navigation::DriveGuardParams read_guard(const Parameters& p) {
-  navigation::DriveGuardParams g;
-  const Parameters obstacles = p.child("obstacle_stop");
-  g.obstacle_stop = obstacles.get<bool>("enabled", false);
-  g.gate.clear_time = obstacles.get<double>("clear_time", g.gate.clear_time);
-  obstacles.check(g.gate.clear_time >= 0 && std::isfinite(g.gate.clear_time), "clear_time",
-                  "must be >= 0 (seconds)");
-  g.gate.confirm = obstacles.get<int>("confirm", g.gate.confirm);
-  obstacles.check(g.gate.confirm >= 1, "confirm", "must be >= 1 (checks)");
-  const Parameters loss = p.child("lidar_loss");
-  g.lidar_timeout = loss.get<double>("timeout", 0.0);
-  loss.check(g.lidar_timeout >= 0 && std::isfinite(g.lidar_timeout), "timeout",
-             "must be >= 0 (seconds; 0 disables the watch)");
-  g.single_lidar_speed = loss.get<double>("speed", g.single_lidar_speed);
-  loss.check(g.single_lidar_speed > 0 && g.single_lidar_speed <= 1, "speed", "must be in (0, 1]");
-  g.battery_min_percent = p.get<double>("battery_min_percent", 0.0);
-  p.check(g.battery_min_percent >= 0 && g.battery_min_percent < 100, "battery_min_percent",
-          "must be in [0, 100) (0 disables the check)");
-  return g;
+ParameterTable<navigation::DriveGuardParams> obstacle_stop_table() {
+  using G = navigation::DriveGuardParams;
+  ParameterTable<G> t;
+  t.flag("enabled", &G::obstacle_stop, "hold the robot for what the corridor checks report");
+  t.number(
+      "clear_time", [](G& g) -> double& { return g.gate.clear_time; }, Range::at_least(0), "s",
+      "the corridor must stay clear this long before the robot moves on");
+  t.integer<int>(
+      "confirm", [](G& g) -> int& { return g.gate.confirm; }, Range::at_least(1), "checks",
+      "consecutive checks that must see a thing");
+  return t;
+}
+
+ParameterTable<navigation::DriveGuardParams> lidar_loss_table() {
+  using G = navigation::DriveGuardParams;
+  ParameterTable<G> t;
+  t.number("timeout", &G::lidar_timeout, Range::at_least(0), "s",
+           "one lidar's line sets silent this long: go on with the other (0: off)");
+  t.number("speed", &G::single_lidar_speed, Range::open_closed(0, 1), "",
+           "share of the command with one lidar");
+  return t;
+}
+
+struct FsmSettings {
+  navigation::ControlCycleParams cycle;
+  navigation::DriveGuardParams guard;
+  double silence_timeout = 0.5;
+  double resume_after = 0.0;
+  std::string frame_id = "base_link";
+  bool use_wheel_status = false;
+  double wheel_status_max_age = 0.5;
+  bool use_heartbeat = false;
+  double heartbeat_timeout = 0.5;
+  bool use_mode = false;
+  std::string initial_mode = "manual";
+};
+
+const ParameterTable<FsmSettings>& table() {
+  static const ParameterTable<FsmSettings> t = [] {
+    using S = FsmSettings;
+    using navigation::LaneGuidanceParams;
+    ParameterTable<S> t;
+    t.number(
+        "ratio_gain", [](S& s) -> double& { return s.cycle.guidance.ratio_gain; }, Range::above(0),
+        "", "lane ratio gain before the fuzzy controller (saturated)");
+    t.block<navigation::ClearanceParams>(
+        "clearance",
+        [](S& s) -> navigation::ClearanceParams& { return s.cycle.guidance.clearance; },
+        clearance_table(), "wheel clearance: the lane target shifted away from plants");
+    t.block<navigation::FsmParams>(
+        "fsm", [](S& s) -> navigation::FsmParams& { return s.cycle.fsm; }, fsm_table(),
+        "the row-end state machine");
+    t.number("lidar_silence_timeout", &S::silence_timeout, Range::above(0), "s",
+             "line sets silent this long stop the wheels and pause the state machine");
+    t.number("operator_resume_after", &S::resume_after, Range::at_least(0), "s",
+             "a longer silence waits for the operator's automatic mode (0: never)");
+    t.rule(
+        "operator_resume_after",
+        [](const S& s) { return s.resume_after == 0 || s.resume_after > s.silence_timeout; },
+        "must be 0 (every silence ends by itself) or longer than lidar_silence_timeout (s)");
+    t.text("frame_id", &S::frame_id, "frame of the published command and state");
+    t.block<navigation::DriveGuardParams>("obstacle_stop", &S::guard, obstacle_stop_table(),
+                                          "stop for an obstacle in the direction of travel");
+    t.block<navigation::DriveGuardParams>("lidar_loss", &S::guard, lidar_loss_table(),
+                                          "going on with one lidar");
+    t.number(
+        "battery_min_percent", [](S& s) -> double& { return s.guard.battery_min_percent; },
+        Range::closed_open(0, 100), "%", "below this charge (either wheel) stop (0: off)");
+    t.flag("use_wheel_status", &S::use_wheel_status,
+           "the stop states end on the wheels' measured speeds");
+    t.number("wheel_status_max_age", &S::wheel_status_max_age, Range::above(0), "s",
+             "an older wheel status is not used");
+    t.flag("use_heartbeat", &S::use_heartbeat,
+           "the e-stop and heartbeat stop navigation's output too");
+    t.number("heartbeat_timeout", &S::heartbeat_timeout, Range::above(0), "s",
+             "with use_heartbeat: a heartbeat silent this long stops");
+    t.flag("use_mode", &S::use_mode, "manual mode pauses navigation (the mode input)");
+    t.choice<std::string>("initial_mode", &S::initial_mode,
+                          {{"manual", "manual"}, {"automatic", "automatic"}},
+                          "with use_mode: the mode before the first DriveMode");
+    return t;
+  }();
+  return t;
 }
 
 }  // namespace
@@ -139,26 +281,19 @@ class RowFsmComponent final : public composition::Component {
         command_publisher_(context.publisher<engrais_msgs::msg::WheelCommand>("wheel_command")),
         state_publisher_(context.publisher<engrais_msgs::msg::NavState>("state")),
         inputs_publisher_(context.publisher<engrais_msgs::msg::ControlInputs>("control_inputs")) {
-    const Parameters& p = context.parameters();
-    navigation::ControlCycleParams params;
-    params.guidance = read_guidance(p);
-    params.fsm = read_fsm(p.child("fsm"));
+    const FsmSettings settings = table().read(context.parameters());
+    navigation::ControlCycleParams params = settings.cycle;
     // One robot: the wheels' outer edges the guidance keeps clear of the rows are the ones the
     // FSM keeps clear of plants while creeping.
     params.fsm.path.wheel_outer = params.guidance.clearance.wheel_outer;
-    silence_timeout_ = p.get<double>("lidar_silence_timeout", 0.5);
-    p.check(silence_timeout_ > 0, "lidar_silence_timeout", "must be positive (seconds)");
-    resume_after_ = p.get<double>("operator_resume_after", 0.0);
-    p.check(
-        resume_after_ == 0 || (resume_after_ > silence_timeout_ && std::isfinite(resume_after_)),
-        "operator_resume_after",
-        "must be 0 (every silence ends by itself) or longer than lidar_silence_timeout (s)");
-    frame_id_ = p.get<std::string>("frame_id", "base_link");
+    silence_timeout_ = settings.silence_timeout;
+    resume_after_ = settings.resume_after;
+    frame_id_ = settings.frame_id;
     cycle_params_ = params;
     try {
       cycle_ = std::make_unique<navigation::ControlCycle>(params);
     } catch (const std::invalid_argument& e) {
-      p.fail("fsm", e.what());
+      context.parameters().fail("fsm", e.what());
     }
     if (resume_after_ > 0) {
       context.subscribe<engrais_msgs::msg::DriveMode>(
@@ -168,9 +303,9 @@ class RowFsmComponent final : public composition::Component {
             context_.logger().info("resumed by the operator");
           });
     }
-    const navigation::DriveGuardParams guard = read_guard(p);
+    const navigation::DriveGuardParams& guard = settings.guard;
     guard_ = std::make_unique<navigation::DriveGuard>(guard);
-    subscribe_guards(p, guard);
+    subscribe_guards(settings);
     report_diagnostics(context, [this] { return diagnostics(); });
     context.subscribe<engrais_msgs::msg::RowSelection>(
         "selection", [this](const std::shared_ptr<const engrais_msgs::msg::RowSelection>& m) {
@@ -183,10 +318,9 @@ class RowFsmComponent final : public composition::Component {
     // Measured wheel speeds let the stop states end on the wheels rather than on the rows'
     // apparent motion; optional, so a graph without odometry keeps the rows-only test.
     // The battery check reads the same status messages.
-    const bool use_status = p.get<bool>("use_wheel_status", false);
+    const bool use_status = settings.use_wheel_status;
     if (use_status || guard.battery_min_percent > 0) {
-      status_max_age_ = p.get<double>("wheel_status_max_age", 0.5);
-      p.check(status_max_age_ > 0, "wheel_status_max_age", "must be positive (seconds)");
+      status_max_age_ = settings.wheel_status_max_age;
       context.subscribe<engrais_msgs::msg::WheelStatus>(
           "left_status",
           [this, use_status](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
@@ -207,7 +341,8 @@ class RowFsmComponent final : public composition::Component {
  private:
   double now_s() const { return composition::to_seconds(context_.now()); }
 
-  void subscribe_guards(const Parameters& p, const navigation::DriveGuardParams& guard) {
+  void subscribe_guards(const FsmSettings& settings) {
+    const navigation::DriveGuardParams& guard = settings.guard;
     if (guard.obstacle_stop) {
       context_.subscribe<engrais_msgs::msg::CorridorCheck>(
           "corridor", [this](const std::shared_ptr<const engrais_msgs::msg::CorridorCheck>& m) {
@@ -232,11 +367,8 @@ class RowFsmComponent final : public composition::Component {
           });
     }
     // The e-stop and heartbeat stop navigation's own output too, not only the motor bridges.
-    if (p.get<bool>("use_heartbeat", false)) {
-      const double timeout = p.get<double>("heartbeat_timeout", 0.5);
-      p.check(timeout > 0 && std::isfinite(timeout), "heartbeat_timeout",
-              "must be positive (seconds)");
-      watchdog_.emplace(composition::from_seconds(timeout));
+    if (settings.use_heartbeat) {
+      watchdog_.emplace(composition::from_seconds(settings.heartbeat_timeout));
       context_.subscribe<engrais_msgs::msg::Heartbeat>(
           "heartbeat", [this](const std::shared_ptr<const engrais_msgs::msg::Heartbeat>& m) {
             watchdog_->on_heartbeat(context_.now(), m->sender(), m->emergency());
@@ -244,11 +376,8 @@ class RowFsmComponent final : public composition::Component {
     }
     // Manual mode pauses navigation; automatic mode again starts it afresh, and an automatic
     // command in End or Lost is the operator's way to start a new mission.
-    if (p.get<bool>("use_mode", false)) {
-      const std::string initial = p.get<std::string>("initial_mode", "manual");
-      p.check(initial == "manual" || initial == "automatic", "initial_mode",
-              "must be manual or automatic, got '" + initial + "'");
-      automatic_ = initial == "automatic";
+    if (settings.use_mode) {
+      automatic_ = settings.initial_mode == "automatic";
       context_.subscribe<engrais_msgs::msg::DriveMode>(
           "mode", [this](const std::shared_ptr<const engrais_msgs::msg::DriveMode>& m) {
             on_mode(m->mode() == msgs::kDriveModeAutomatic);
@@ -496,3 +625,5 @@ class RowFsmComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::components::RowFsmComponent, "engrais::RowFsm",
                            "row selection + lane controller answer -> wheel command, nav state: "
                            "lane guidance and the row-end state machine")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowFsm", engrais::components::table,
+                                 engrais::components::diagnostics_docs())

@@ -7,10 +7,13 @@
 
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/navigation_conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/navigation/fusion_consistency.hpp"
 #include "engrais/navigation/row_tracker.hpp"
+#include "engrais/navigation/selector.hpp"
 
 namespace engrais::components {
 
@@ -19,119 +22,230 @@ using composition::Parameters;
 
 namespace {
 
-navigation::FusionParams read_fusion(const Parameters& p) {
-  navigation::FusionParams f;
-  const Parameters mounts = p.child("lidars");
-  f.front_pose = read_mount(mounts.child("front"), f.front_pose);
-  f.back_pose = read_mount(mounts.child("back"), f.back_pose);
-  const Parameters fusion = p.child("fusion");
-  f.same_slope_tolerance = fusion.get<double>("same_slope_tolerance", f.same_slope_tolerance);
-  f.same_intercept_tolerance =
-      fusion.get<double>("same_intercept_tolerance", f.same_intercept_tolerance);
-  f.max_abs_slope = fusion.get<double>("max_abs_slope", f.max_abs_slope);
-  return f;
+using composition::ParameterTable;
+using composition::Range;
+
+ParameterTable<navigation::FusionParams> fusion_table() {
+  using F = navigation::FusionParams;
+  ParameterTable<F> t;
+  t.number("same_slope_tolerance", &F::same_slope_tolerance, Range::at_least(0), "",
+           "a front and a back line are one row within this slope difference");
+  t.number("same_intercept_tolerance", &F::same_intercept_tolerance, Range::at_least(0), "m",
+           "and within this intercept difference (robot frame)");
+  t.number("max_abs_slope", &F::max_abs_slope, Range::above(0), "",
+           "steeper (near-vertical) lines are dropped");
+  return t;
 }
 
-std::size_t read_count(const Parameters& p, std::string_view key, std::size_t fallback) {
-  return static_cast<std::size_t>(p.get<std::uint64_t>(key, fallback));
+ParameterTable<navigation::FusionParams> mounts_table() {
+  using F = navigation::FusionParams;
+  ParameterTable<F> t;
+  t.block<geometry::Pose2>("front", &F::front_pose, mount_table(), "the front lidar");
+  t.block<geometry::Pose2>("back", &F::back_pose, mount_table(), "the back lidar");
+  return t;
 }
 
-navigation::SelectorParams read_selector(const Parameters& sel) {
-  navigation::SelectorParams s;
-  s.num_lines = read_count(sel, "num_lines", s.num_lines);
-  sel.check(s.num_lines >= 2 && s.num_lines % 2 == 0, "num_lines", "must be even and >= 2");
-  s.init_samples = read_count(sel, "init_samples", s.init_samples);
-  s.init_max_angle = sel.get<double>("init_max_angle", s.init_max_angle);
-  s.init_same_angle = sel.get<double>("init_same_angle", s.init_same_angle);
-  s.init_wheel_clearance = sel.get<double>("init_wheel_clearance", s.init_wheel_clearance);
-  sel.check(s.init_max_angle > 0 && s.init_max_angle < 1.5 && s.init_same_angle > 0 &&
-                s.init_wheel_clearance >= 0,
-            "init_max_angle",
-            "initialisation gates: 0 < init_max_angle < 1.5 rad, "
-            "init_same_angle > 0, init_wheel_clearance >= 0");
-  s.init_min_support = sel.get<double>("init_min_support", s.init_min_support);
-  s.init_interior_band = sel.get<double>("init_interior_band", s.init_interior_band);
-  s.init_interior_ratio = sel.get<double>("init_interior_ratio", s.init_interior_ratio);
-  s.init_interior_contrast = sel.get<double>("init_interior_contrast", s.init_interior_contrast);
-  sel.check(s.init_min_support >= 0 && s.init_min_support <= 1, "init_min_support",
-            "must be in [0, 1]");
-  sel.check(s.init_interior_band > 0 && s.init_interior_band < 1, "init_interior_band",
-            "must be within 0..1 m");
-  sel.check(s.init_interior_ratio >= 0 && std::isfinite(s.init_interior_ratio),
-            "init_interior_ratio", "must be >= 0 (0 disables)");
-  sel.check(s.init_interior_contrast >= 0 && std::isfinite(s.init_interior_contrast),
-            "init_interior_contrast", "must be >= 0");
-  s.min_row_spacing = sel.get<double>("min_row_spacing", s.min_row_spacing);
-  s.max_row_spacing = sel.get<double>("max_row_spacing", s.max_row_spacing);
-  sel.check(s.min_row_spacing > 0 && s.max_row_spacing > s.min_row_spacing &&
-                std::isfinite(s.max_row_spacing),
-            "max_row_spacing", "row spacing bounds: 0 < min_row_spacing < max_row_spacing (m)");
-  s.delta_start = sel.get<double>("delta_start", s.delta_start);
-  s.delta_step = sel.get<double>("delta_step", s.delta_step);
-  s.delta_max = sel.get<double>("delta_max", s.delta_max);
-  s.hold_cycles = read_count(sel, "hold_cycles", s.hold_cycles);
-  s.hold_distance = sel.get<double>("hold_distance", s.hold_distance);
-  sel.check(s.hold_distance > 0, "hold_distance", "must be positive (m)");
-  s.hold_turn = sel.get<double>("hold_turn", s.hold_turn);
-  sel.check(s.hold_turn > 0, "hold_turn", "must be positive (rad)");
-  s.consistency_tolerance = sel.get<double>("consistency_tolerance", s.consistency_tolerance);
-  s.consistency_angle = sel.get<double>("consistency_angle", s.consistency_angle);
-  s.refine_spacing = sel.get<bool>("refine_spacing", s.refine_spacing);
-  s.spacing_prior_weight = sel.get<double>("spacing_prior_weight", s.spacing_prior_weight);
-  s.spacing_gate = sel.get<double>("spacing_gate", s.spacing_gate);
-  s.slip_tolerance = sel.get<double>("slip_tolerance", s.slip_tolerance);
-  s.jump_gate = sel.get<double>("jump_gate", s.jump_gate);
-  s.jump_angle = sel.get<double>("jump_angle", s.jump_angle);
-  s.jump_relock_cycles = read_count(sel, "jump_relock_cycles", s.jump_relock_cycles);
-  return s;
+ParameterTable<navigation::SelectorParams> selector_table() {
+  using S = navigation::SelectorParams;
+  ParameterTable<S> t;
+  t.integer<std::size_t>("num_lines", &S::num_lines, Range::at_least(2), "rows",
+                         "row slots around the robot, half on each side (even)");
+  t.rule(
+      "num_lines", [](const S& s) { return s.num_lines % 2 == 0; }, "must be even and >= 2");
+  t.integer<std::size_t>("init_samples", &S::init_samples, Range::at_least(1), "periods",
+                         "periods averaged for the row spacing at initialisation");
+  t.number("init_max_angle", &S::init_max_angle, Range::open(0, 1.5), "rad",
+           "an initial pair of rows runs within this of the robot's heading");
+  t.number("init_same_angle", &S::init_same_angle, Range::above(0), "rad",
+           "and is parallel within this");
+  t.number("init_wheel_clearance", &S::init_wheel_clearance, Range::at_least(0), "m",
+           "each of its rows at least this far from the robot centre");
+  t.number("init_min_support", &S::init_min_support, Range::closed(0, 1), "",
+           "support of each row relative to the side's best candidate (0: off)");
+  t.number("init_interior_band", &S::init_interior_band, Range::open(0, 1), "m",
+           "band width of the check that no row lies inside the lane");
+  t.number("init_interior_ratio", &S::init_interior_ratio, Range::at_least(0), "",
+           "a band holding this share of the weaker row's plants refuses the pair (0: off)");
+  t.number("init_interior_contrast", &S::init_interior_contrast, Range::at_least(0), "",
+           "and this many times the lane's average band");
+  t.number("min_row_spacing", &S::min_row_spacing, Range::above(0), "m",
+           "a pair of rows is at least this far apart");
+  t.number("max_row_spacing", &S::max_row_spacing, Range::above(0), "m",
+           "and at most this (more than min_row_spacing)");
+  t.rule(
+      "max_row_spacing", [](const S& s) { return s.max_row_spacing > s.min_row_spacing; },
+      "must exceed min_row_spacing");
+  t.number("delta_start", &S::delta_start, Range::above(0), "m",
+           "first tolerance of the expanding match");
+  t.number("delta_step", &S::delta_step, Range::above(0), "m", "its step");
+  t.number("delta_max", &S::delta_max, Range::above(0), "m",
+           "its largest value (at least delta_start)");
+  t.number("intercept_factor", &S::intercept_factor, Range::above(0), "",
+           "intercept tolerance = intercept_factor * delta");
+  t.integer<std::size_t>("hold_cycles", &S::hold_cycles, Range::any(), "periods",
+                         "without odometry: periods without a match before the rows are lost");
+  t.number("hold_distance", &S::hold_distance, Range::above(0), "m",
+           "with odometry: kept rows stay usable until the robot has driven this far");
+  t.number("hold_turn", &S::hold_turn, Range::above(0), "rad", "or turned this much");
+  t.number("consistency_tolerance", &S::consistency_tolerance, Range::any(), "m",
+           "a row implying a lane centre farther than this from the median is dropped (<= 0: off)");
+  t.number("consistency_angle", &S::consistency_angle, Range::any(), "rad",
+           "or a field angle farther than this");
+  t.number("slip_tolerance", &S::slip_tolerance, Range::any(), "",
+           "share of a spacing within which whole-slot slips are corrected (<= 0: off)");
+  t.number("jump_gate", &S::jump_gate, Range::any(), "m",
+           "a row moving the lane centre farther than this in one period is dropped (<= 0: off)");
+  t.number("jump_angle", &S::jump_angle, Range::any(), "rad",
+           "or the field angle farther than this");
+  t.integer<std::size_t>(
+      "jump_relock_cycles", &S::jump_relock_cycles, Range::any(), "periods",
+      "after this many periods of every row dropped, they are taken as they are");
+  t.flag("refine_spacing", &S::refine_spacing,
+         "the row spacing keeps being estimated while tracking");
+  t.number("spacing_prior_weight", &S::spacing_prior_weight, Range::at_least(0), "",
+           "weight of the initial spacing in that estimate");
+  t.number("spacing_gate", &S::spacing_gate, Range::at_least(0), "",
+           "a period's spacing farther than this share from the estimate is ignored");
+  // The selector's own checks (delta_max >= delta_start, ...), at the key they name.
+  t.validator([](const S& s) { (void)navigation::Selector(s); }, "num_lines");
+  return t;
 }
 
-navigation::LaneEstimatorParams read_estimator(const Parameters& p) {
-  navigation::LaneEstimatorParams e;
-  const auto non_negative = [&](std::string_view key, double& v) {
-    v = p.get<double>(key, v);
-    p.check(v >= 0 && std::isfinite(v), key, "must be finite and >= 0");
+ParameterTable<navigation::LaneEstimatorParams> estimator_table() {
+  using E = navigation::LaneEstimatorParams;
+  ParameterTable<E> t;
+  t.number("offset_noise", &E::offset_noise, Range::at_least(0), "m/sqrt(m)",
+           "lane centre noise per sqrt(m) driven (sideways slip)");
+  t.number("angle_noise", &E::angle_noise, Range::at_least(0), "rad/sqrt(m)",
+           "heading noise per sqrt(m) driven (unequal slip)");
+  t.number("spin_noise", &E::spin_noise, Range::at_least(0), "rad/sqrt(rad)",
+           "heading noise per sqrt(rad) turned in place");
+  t.number("unknown_motion_offset", &E::unknown_motion_offset, Range::at_least(0), "m",
+           "lane centre noise of a period without odometry");
+  t.number("unknown_motion_angle", &E::unknown_motion_angle, Range::at_least(0), "rad",
+           "heading noise of a period without odometry");
+  t.number("row_scatter", &E::row_scatter, Range::above(0), "m", "one plant about its row line");
+  t.number("min_offset_sigma", &E::min_offset_sigma, Range::above(0), "m",
+           "a row's offset is never known better than this");
+  t.number("min_angle_sigma", &E::min_angle_sigma, Range::above(0), "rad",
+           "a row's angle is never known better than this");
+  t.number("gate", &E::gate, Range::above(0), "",
+           "measurements beyond this chi-square are rejected");
+  t.integer<int>("max_rejects", &E::max_rejects, Range::at_least(0), "periods",
+                 "rejected periods in a row before the estimate restarts from the rows");
+  t.number("restart_min_information", &E::restart_min_information, Range::at_least(0), "",
+           "information a restart needs");
+  t.number("restart_max_angle", &E::restart_max_angle, Range::above(0), "rad",
+           "a restart's rows run within this of the estimate");
+  return t;
+}
+
+struct MountCheckSettings {
+  bool enabled = true;
+  navigation::MountCheckParams params;
+};
+
+ParameterTable<MountCheckSettings> mount_check_table() {
+  using M = MountCheckSettings;
+  ParameterTable<M> t;
+  t.flag("enabled", &M::enabled, "compare the lidars on shared rows (the mount_check output)");
+  const auto param = [&t](const char* key, double navigation::MountCheckParams::*member,
+                          Range range, const char* unit, const char* doc) {
+    t.number(
+        key, [member](M& m) -> double& { return m.params.*member; }, range, unit, doc);
   };
-  const auto positive = [&](std::string_view key, double& v) {
-    v = p.get<double>(key, v);
-    p.check(v > 0 && std::isfinite(v), key, "must be finite and positive");
-  };
-  non_negative("offset_noise", e.offset_noise);
-  non_negative("angle_noise", e.angle_noise);
-  non_negative("spin_noise", e.spin_noise);
-  non_negative("unknown_motion_offset", e.unknown_motion_offset);
-  non_negative("unknown_motion_angle", e.unknown_motion_angle);
-  positive("row_scatter", e.row_scatter);
-  positive("min_offset_sigma", e.min_offset_sigma);
-  positive("min_angle_sigma", e.min_angle_sigma);
-  positive("gate", e.gate);
-  e.max_rejects = p.get<int>("max_rejects", e.max_rejects);
-  p.check(e.max_rejects >= 0, "max_rejects", "must be >= 0");
-  non_negative("restart_min_information", e.restart_min_information);
-  positive("restart_max_angle", e.restart_max_angle);
-  return e;
-}
-
-navigation::MountCheckParams read_mount_check(const Parameters& p) {
-  navigation::MountCheckParams m;
-  for (const auto& [key, value] : {std::pair{"angle_threshold", &m.angle_threshold},
-                                   std::pair{"offset_threshold", &m.offset_threshold},
-                                   std::pair{"distance_constant", &m.distance_constant},
-                                   std::pair{"max_turn_rate", &m.max_turn_rate}}) {
-    *value = p.get<double>(key, *value);
-    p.check(*value > 0 && std::isfinite(*value), key, "must be finite and positive");
-  }
-  for (const auto& [key, value] :
-       {std::pair{"min_distance", &m.min_distance},
-        std::pair{"persist_distance", &m.persist_distance},
-        std::pair{"speed_without_odometry", &m.speed_without_odometry}}) {
-    *value = p.get<double>(key, *value);
-    p.check(*value >= 0 && std::isfinite(*value), key, "must be finite and >= 0");
-  }
+  using P = navigation::MountCheckParams;
+  param("angle_threshold", &P::angle_threshold, Range::above(0), "rad",
+        "the lidars disagree beyond this angle");
+  param("offset_threshold", &P::offset_threshold, Range::above(0), "m",
+        "or this offset at the robot centre");
+  param("distance_constant", &P::distance_constant, Range::above(0), "m",
+        "the disagreement is averaged over this distance driven");
+  param("max_turn_rate", &P::max_turn_rate, Range::above(0), "rad/s",
+        "periods turning faster are left out");
+  param("min_distance", &P::min_distance, Range::at_least(0), "m",
+        "valid once shared rows were driven along this far");
+  param("persist_distance", &P::persist_distance, Range::at_least(0), "m",
+        "reported once beyond a threshold over this distance");
+  param("speed_without_odometry", &P::speed_without_odometry, Range::at_least(0), "m/s",
+        "a period without odometry counts as this speed");
+  param("min_extent", &P::min_extent, Range::at_least(0), "m", "shorter lines are not compared");
+  t.integer<std::size_t>(
+      "min_support", [](M& m) -> std::size_t& { return m.params.min_support; }, Range::any(),
+      "points", "lines with fewer points are not compared");
+  param("gate_angle", &P::gate_angle, Range::above(0), "rad",
+        "a front and a back line are one row within this angle");
+  param("gate_offset", &P::gate_offset, Range::above(0), "m", "and this offset");
+  param("max_row_angle", &P::max_row_angle, Range::above(0), "rad",
+        "lines farther from the heading are not rows to compare");
+  param("max_scan_offset", &P::max_scan_offset, Range::at_least(0), "s",
+        "line sets of the two lidars compared are at most this far apart");
+  param("point_sigma", &P::point_sigma, Range::above(0), "m", "a row point's scatter");
   // The check once averaged over seconds; a graph still saying so would silently get metres.
-  p.check(!p.has("time_constant"), "time_constant",
-          "the mount check averages over metres driven now: use distance_constant (m)");
-  return m;
+  t.custom("time_constant",
+           [](const Parameters& p, M&) {
+             p.check(!p.has("time_constant"), "time_constant",
+                     "the mount check averages over metres driven now: use distance_constant (m)");
+           },
+           {"time_constant", "(removed)", "", "", "", "an error: use distance_constant"});
+  return t;
+}
+
+// The component's own settings around the row tracker's parameters.
+struct SelectorSettings {
+  double period = 0.25;
+  navigation::RowTrackerParams tracker;
+  std::string odometry = "command";
+  std::string frame_id = "base_link";
+  double still_after_silence = 0.0;
+  bool use_points = false;
+  MountCheckSettings mount_check;
+};
+
+const ParameterTable<SelectorSettings>& table() {
+  static const ParameterTable<SelectorSettings> t = [] {
+    using S = SelectorSettings;
+    ParameterTable<S> t;
+    t.number("period", &S::period, Range::above(0), "s",
+             "control period: the selection is published at its close");
+    t.number(
+        "max_message_age", [](S& s) -> double& { return s.tracker.max_message_age; },
+        Range::above(0), "s", "messages stamped this long before the period are dropped");
+    t.number(
+        "reindex_fraction", [](S& s) -> double& { return s.tracker.reindex_fraction; },
+        Range::above(0), "",
+        "the robot's lane changes beyond this share of a spacing from its centre");
+    t.block<navigation::FusionParams>(
+        "lidars", [](S& s) -> navigation::FusionParams& { return s.tracker.fusion; },
+        mounts_table(), "the lidars' mounts in the robot frame");
+    t.block<navigation::FusionParams>(
+        "fusion", [](S& s) -> navigation::FusionParams& { return s.tracker.fusion; },
+        fusion_table(), "fusing the two lidars' lines");
+    t.block<navigation::SelectorParams>(
+        "selector", [](S& s) -> navigation::SelectorParams& { return s.tracker.selector; },
+        selector_table(), "row selection and prediction");
+    t.block<navigation::LaneEstimatorParams>(
+        "estimator", [](S& s) -> navigation::LaneEstimatorParams& { return s.tracker.estimator; },
+        estimator_table(), "the lane estimate (filter over rows and odometry)");
+    t.number(
+        "wheel_separation", [](S& s) -> double& { return s.tracker.odometry.wheel_separation; },
+        Range::above(0), "m", "between the wheels' contact points (odometry)");
+    t.number(
+        "wheel_status_max_age", [](S& s) -> double& { return s.tracker.odometry.max_reading_age; },
+        Range::above(0), "s", "an older wheel reading is an unknown speed");
+    t.choice<std::string>(
+        "odometry", &S::odometry,
+        {{"wheel_status", "wheel_status"}, {"command", "command"}, {"none", "none"}},
+        "the robot's motion from the wheels' status, the wheel command, or none");
+    t.text("frame_id", &S::frame_id, "frame of the published selection");
+    t.number("still_after_silence", &S::still_after_silence, Range::at_least(0), "s",
+             "without line sets this long the robot is taken as standing still (0: never)");
+    t.flag("use_points", &S::use_points, "take the filters' points too (row ends, clearance)");
+    t.block<MountCheckSettings>("mount_check", &S::mount_check, mount_check_table(),
+                                "the lidars' agreement on shared rows");
+    return t;
+  }();
+  return t;
 }
 
 }  // namespace
@@ -142,44 +256,25 @@ class RowSelectorComponent final : public composition::Component {
       : context_(context),
         selection_publisher_(context.publisher<engrais_msgs::msg::RowSelection>("selection")),
         mount_log_(context.logger(), context.clock(), std::chrono::seconds(60)) {
-    const Parameters& p = context.parameters();
-    const double period = p.get<double>("period", 0.25);
-    p.check(period > 0, "period", "must be positive (seconds)");
-    navigation::RowTrackerParams params;
-    params.max_message_age = p.get<double>("max_message_age", params.max_message_age);
-    p.check(params.max_message_age > 0, "max_message_age", "must be positive (seconds)");
-    params.fusion = read_fusion(p);
-    params.selector = read_selector(p.child("selector"));
-    params.estimator = read_estimator(p.child("estimator"));
-    params.odometry.wheel_separation =
-        p.get<double>("wheel_separation", params.odometry.wheel_separation);
-    p.check(params.odometry.wheel_separation > 0, "wheel_separation", "must be positive (m)");
-    params.odometry.max_reading_age =
-        p.get<double>("wheel_status_max_age", params.odometry.max_reading_age);
-    p.check(params.odometry.max_reading_age > 0, "wheel_status_max_age",
-            "must be positive (seconds)");
+    const SelectorSettings settings = table().read(context.parameters());
+    const navigation::RowTrackerParams& params = settings.tracker;
     // Where the robot's own motion comes from: the wheels' measured speeds (the motor bridges'
     // status, as on the robot), the wheel command this graph sends (a graph without wheel
     // status; the wheels' lag and slip are then unknown), or nowhere (rows only).
-    const std::string odometry = p.get<std::string>("odometry", "command");
-    p.check(odometry == "wheel_status" || odometry == "command" || odometry == "none", "odometry",
-            "must be wheel_status, command or none, got '" + odometry + "'");
-    frame_id_ = p.get<std::string>("frame_id", "base_link");
+    const std::string& odometry = settings.odometry;
+    frame_id_ = settings.frame_id;
     // After this long without a line set the robot stands still whatever the odometry says: the
     // FSM commands zero once the lidars are silent and the motor bridges stop by themselves
     // when central is silent. A link outage then leaves the lane estimate as it was rather
     // than growing uncertain for motion that cannot happen. 0: never assumed.
-    still_after_silence_ = p.get<double>("still_after_silence", 0.0);
-    p.check(still_after_silence_ >= 0 && std::isfinite(still_after_silence_), "still_after_silence",
-            "must be >= 0 (seconds; 0: never assumed)");
+    still_after_silence_ = settings.still_after_silence;
     last_lines_ = context.now();  // silence counts from start-up until the first line set
     tracker_ = std::make_unique<navigation::RowTracker>(params);
     // The lidars' agreement on shared rows (fusion_consistency.hpp), on the mount_check port.
     // It needs the distance driven: with odometry none it assumes the cruise speed.
-    const Parameters check = p.child("mount_check");
-    if (check.get<bool>("enabled", true)) {
-      mount_check_ =
-          std::make_unique<navigation::MountConsistency>(params.fusion, read_mount_check(check));
+    if (settings.mount_check.enabled) {
+      mount_check_ = std::make_unique<navigation::MountConsistency>(params.fusion,
+                                                                    settings.mount_check.params);
       mount_check_publisher_ = context.publisher<engrais_msgs::msg::MountCheck>("mount_check");
     }
 
@@ -193,7 +288,7 @@ class RowSelectorComponent final : public composition::Component {
         });
     // The lidar filters' points (lidar frame) feed the FSM's row-end test and the wheel
     // clearance; optional, so a graph without them keeps the lines-only behaviour.
-    if (p.get<bool>("use_points", false)) {
+    if (settings.use_points) {
       context.subscribe<engrais_msgs::msg::PointSet>(
           "front_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
             on_points(navigation::LidarId::Front, *m);
@@ -220,7 +315,7 @@ class RowSelectorComponent final : public composition::Component {
             on_wheel(navigation::Wheel::Right, at, m->right());
           });
     }
-    context.timer(composition::from_seconds(period), [this] { close_window(); });
+    context.timer(composition::from_seconds(settings.period), [this] { close_window(); });
   }
 
  private:
@@ -308,3 +403,4 @@ class RowSelectorComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::components::RowSelectorComponent, "engrais::RowSelector",
                            "front/back line sets (and points) -> row selection every period: "
                            "fusion in the robot frame, row selection and prediction")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowSelector", engrais::components::table)

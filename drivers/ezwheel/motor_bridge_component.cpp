@@ -9,7 +9,9 @@
 #include <memory>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/ezwheel/wheel_link.hpp"
 
@@ -20,48 +22,109 @@ using composition::Parameters;
 
 namespace {
 
-safety::Duration seconds_param(const Parameters& p, const char* key, safety::Duration fallback) {
-  return composition::from_seconds(
-      p.get_seconds(key, std::chrono::duration<double>(fallback).count()));
+using composition::ParameterTable;
+using composition::Range;
+using safety::Duration;
+
+struct BridgeSettings {
+  ezwheel::WheelLinkConfig link;
+  std::string wheel;
+  std::string device = "/dev/ttyUSB0";
+  int baud = 115200;
+  std::string frame_id;  // default: WHEEL_wheel
+  Duration io_period = std::chrono::milliseconds(5);
+  double reopen_period = 1.0;
+  double reopen_max_period = 8.0;
+};
+
+ParameterTable<ezwheel::WheelLinkConfig> link_table() {
+  using L = ezwheel::WheelLinkConfig;
+  ParameterTable<L> t;
+  t.flag("forward_is_clockwise", &L::forward_is_clockwise,
+         "the wheel turns clockwise (seen from its back) to drive forward");
+  t.required();
+  t.number("max_speed", &L::max_speed, Range::open_closed(0, 28.4), "m/s",
+           "commands are clamped to +-max_speed (the protocol's 10-bit 0.1 km/h field)");
+  t.seconds<Duration>("send_period", &L::send_period, 0.1,
+                      "the command is resent this often (the wheel stops after 0.1 s without)");
+  t.seconds<Duration>("poll_period", &L::poll_period, 1e9, "the wheel's status is read this often");
+  t.seconds<Duration>("response_timeout", &L::response_timeout, 1e9,
+                      "an exchange unanswered for this long is lost (less than send_period)");
+  t.seconds<Duration>("heartbeat_timeout", &L::heartbeat_timeout, 1e9,
+                      "the wheel stops when central's heartbeat is silent this long");
+  t.seconds<Duration>("command_timeout", &L::command_timeout, 1e9,
+                      "the wheel stops when the command is this old");
+  t.integer<int>("lost_after", &L::lost_after, Range::at_least(1), "exchanges",
+                 "consecutive unanswered exchanges before the link is reported lost");
+  // The cross-field rules (response_timeout < send_period, the max_speed field) are the link's.
+  t.validator([](const L& c) { c.validate(); }, "max_speed");
+  return t;
 }
 
-ezwheel::WheelLinkConfig read_config(const Parameters& p) {
-  ezwheel::WheelLinkConfig c;
-  c.forward_is_clockwise = p.require<bool>("forward_is_clockwise");
-  c.max_speed = p.get<double>("max_speed", c.max_speed);
-  c.send_period = seconds_param(p, "send_period", c.send_period);
-  c.poll_period = seconds_param(p, "poll_period", c.poll_period);
-  c.response_timeout = seconds_param(p, "response_timeout", c.response_timeout);
-  c.heartbeat_timeout = seconds_param(p, "heartbeat_timeout", c.heartbeat_timeout);
-  c.command_timeout = seconds_param(p, "command_timeout", c.command_timeout);
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
-    p.fail("max_speed", e.what());
-  }
-  return c;
+const ParameterTable<BridgeSettings>& table() {
+  static const ParameterTable<BridgeSettings> t = [] {
+    using B = BridgeSettings;
+    ParameterTable<B> t;
+    t.include<ezwheel::WheelLinkConfig>(&B::link, link_table());
+    t.choice<std::string>("wheel", &B::wheel, {{"left", "left"}, {"right", "right"}},
+                          "which wheel of /wheels/command this bridge drives");
+    t.required();
+    t.text("device", &B::device, "the serial port");
+    t.integer<int>("baud", &B::baud, Range::any(), "baud", "the serial port's baud rate");
+    t.rule(
+        "baud", [](const B& b) { return ezwheel::is_supported_baud(b.baud); },
+        "unsupported baud rate");
+    t.custom(
+        "frame_id",
+        [](const Parameters& p, B& b) { b.frame_id = p.get<std::string>("frame_id", ""); },
+        {"frame_id", "string", "", "", "", "frame of the published status"},
+        [](const B& b) {
+          return b.frame_id.empty() ? "WHEEL_wheel (left_wheel, right_wheel)"
+                                    : "'" + b.frame_id + "'";
+        });
+    t.seconds<Duration>("io_period", &B::io_period, 1e9,
+                        "the serial port is served this often (at most response_timeout)");
+    t.custom(
+        "reopen_period",
+        [](const Parameters& p, B& b) {
+          b.reopen_period = p.get_seconds("reopen_period", b.reopen_period, 3600.0);
+        },
+        {"reopen_period", "seconds", "", "(0, 3600]", "s",
+         "a missing or failed port is reopened first after this, then twice as long each time"},
+        [](const B& b) { return composition::format_number(b.reopen_period); });
+    t.custom(
+        "reopen_max_period",
+        [](const Parameters& p, B& b) {
+          b.reopen_max_period = p.get_seconds("reopen_max_period", b.reopen_max_period, 3600.0);
+        },
+        {"reopen_max_period", "seconds", "", "(0, 3600]", "s",
+         "up to this period (at least reopen_period)"},
+        [](const B& b) { return composition::format_number(b.reopen_max_period); });
+    t.rule(
+        "reopen_max_period", [](const B& b) { return b.reopen_max_period >= b.reopen_period; },
+        "must be at least reopen_period");
+    t.rule(
+        "io_period", [](const B& b) { return b.io_period <= b.link.response_timeout; },
+        "must not exceed response_timeout");
+    return t;
+  }();
+  return t;
 }
 
 }  // namespace
 
 class MotorBridgeComponent final : public composition::Component {
  public:
-  explicit MotorBridgeComponent(Context& context)
-      : context_(context), config_(read_config(context.parameters())) {
-    const Parameters& p = context.parameters();
-    wheel_ = p.require<std::string>("wheel");
-    p.check(wheel_ == "left" || wheel_ == "right", "wheel", "must be 'left' or 'right'");
-    device_ = p.get<std::string>("device", "/dev/ttyUSB0");
-    baud_ = p.get<int>("baud", 115200);
-    p.check(ezwheel::is_supported_baud(baud_), "baud", "unsupported baud rate");
-    frame_id_ = p.get<std::string>("frame_id", wheel_ + "_wheel");
-    io_period_ = seconds_param(p, "io_period", std::chrono::milliseconds(5));
-    reopen_period_ = p.get_seconds("reopen_period", 1.0, 3600.0);
-    reopen_max_period_ = p.get_seconds("reopen_max_period", 8.0, 3600.0);
-    p.check(reopen_max_period_ >= reopen_period_, "reopen_max_period",
-            "must be at least reopen_period");
-    p.check(io_period_ <= config_.response_timeout, "io_period",
-            "must not exceed response_timeout");
+  explicit MotorBridgeComponent(Context& context) : context_(context) {
+    const BridgeSettings settings = table().read(context.parameters());
+    config_ = settings.link;
+    wheel_ = settings.wheel;
+    device_ = settings.device;
+    baud_ = settings.baud;
+    frame_id_ = settings.frame_id.empty() ? wheel_ + "_wheel" : settings.frame_id;
+    io_period_ = settings.io_period;
+    reopen_period_ = settings.reopen_period;
+    reopen_max_period_ = settings.reopen_max_period;
     status_ = context.publisher<engrais_msgs::msg::WheelStatus>("status");
     context.subscribe<engrais_msgs::msg::WheelCommand>(
         "command", [this](const std::shared_ptr<const engrais_msgs::msg::WheelCommand>& m) {
@@ -184,3 +247,4 @@ class MotorBridgeComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::MotorBridgeComponent, "engrais::MotorBridge",
                            "one Ez-Wheel over serial: /wheels/command (zero-order hold, 20 ms) "
                            "gated by the heartbeat -> wheel; wheel status out")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::MotorBridge", engrais::drivers::table)

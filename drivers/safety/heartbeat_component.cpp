@@ -4,19 +4,47 @@
 #include <cmath>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 
 namespace engrais::drivers {
 
 using composition::Context;
 
+namespace {
+
+struct HeartbeatSettings {
+  std::string sender;  // default: the component's name
+  double period = 0.02;
+};
+
+const composition::ParameterTable<HeartbeatSettings>& table() {
+  static const composition::ParameterTable<HeartbeatSettings> t = [] {
+    using H = HeartbeatSettings;
+    composition::ParameterTable<H> t;
+    t.custom(
+        "sender",
+        [](const composition::Parameters& p, H& h) { h.sender = p.get<std::string>("sender", ""); },
+        {"sender", "string", "", "", "", "the heartbeat's sender"},
+        [](const H& h) {
+          return h.sender.empty() ? "the component's name" : "'" + h.sender + "'";
+        });
+    // At most 0.25 s: the watchdogs stop the robot after 0.5 s of silence.
+    t.seconds_number("period", &H::period, 0.25, "a heartbeat this often");
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
+
 class HeartbeatComponent final : public composition::Component {
  public:
   explicit HeartbeatComponent(Context& context) : context_(context) {
-    const auto& p = context.parameters();
-    sender_ = p.get<std::string>("sender", context.name());
-    // At most 0.25 s: the watchdogs stop the robot after 0.5 s of silence.
-    period_ = p.get_seconds("period", 0.02, 0.25);
+    const HeartbeatSettings settings = table().read(context.parameters());
+    sender_ = settings.sender.empty() ? context.name() : settings.sender;
+    period_ = settings.period;
     publisher_ = context.publisher<engrais_msgs::msg::Heartbeat>("heartbeat");
     context.subscribe<engrais_msgs::msg::TeleopCommand>(
         "teleop", [this](const std::shared_ptr<const engrais_msgs::msg::TeleopCommand>& m) {
@@ -61,3 +89,4 @@ class HeartbeatComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::HeartbeatComponent, "engrais::Heartbeat",
                            "publishes the safety heartbeat every 20 ms (sender, period); latches "
                            "a teleop emergency")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::Heartbeat", engrais::drivers::table)

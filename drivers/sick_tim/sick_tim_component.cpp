@@ -11,7 +11,9 @@
 #include <memory>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/sick_tim/cola_b.hpp"
 #include "engrais/sick_tim/scan_clock.hpp"
@@ -22,27 +24,77 @@ namespace engrais::drivers {
 using composition::Context;
 using composition::Parameters;
 
+namespace {
+
+using composition::ParameterTable;
+using composition::Range;
+
+struct SickTimSettings {
+  std::string host;
+  int port = 2112;
+  std::string frame_id = "laser";
+  double poll_period = 0.005;
+  double connect_timeout = 3.0;
+  double reconnect_period = 1.0;
+  double reconnect_max_period = 8.0;
+  sick_tim::ScanConversion conversion;
+  bool send_start_commands = true;
+};
+
+const ParameterTable<SickTimSettings>& table() {
+  static const ParameterTable<SickTimSettings> t = [] {
+    using S = SickTimSettings;
+    ParameterTable<S> t;
+    t.text("host", &S::host, "the scanner's address");
+    t.required();
+    t.integer<int>("port", &S::port, Range::closed(1, 65535), "", "the scanner's TCP port");
+    t.text("frame_id", &S::frame_id, "frame of the published scans");
+    t.seconds_number("poll_period", &S::poll_period, 0.05, "the socket is read this often");
+    t.seconds_number("connect_timeout", &S::connect_timeout, 60.0, "one connection attempt");
+    t.seconds_number("reconnect_period", &S::reconnect_period, 3600.0,
+                     "a missing scanner is retried first after this, then twice as long each "
+                     "time");
+    t.seconds_number("reconnect_max_period", &S::reconnect_max_period, 3600.0,
+                     "up to this period (at least reconnect_period)");
+    t.rule(
+        "reconnect_max_period",
+        [](const S& s) { return s.reconnect_max_period >= s.reconnect_period; },
+        "must be at least reconnect_period");
+    t.number(
+        "range_min", [](S& s) -> double& { return s.conversion.range_min; }, Range::at_least(0),
+        "m", "shorter ranges are the scanner's error codes");
+    t.number(
+        "range_max", [](S& s) -> double& { return s.conversion.range_max; }, Range::above(0), "m",
+        "longer ranges are dropped (more than range_min)");
+    t.rule(
+        "range_max", [](const S& s) { return s.conversion.range_max > s.conversion.range_min; },
+        "must exceed range_min >= 0");
+    t.number(
+        "angle_offset_deg", [](S& s) -> double& { return s.conversion.angle_offset_deg; },
+        Range::any(), "deg",
+        "added to the device's angles (its 0 degrees points along its right side)");
+    t.flag("send_start_commands", &S::send_start_commands,
+           "send the commands that start the scan events at connection");
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
+
 class SickTimComponent final : public composition::Component {
  public:
   explicit SickTimComponent(Context& context) : context_(context) {
-    const Parameters& p = context.parameters();
-    host_ = p.require<std::string>("host");
-    const int port = p.get<int>("port", 2112);
-    p.check(port > 0 && port < 65536, "port", "must be a TCP port number");
-    port_ = static_cast<std::uint16_t>(port);
-    frame_id_ = p.get<std::string>("frame_id", "laser");
-    poll_period_ = p.get_seconds("poll_period", 0.005, 0.05);
-    connect_timeout_ = p.get_seconds("connect_timeout", 3.0, 60.0);
-    reconnect_period_ = p.get_seconds("reconnect_period", 1.0, 3600.0);
-    reconnect_max_period_ = p.get_seconds("reconnect_max_period", 8.0, 3600.0);
-    p.check(reconnect_max_period_ >= reconnect_period_, "reconnect_max_period",
-            "must be at least reconnect_period");
-    conversion_.range_min = p.get<double>("range_min", conversion_.range_min);
-    conversion_.range_max = p.get<double>("range_max", conversion_.range_max);
-    p.check(conversion_.range_min >= 0.0 && conversion_.range_max > conversion_.range_min,
-            "range_max", "must exceed range_min >= 0");
-    conversion_.angle_offset_deg = p.get<double>("angle_offset_deg", conversion_.angle_offset_deg);
-    send_start_ = p.get<bool>("send_start_commands", true);
+    const SickTimSettings settings = table().read(context.parameters());
+    host_ = settings.host;
+    port_ = static_cast<std::uint16_t>(settings.port);
+    frame_id_ = settings.frame_id;
+    poll_period_ = settings.poll_period;
+    connect_timeout_ = settings.connect_timeout;
+    reconnect_period_ = settings.reconnect_period;
+    reconnect_max_period_ = settings.reconnect_max_period;
+    conversion_ = settings.conversion;
+    send_start_ = settings.send_start_commands;
     publisher_ = context.publisher<sensor_msgs::msg::LaserScan>("scan");
   }
 
@@ -217,3 +269,4 @@ class SickTimComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::SickTimComponent, "engrais::SickTim",
                            "SICK TiM lidar over TCP, CoLa B (host, port 2112, frame_id) -> "
                            "LaserScan")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::SickTim", engrais::drivers::table)

@@ -398,7 +398,8 @@ TEST(RowFsmComponent, BadParametersNameTheirKeyAndLine) {
   expect_parameter_error("engrais::RowFsm", "{fsm: {lane_shift_side: 0}}", r,
                          {"test.yaml:1:", "'lane_shift_side': must be +1 or -1"});
   expect_parameter_error("engrais::RowFsm", "{fsm: {turn_merge_angle: 1.0}}", r,
-                         {"'fsm'", "turn_merge_angle"});
+                         {"> fsm: parameter 'turn_merge_angle': must be less than "
+                          "turn_begin_angle"});
   expect_parameter_error("engrais::RowFsm", "{clearance: {gain: 2}}", r,
                          {"'gain': must be in (0, 1]"});
   expect_parameter_error("engrais::RowFsm", "{ratio_gain: 0}", r, {"'ratio_gain'"});

@@ -10,6 +10,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 
 namespace engrais::components {
 
@@ -58,6 +59,14 @@ inline diagnostic_msgs::msg::DiagnosticArray to_message(composition::Time now,
     array.status().push_back(std::move(s));
   }
   return array;
+}
+
+// The keys report_diagnostics() reads, for a component's parameter schema.
+inline std::vector<composition::ParameterDoc> diagnostics_docs() {
+  return {
+      {"diagnostics_period", "number", "0", "[0, 3600)", "s",
+       "period of the diagnostics output (0: no diagnostics)"},
+      {"hardware_id", "string", "the component's name", "", "", "hardware_id of the diagnostics"}};
 }
 
 // Reads `diagnostics_period` and, when it is positive, publishes what `collect` returns on the
