@@ -9,6 +9,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/mount_parameters.hpp"
+#include "engrais/components/parameter_schema.hpp"
 
 namespace engrais::components {
 
@@ -21,27 +22,95 @@ double stamp_of(const std_msgs::msg::Header& header) {
   return composition::to_seconds(composition::from_stamp(header.stamp()));
 }
 
-calibration::CalibrationParams read_params(const Parameters& p) {
-  calibration::CalibrationParams c;
-  // The same block as the row selector's: the mounts the navigation believes.
-  const Parameters mounts = p.child("lidars");
-  c.front_nominal = read_mount(mounts.child("front"), c.front_nominal);
-  c.back_nominal = read_mount(mounts.child("back"), c.back_nominal);
-  c.odometry.wheel_separation = p.get<double>("wheel_separation", c.odometry.wheel_separation);
-  p.check(c.odometry.wheel_separation > 0, "wheel_separation", "must be positive (m)");
-  const std::string anchor = p.get<std::string>("anchor", "mean");
-  p.check(anchor == "mean" || anchor == "front" || anchor == "back", "anchor",
-          "must be mean, front or back, got '" + anchor + "'");
-  c.anchor = anchor == "front"  ? calibration::LateralAnchor::Front
-             : anchor == "back" ? calibration::LateralAnchor::Back
-                                : calibration::LateralAnchor::Mean;
-  c.anchor_offset = p.get<double>("anchor_offset", c.anchor_offset);
-  p.check(std::isfinite(c.anchor_offset) && std::abs(c.anchor_offset) < 1.0, "anchor_offset",
-          "must be a finite offset in metres (|offset| < 1)");
-  c.min_distance = p.get<double>("min_distance", c.min_distance);
-  p.check(c.min_distance > 0 && std::isfinite(c.min_distance), "min_distance",
-          "must be positive (m)");
-  return c;
+using composition::ParameterTable;
+using composition::Range;
+
+ParameterTable<calibration::CalibrationParams> mounts_table() {
+  using C = calibration::CalibrationParams;
+  ParameterTable<C> t;
+  t.block<geometry::Pose2>("front", &C::front_nominal, mount_table(), "the front lidar");
+  t.block<geometry::Pose2>("back", &C::back_nominal, mount_table(), "the back lidar");
+  return t;
+}
+
+struct CalibrationSettings {
+  calibration::CalibrationParams params;
+  std::string overlay;
+  std::string overlay_component = "selector";
+};
+
+const ParameterTable<CalibrationSettings>& table() {
+  static const ParameterTable<CalibrationSettings> t = [] {
+    using S = CalibrationSettings;
+    using C = calibration::CalibrationParams;
+    ParameterTable<S> t;
+    // The same block as the row selector's: the mounts the navigation believes.
+    t.block<C>("lidars", &S::params, mounts_table(), "the lidars' mounts the graph gives");
+    const auto param = [&t](const char* key, double C::*member, Range range, const char* unit,
+                            const char* doc) {
+      t.number(
+          key, [member](S& s) -> double& { return s.params.*member; }, range, unit, doc);
+    };
+    const auto count = [&t](const char* key, std::size_t C::*member, const char* unit,
+                            const char* doc) {
+      t.integer<std::size_t>(
+          key, [member](S& s) -> std::size_t& { return s.params.*member; }, Range::any(), unit,
+          doc);
+    };
+    t.number(
+        "wheel_separation", [](S& s) -> double& { return s.params.odometry.wheel_separation; },
+        Range::above(0), "m", "between the wheels' contact points (odometry)");
+    t.number(
+        "wheel_status_max_age", [](S& s) -> double& { return s.params.odometry.max_reading_age; },
+        Range::above(0), "s", "an older wheel reading is an unknown speed");
+    t.choice<calibration::LateralAnchor>(
+        "anchor", [](S& s) -> calibration::LateralAnchor& { return s.params.anchor; },
+        {{"mean", calibration::LateralAnchor::Mean},
+         {"front", calibration::LateralAnchor::Front},
+         {"back", calibration::LateralAnchor::Back}},
+        "which lateral offset keeps its graph value (plus anchor_offset)");
+    param("anchor_offset", &C::anchor_offset, Range::open(-1, 1), "m",
+          "the anchored lateral error when it was measured");
+    param("max_row_angle", &C::max_row_angle, Range::above(0), "rad",
+          "a row runs within this of the robot's heading");
+    param("max_row_distance", &C::max_row_distance, Range::above(0), "m",
+          "and passes within this of the robot centre");
+    count("min_support", &C::min_support, "points", "points behind a line");
+    param("track_gate_distance", &C::track_gate_distance, Range::above(0), "m",
+          "a row followed from scan to scan moves at most this");
+    param("track_gate_angle", &C::track_gate_angle, Range::above(0), "rad",
+          "and turns at most this");
+    param("track_max_gap", &C::track_max_gap, Range::above(0), "s",
+          "a track ends after this long without its row");
+    param("min_track_distance", &C::min_track_distance, Range::at_least(0), "m",
+          "driven along a track for it to count");
+    param("pair_max_dt", &C::pair_max_dt, Range::at_least(0), "s",
+          "a row seen by both lidars in scans at most this far apart");
+    param("pair_gate_angle", &C::pair_gate_angle, Range::above(0), "rad",
+          "first pass: pairs within this angle (the graph's mounts)");
+    param("pair_gate_distance", &C::pair_gate_distance, Range::above(0), "m", "and this distance");
+    param("pair_gate_angle_fine", &C::pair_gate_angle_fine, Range::above(0), "rad",
+          "later passes (the estimate): within this angle");
+    param("pair_gate_distance_fine", &C::pair_gate_distance_fine, Range::above(0), "m",
+          "and this distance");
+    param("max_curvature", &C::max_curvature, Range::above(0), "rad/m",
+          "a step turning less than this per metre is along the rows");
+    param("min_distance", &C::min_distance, Range::above(0), "m",
+          "refused unless driven this far along rows while tracking them");
+    count("min_rows", &C::min_rows, "rows", "distinct rows, at least one on each side");
+    count("min_pairs", &C::min_pairs, "pairs", "rows seen by both lidars at once");
+    param("max_yaw_sigma", &C::max_yaw_sigma, Range::above(0), "rad",
+          "refused when a yaw is known worse than this");
+    param("max_offset_sigma", &C::max_offset_sigma, Range::above(0), "m",
+          "or the lateral offset difference worse than this");
+    t.text("overlay", &S::overlay, "write the measured mounts as a graph overlay to this file");
+    t.text("overlay_component", &S::overlay_component, "the component the overlay sets");
+    t.rule(
+        "overlay_component", [](const S& s) { return !s.overlay_component.empty(); },
+        "must name a component");
+    return t;
+  }();
+  return t;
 }
 
 std::string number(double v) {
@@ -79,11 +148,10 @@ std::string mount_overlay_text(const calibration::CalibrationResult& r,
 }
 
 MountCalibrationComponent::MountCalibrationComponent(Context& context)
-    : context_(context), calibrator_(read_params(context.parameters())) {
-  const Parameters& p = context.parameters();
-  overlay_ = p.get<std::string>("overlay", "");
-  overlay_component_ = p.get<std::string>("overlay_component", "selector");
-  p.check(!overlay_component_.empty(), "overlay_component", "must name a component");
+    : context_(context), calibrator_(table().read(context.parameters()).params) {
+  const CalibrationSettings settings = table().read(context.parameters());
+  overlay_ = settings.overlay;
+  overlay_component_ = settings.overlay_component;
   context.subscribe<engrais_msgs::msg::LineSet>(
       "front_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
         calibrator_.add_lines(calibration::LidarId::Front, stamp_of(m->header()), to_lines(*m));
@@ -126,3 +194,4 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::MountCalibrationComponent,
                            "engrais::MountCalibration",
                            "front/back line sets and wheel status -> the lidars' mounts "
                            "(yaw, lateral offset) estimated when the graph stops, as an overlay")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::MountCalibration", engrais::components::table)
