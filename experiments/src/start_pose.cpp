@@ -1,5 +1,7 @@
 #include "engrais/experiments/start_pose.hpp"
 
+#include "engrais/sim/scoring.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -59,21 +61,10 @@ StartPose draw_start_pose(const sim::Field& field, std::uint64_t seed, const Sta
 
 bool wheel_on_a_crop(const sim::Field& field, const geometry::Pose2& pose,
                      const StartBounds& bounds) {
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const double half_w = 0.5 * bounds.wheel_width;
-  const double wheel_centre = bounds.wheel_edge - half_w;
-  for (const auto& p : field.plants) {
-    if (p.kind != sim::PlantKind::crop) continue;
-    const double dx = p.x - pose.x, dy = p.y - pose.y;
-    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-    const double reach = p.radius + bounds.plant_clearance;
-    for (const double side : {-wheel_centre, wheel_centre}) {
-      const double qx = std::max(std::abs(lx) - bounds.wheel_half_length, 0.0);
-      const double qy = std::max(std::abs(ly - side) - half_w, 0.0);
-      if (qx * qx + qy * qy < reach * reach) return true;
-    }
-  }
-  return false;
+  return std::any_of(field.plants.begin(), field.plants.end(), [&](const sim::Plant& p) {
+    return p.kind == sim::PlantKind::crop &&
+           sim::wheel_reaches(bounds.robot, pose, p.x, p.y, p.radius, bounds.plant_clearance);
+  });
 }
 
 }  // namespace engrais::experiments

@@ -21,24 +21,30 @@ Scorer::Scorer(const Field& field, const PlantIndex& index, const RobotParams& r
   reach_ = std::hypot(robot_.wheel_radius, 0.5 * (robot_.track + robot_.wheel_width));
 }
 
+bool wheel_reaches(const RobotParams& robot, const geometry::Pose2& pose, double x, double y,
+                   double radius, double clearance) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double half_len = robot.wheel_radius, half_w = 0.5 * robot.wheel_width;
+  const double dx = x - pose.x, dy = y - pose.y;
+  const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+  const double reach = radius + clearance;
+  for (const double side : {-0.5 * robot.track, 0.5 * robot.track}) {
+    // Distance from the stem centre to the wheel's contact rectangle.
+    const double qx = std::max(std::abs(lx) - half_len, 0.0);
+    const double qy = std::max(std::abs(ly - side) - half_w, 0.0);
+    if (qx * qx + qy * qy < reach * reach) return true;
+  }
+  return false;
+}
+
 void Scorer::check_crush(double t, const geometry::Pose2& pose) {
   index_->query(pose.x, pose.y, reach_, candidates_);
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  const double half_len = robot_.wheel_radius, half_w = 0.5 * robot_.wheel_width;
   for (const std::size_t i : candidates_) {
     const Plant& p = index_->plants()[i];
     if (p.kind != PlantKind::crop || is_crushed_[i]) continue;
-    const double dx = p.x - pose.x, dy = p.y - pose.y;
-    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
-    for (const double side : {-0.5 * robot_.track, 0.5 * robot_.track}) {
-      // Distance from the stem centre to the wheel's contact rectangle.
-      const double qx = std::max(std::abs(lx) - half_len, 0.0);
-      const double qy = std::max(std::abs(ly - side) - half_w, 0.0);
-      if (qx * qx + qy * qy < p.radius * p.radius) {
-        is_crushed_[i] = true;
-        crushed_.push_back({i, p.x, p.y, t});
-        break;
-      }
+    if (wheel_reaches(robot_, pose, p.x, p.y, p.radius)) {
+      is_crushed_[i] = true;
+      crushed_.push_back({i, p.x, p.y, t});
     }
   }
 }

@@ -7,6 +7,7 @@
 
 #include "engrais/geometry/types.hpp"
 #include "engrais/sim/field.hpp"
+#include "engrais/sim/robot.hpp"
 
 namespace engrais::experiments {
 
@@ -15,12 +16,12 @@ struct StartBounds {
   double yaw = 0.35;           // rad: either way from the lane's heading
   double wheel_edge = 0.35;    // m: the wheels' outer edge from the robot centre
   double wheel_margin = 0.05;  // m: kept between a wheel edge and a row line
-  // The wheels' contact strips (the simulated robot's): a start is redrawn while a crop's stem
-  // lies within plant_clearance of one. Scattered plants stand inside their row line, so a pose
-  // clear of the lines can still put a wheel on a plant (a crushed crop before the first move).
-  double wheel_half_length = 0.22;  // m
-  double wheel_width = 0.15;        // m
-  double plant_clearance = 0.02;    // m
+  // A start is redrawn while a crop's stem lies within plant_clearance of a wheel's contact
+  // strip (the simulated robot's, sim::wheel_reaches). Scattered plants stand inside their row
+  // line, so a pose clear of the lines can still put a wheel on a plant (a crushed crop before
+  // the first move).
+  sim::RobotParams robot;
+  double plant_clearance = 0.02;  // m
   int max_draws = 100;
 };
 

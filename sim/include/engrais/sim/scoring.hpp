@@ -48,6 +48,12 @@ struct Score {
 
 // Feed it every true pose, in time order (the physics rate is dense enough: between two updates
 // the motion is subdivided for the crush test so no crop is skipped).
+// Whether a stem of `radius` at (x, y) comes within `clearance` of either wheel's contact strip
+// (2 wheel_radius long, wheel_width wide, track apart) at `pose`: what the scorer counts as a
+// crushed crop (clearance 0), and what a start pose must stay clear of.
+bool wheel_reaches(const RobotParams& robot, const geometry::Pose2& pose, double x, double y,
+                   double radius, double clearance = 0.0);
+
 class Scorer {
  public:
   Scorer(const Field& field, const PlantIndex& index, const RobotParams& robot = {},
