@@ -138,6 +138,8 @@ ParameterTable<navigation::LaneEstimatorParams> estimator_table() {
            "information a restart needs");
   t.number("restart_max_angle", &E::restart_max_angle, Range::above(0), "rad",
            "a restart's rows run within this of the estimate");
+  t.number("correct_max_angle", &E::correct_max_angle, Range::above(0), "rad",
+           "no line corrects the estimate while its rows run more steeply than this");
   return t;
 }
 

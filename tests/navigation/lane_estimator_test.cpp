@@ -153,6 +153,23 @@ TEST(LaneEstimator, NoRestartWhileTheRowsRunSteeplyAcrossTheRobot) {
   EXPECT_DOUBLE_EQ(est.state().centre, 0.0);
 }
 
+TEST(LaneEstimator, NoLineCorrectsItInTheMiddleOfAHeadlandTurn) {
+  nav::LaneEstimator est;
+  est.correct(0.0, 0.0, 200.0, 400.0);
+  // The robot spins 0.7 rad right: the rows now run 0.7 rad to its left.
+  est.predict({0.0, 0.0, -0.7, 0.0, true});
+  const nav::LaneState turned = est.state();
+  ASSERT_GT(std::abs(turned.angle), est.params().correct_max_angle);
+  // A line of row ends a little off the prediction, strong and steady, well inside the gate.
+  for (int k = 0; k < 10; ++k)
+    EXPECT_EQ(est.correct(0.05, 0.62, 200.0, 400.0), nav::LaneUpdate::None);
+  EXPECT_DOUBLE_EQ(est.state().centre, turned.centre);
+  EXPECT_DOUBLE_EQ(est.state().angle, turned.angle);
+  // Facing along the rows again, they correct it.
+  est.predict({0.0, 0.0, 0.65, 0.0, true});
+  EXPECT_EQ(est.correct(0.02, 0.05, 200.0, 400.0), nav::LaneUpdate::Accepted);
+}
+
 TEST(LaneEstimator, AfterAGapRowsThatAgreeWithinTheGrownUncertaintyAreAccepted) {
   nav::LaneEstimator est;
   est.correct(0.0, 0.0, 200.0, 400.0);

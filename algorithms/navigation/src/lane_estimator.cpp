@@ -31,10 +31,12 @@ LaneEstimator::LaneEstimator(LaneEstimatorParams params) : params_(params) {
       !non_negative(params_.unknown_motion_angle) || !positive(params_.row_scatter) ||
       !positive(params_.min_offset_sigma) || !positive(params_.min_angle_sigma) ||
       !positive(params_.gate) || params_.max_rejects < 0 ||
-      !non_negative(params_.restart_min_information) || !positive(params_.restart_max_angle))
+      !non_negative(params_.restart_min_information) || !positive(params_.restart_max_angle) ||
+      !positive(params_.correct_max_angle))
     throw std::invalid_argument(
         "lane estimator: noises must be >= 0, row_scatter, minimum sigmas and gate > 0, "
-        "max_rejects and restart_min_information >= 0, restart_max_angle > 0");
+        "max_rejects and restart_min_information >= 0, restart_max_angle and correct_max_angle > "
+        "0");
   reset();
 }
 
@@ -174,6 +176,10 @@ LaneUpdate LaneEstimator::correct(const std::optional<double>& centre,
     start(start_from(z));
     last_distance_ = 0.0;
     return LaneUpdate::Started;
+  }
+  if (std::abs(belief_.x[1]) > params_.correct_max_angle) {
+    last_distance_ = std::numeric_limits<double>::quiet_NaN();
+    return LaneUpdate::None;
   }
   const double d2 = distance(belief_, z);
   last_distance_ = d2;

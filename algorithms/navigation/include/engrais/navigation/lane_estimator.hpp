@@ -56,6 +56,13 @@ struct LaneEstimatorParams {
   // slowly, and the estimate rests on the odometry until the robot faces along the rows again.
   double restart_max_angle = 0.35;  // rad
   double restart_min_information = 0.25;
+  // While the estimate's rows run more steeply than this across the robot (the middle of a
+  // headland turn), no line corrects it: seen at such angles, a line of row ends, the ragged
+  // stubs of several rows or a weed patch is as straight and as steady as a row, and one
+  // accepted there drags the estimate and with it where the turn ends (half a lane off on a
+  // ragged field). The turn is crossed on the odometry alone, whose uncertainty grows meanwhile,
+  // and the rows correct it again once the robot faces along them.
+  double correct_max_angle = 0.5;  // rad
 };
 
 enum class LaneUpdate { None, Accepted, Rejected, Restarted, Started };
