@@ -156,17 +156,19 @@ TEST(LaneEstimator, NoRestartWhileTheRowsRunSteeplyAcrossTheRobot) {
 TEST(LaneEstimator, NoLineCorrectsItInTheMiddleOfAHeadlandTurn) {
   nav::LaneEstimator est;
   est.correct(0.0, 0.0, 200.0, 400.0);
-  // The robot spins 0.7 rad right: the rows now run 0.7 rad to its left.
-  est.predict({0.0, 0.0, -0.7, 0.0, true});
+  // The robot spins right, a little beyond correct_max_angle: the rows now run that far to its
+  // left.
+  const double spin = est.params().correct_max_angle + 0.1;
+  est.predict({0.0, 0.0, -spin, 0.0, true});
   const nav::LaneState turned = est.state();
-  ASSERT_GT(std::abs(turned.angle), est.params().correct_max_angle);
+  ASSERT_NEAR(turned.angle, spin, 1e-12);
   // A line of row ends a little off the prediction, strong and steady, well inside the gate.
   for (int k = 0; k < 10; ++k)
-    EXPECT_EQ(est.correct(0.05, 0.62, 200.0, 400.0), nav::LaneUpdate::None);
+    EXPECT_EQ(est.correct(0.05, spin - 0.08, 200.0, 400.0), nav::LaneUpdate::None);
   EXPECT_DOUBLE_EQ(est.state().centre, turned.centre);
   EXPECT_DOUBLE_EQ(est.state().angle, turned.angle);
   // Facing along the rows again, they correct it.
-  est.predict({0.0, 0.0, 0.65, 0.0, true});
+  est.predict({0.0, 0.0, spin - 0.05, 0.0, true});
   EXPECT_EQ(est.correct(0.02, 0.05, 200.0, 400.0), nav::LaneUpdate::Accepted);
 }
 

@@ -60,9 +60,11 @@ struct LaneEstimatorParams {
   // headland turn), no line corrects it: seen at such angles, a line of row ends, the ragged
   // stubs of several rows or a weed patch is as straight and as steady as a row, and one
   // accepted there drags the estimate and with it where the turn ends (half a lane off on a
-  // ragged field). The turn is crossed on the odometry alone, whose uncertainty grows meanwhile,
-  // and the rows correct it again once the robot faces along them.
-  double correct_max_angle = 0.5;  // rad
+  // ragged field). That part of the turn is crossed on the odometry alone, whose uncertainty
+  // grows meanwhile. Below it the rows seen obliquely still correct the spin's slip, which the
+  // entry into the next lane needs: at 0.5 rad engrais2's entries after a turn grazed a crop in
+  // 5 of 20 centred runs against 2 (the turn's diagonal leg runs at 0.70-0.75 rad).
+  double correct_max_angle = 0.7;  // rad
 };
 
 enum class LaneUpdate { None, Accepted, Rejected, Restarted, Started };
