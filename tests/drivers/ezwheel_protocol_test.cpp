@@ -107,7 +107,8 @@ TEST(EzWheelProtocol, WheelStructureWorkedExample) {
   EXPECT_EQ(w.raw, 0x840A08C5u);
   EXPECT_EQ(w.direction, Rotation::kClockwise);
   EXPECT_TRUE(w.speed_mode);
-  // The seed's prose says "0 -> engine brake active", but its own table says 0 = not active.
+  // The engine-brake bit is 0 here: the brake is not active (the protocol's bit table; one
+  // description of it in prose reads the bit the other way round).
   EXPECT_FALSE(w.engine_brake);
   EXPECT_EQ(w.torque, 35);
   EXPECT_EQ(w.speed_decikmh, 10);  // 1 km/h

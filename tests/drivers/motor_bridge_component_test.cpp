@@ -85,7 +85,7 @@ TEST(MotorBridgeComponent, DrivesTheSimulatedWheelThroughASerialPort) {
   EXPECT_EQ(wheel.last_velocity(), -25);
   ASSERT_FALSE(statuses.empty());
   EXPECT_EQ(statuses.back().wheel(), "left");
-  // The seed wheel structure says clockwise: backward on the left side.
+  // The fake's wheel structure says clockwise: backward on the left side.
   EXPECT_NEAR(statuses.back().speed(), -32.2 / 3.6, 1e-9);
   EXPECT_DOUBLE_EQ(statuses.back().battery_percent(), 66.0);
   EXPECT_EQ(statuses.back().status_bits() & 0xFFFFFFu, 0x0A08C5u);

@@ -124,7 +124,8 @@ std::vector<Json::Value> line_set(const void* m, const std::string& topic, const
 std::vector<Json::Value> row_selection(const void* m, const std::string& topic, const RobotShape&) {
   const auto& s = *static_cast<const engrais_msgs::msg::RowSelection*>(m);
   Json::Value rows = entity(s.header(), topic + "/rows");
-  // As in the seed's figures: found rows green, predicted rows yellow; held-over rows grey.
+  // Found rows green, predicted rows yellow (the colours the original tool drew them in, so that
+  // its users read the view at once); held-over rows grey.
   for (const auto& slot : s.lines()) {
     const Json::Value c = slot.found()              ? color(0.1, 0.85, 0.2)
                           : slot.line().predicted() ? color(1.0, 0.85, 0.0)

@@ -1,5 +1,6 @@
-// A simulated Ez-Wheel for tests: parses the requests it is sent and answers as the seed's tables
-// describe, echoing the session ID. Faults can be injected per answer.
+// A simulated Ez-Wheel for tests: parses the requests it is sent and answers as the protocol's
+// tables (engrais/ezwheel/protocol.hpp) describe, echoing the session ID. Faults can be injected
+// per answer.
 #pragma once
 
 #include <cstdint>
@@ -64,7 +65,7 @@ class FakeEzWheel {
   std::deque<Fault> faults;
   std::vector<std::uint8_t> velocity_data;
   std::uint8_t battery = 0x42;                                  // seed: 66 %
-  std::vector<std::uint8_t> structure{0xC5, 0x08, 0x0A, 0x84};  // seed's worked example
+  std::vector<std::uint8_t> structure{0xC5, 0x08, 0x0A, 0x84};  // the protocol's worked example
 
  private:
   ezwheel::FrameParser parser_;
