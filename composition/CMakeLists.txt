@@ -5,7 +5,9 @@ add_library(engrais_composition STATIC
   src/dds_bridge.cpp
   src/dds_loopback.cpp
   src/executor.cpp
+  src/graph_include.cpp
   src/graph_loader.cpp
+  src/graph_yaml.cpp
   src/graph_writer.cpp
   src/host.cpp
   src/logger.cpp

@@ -38,16 +38,12 @@ topics:
   /front/lines: {type: engrais_msgs/msg/LineSet, reliability: reliable, depth: 50}
   # Commands and safety: reliable.
   /nav/wheel_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
-  # observe: on DDS for ROS 2 tools on a laptop although only central reads them.
+  # The navigation's topics are launch_cfg/navigation.yaml's; these two replace its declarations
+  # there with observe: on DDS for ROS 2 tools on a laptop although only central reads them.
   /nav/state: {type: engrais_msgs/msg/NavState, reliability: reliable, depth: 10, observe: true}
-  /nav/corridor: {type: engrais_msgs/msg/CorridorCheck, reliability: best_effort, depth: 10}
-  /diagnostics: {type: diagnostic_msgs/msg/DiagnosticArray, reliability: reliable, depth: 20}
-  # Between the navigation stages: reliable, a lost lane shift would misplace every row slot.
   /nav/selection: {type: engrais_msgs/msg/RowSelection, reliability: reliable, depth: 10,
                    observe: true}
-  /nav/mount_check: {type: engrais_msgs/msg/MountCheck, reliability: reliable, depth: 10}
-  /nav/control_inputs: {type: engrais_msgs/msg/ControlInputs, reliability: reliable, depth: 10}
-  /nav/lane_command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
+  /diagnostics: {type: diagnostic_msgs/msg/DiagnosticArray, reliability: reliable, depth: 20}
   /teleop/command: {type: engrais_msgs/msg/TeleopCommand, reliability: reliable, depth: 10}
   /teleop/mode: {type: engrais_msgs/msg/DriveMode, reliability: reliable, durability: transient_local, depth: 1}
   /wheels/command: {type: engrais_msgs/msg/WheelCommand, reliability: reliable, depth: 10}
@@ -144,89 +140,19 @@ components:
     remap: {points: /front/points, lines: /front/lines}
 
   # --- central: navigation, heartbeat, mode mixer ------------------------------------------------
-  # Lidar mountings as in the URDF (+-0.50 m; the back one faces backward). The TiM's 0.25 s
-  # windows carry about 4 scans x repeats per lidar.
-  # Navigation: the parameters validated in simulation (launch_cfg/sim.yaml), which
-  # tests/graphs keeps equal to these.
-  - name: selector
-    type: engrais::RowSelector
+  # The navigation validated in simulation: launch_cfg/navigation.yaml, which sim.yaml includes
+  # too. Only what the robot has and the simulation has not is changed here.
+  - include: navigation.yaml
     host: central
     parameters:
-      period: 0.25
-      lidars:
-        front: {x: 0.50, y: 0.0, yaw: 0.0}
-        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
-      use_points: true   # the filters' points: the FSM's row-end test and wheel clearance
-      selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
-                 consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,
-                 spacing_gate: 0.15, slip_tolerance: 0.25, jump_gate: 0.2, jump_angle: 0.2,
-                 jump_relock_cycles: 3, hold_distance: 8.0}
-      # The robot's own motion between periods (see the component's description): the lane
-      # estimate crosses stretches without rows on it.
-      odometry: wheel_status
-      # Without line sets for this long the robot stands still (the FSM has stopped commanding,
-      # the motor bridges stop without central): an outage's missing odometry is no motion.
-      still_after_silence: 1.0
-      estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
-                  min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
-    remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
-            back_points: /back/points, selection: /nav/selection,
-            mount_check: /nav/mount_check, left_status: /wheels/left/status,
-            right_status: /wheels/right/status}
-  - name: fuzzy
-    type: engrais::FuzzyController
-    host: central
-    parameters: {max_speed: 0.22}
-    remap: {inputs: /nav/control_inputs, command: /nav/lane_command}
-  - name: fsm
-    type: engrais::RowFsm
-    host: central
-    # use_wheel_status ends the stop states on the motor bridges' measured speeds instead of the
-    # rows' apparent motion, as in simulation (tests/graphs keeps the two alike); not yet tried
-    # on the robot: false here and no status remaps bring back the rows-only test.
-    parameters:
-      lidar_silence_timeout: 0.5
-      ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
-      clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
-                  max_shift: 0.03, gain: 0.3}
-      fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
-            stop_sigma: 0.08, lost_timeout: 30.0}
-      # A longer silence of the line sets (central's link out) waits for the operator: an
-      # automatic-mode command on /teleop/mode; shorter ones end by themselves.
-      operator_resume_after: 15.0
-      use_wheel_status: true  # the stop states end on the wheels' measured speeds
-      # Stop for an obstacle in the direction of travel; go on once the corridor has been clear
-      # for clear_time. One lidar's line sets silent for lidar_loss.timeout: go on with the other
-      # at lidar_loss.speed. Below battery_min_percent (either wheel) stop.
-      obstacle_stop: {enabled: true, clear_time: 2.0, confirm: 2}
-      lidar_loss: {timeout: 0.5, speed: 0.5}
-      battery_min_percent: 15.0
-      diagnostics_period: 1.0  # navigation, lidars, battery (and on the robot heartbeat)
-      # On the robot only (tests/graphs lets these differ from sim.yaml): the heartbeat and the
-      # e-stop stop navigation's output too; manual mode pauses it, automatic mode restarts it
-      # (and leaves End or Lost).
-      use_heartbeat: true
-      heartbeat_timeout: 0.5
-      use_mode: true
-      initial_mode: manual
-    remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
-            lane_command: /nav/lane_command, resume: /teleop/mode,
-            left_status: /wheels/left/status, right_status: /wheels/right/status,
-            wheel_command: /nav/wheel_command, state: /nav/state, corridor: /nav/corridor,
-            front_lines: /front/lines, back_lines: /back/lines, heartbeat: /safety/heartbeat,
-            mode: /teleop/mode}
-  # The corridor checks: on central, so both lidars' scans come to one place (about 100 kB/s).
-  - name: obstacles
-    type: engrais::ObstacleDetector
-    host: central
-    parameters:
-      lidars:
-        front: {x: 0.50, y: 0.0, yaw: 0.0}
-        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
-      corridor: {half_width: 0.40, body_end: 0.55, range: 1.5, stem_width: 0.09}
-      diagnostics_period: 1.0  # each lidar's scan rate and corridor
-    remap: {front_scan: /front/scan, back_scan: /back/scan, corridor: /nav/corridor,
-            selection: /nav/selection}
+      # The heartbeat and the e-stop stop navigation's output too; manual mode pauses it,
+      # automatic mode restarts it (and leaves End or Lost). use_wheel_status (navigation.yaml)
+      # ends the stop states on the motor bridges' measured speeds, not yet tried on the robot:
+      # use_wheel_status: false here and no status remaps bring back the rows-only test.
+      fsm: {use_heartbeat: true, heartbeat_timeout: 0.5, use_mode: true, initial_mode: manual}
+    # The FSM's command goes through the teleoperation mixer, which obeys the drive mode.
+    remap:
+      fsm: {wheel_command: /nav/wheel_command, heartbeat: /safety/heartbeat, mode: /teleop/mode}
 
   - name: heartbeat
     type: engrais::Heartbeat

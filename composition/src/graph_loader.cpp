@@ -9,48 +9,16 @@
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
+#include "graph_parts.hpp"
+#include "graph_yaml.hpp"
 
 namespace engrais::composition {
+
+using namespace graph_yaml;
 
 namespace {
 
 constexpr int kMaxTopicDepth = 100000;
-
-std::string at(const std::string& file, const YAML::Node& node) {
-  std::ostringstream out;
-  out << file;
-  if (node && !node.Mark().is_null())
-    out << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
-  return out.str();
-}
-
-[[noreturn]] void fail(const std::string& file, const YAML::Node& node, const std::string& what) {
-  throw GraphError(at(file, node) + ": " + what);
-}
-
-// A map key as text. YAML also allows a list or a map as a key ("? [a, b]"), which yaml-cpp
-// would refuse to convert with an exception of its own instead of a located GraphError.
-std::string key_text(const std::string& file, const YAML::Node& key) {
-  if (!key.IsScalar()) fail(file, key, "a key must be a plain name, not a list, a map or null");
-  return key.Scalar();
-}
-
-void only_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
-               const std::string& section) {
-  if (!map.IsMap()) fail(file, map, section + " must be a map");
-  std::set<std::string> seen;
-  for (const auto& kv : map) {
-    const auto key = key_text(file, kv.first);
-    // yaml-cpp keeps both entries of a repeated key and node[key] returns the first one only.
-    if (!seen.insert(key).second)
-      fail(file, kv.first, "key '" + key + "' given twice in " + section);
-    if (!allowed.count(key)) {
-      std::string known;
-      for (const auto& k : allowed) known += (known.empty() ? "" : ", ") + k;
-      fail(file, kv.first, "unknown key '" + key + "' in " + section + " (allowed: " + known + ")");
-    }
-  }
-}
 
 // YAML is Unicode text, but yaml-cpp passes any byte through: a name holding a stray byte could
 // not be written back, logged or used as a DDS name faithfully. Overlong forms, surrogates and
@@ -86,16 +54,6 @@ void require_utf8(const std::string& text, const std::string& file) {
       ++column;
     }
     i += n;
-  }
-}
-
-template <class T>
-T scalar(const std::string& file, const YAML::Node& node, const std::string& what) {
-  if (!node.IsScalar()) fail(file, node, what + " must be a scalar");
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    fail(file, node, what + ": cannot read '" + node.Scalar() + "'");
   }
 }
 
@@ -137,68 +95,6 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
   }
   return t;
 }
-
-ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
-                              const std::set<std::string>& hosts) {
-  only_keys(file, node, {"name", "type", "host", "parameters", "remap"}, "a component");
-  ComponentSpec c;
-  c.origin = at(file, node);
-  if (!node["name"]) fail(file, node, "component without 'name'");
-  if (!node["type"]) fail(file, node, "component without 'type'");
-  c.name = scalar<std::string>(file, node["name"], "name");
-  c.type = scalar<std::string>(file, node["type"], "type");
-  c.origin = at(file, node["name"]);
-  if (node["host"]) {
-    c.host = scalar<std::string>(file, node["host"], "host");
-    if (!hosts.empty() && !hosts.count(c.host)) {
-      std::string known;
-      for (const auto& h : hosts) known += (known.empty() ? "" : ", ") + h;
-      fail(file, node["host"],
-           "component '" + c.name + "' is on unknown host '" + c.host + "' (hosts: " + known + ")");
-    }
-  }
-  c.parameters = node["parameters"] ? node["parameters"] : YAML::Node(YAML::NodeType::Map);
-  if (!c.parameters.IsMap() && !c.parameters.IsNull()) {
-    fail(file, node["parameters"], "parameters of '" + c.name + "' must be a map");
-  }
-  if (node["remap"]) {
-    if (!node["remap"].IsMap())
-      fail(file, node["remap"], "remap of '" + c.name + "' must be a map port: /topic");
-    for (const auto& kv : node["remap"]) {
-      const auto port = scalar<std::string>(file, kv.first, "remap port");
-      // yaml-cpp keeps both entries of a repeated key; the map below would keep the last one.
-      if (c.remaps.count(port))
-        fail(file, kv.first, "remap port '" + port + "' of '" + c.name + "' given twice");
-      c.remap_origins[port] = at(file, kv.first);
-      const auto topic = scalar<std::string>(file, kv.second, "remap target");
-      if (topic.empty() || topic.front() != '/') {
-        fail(file, kv.second,
-             "remap target '" + topic + "' must be an absolute topic (start with '/')");
-      }
-      c.remaps[port] = topic;
-    }
-  }
-  return c;
-}
-
-}  // namespace
-
-ComponentSpec* GraphSpec::find_component(std::string_view name) {
-  for (auto& c : components) {
-    if (c.name == name) return &c;
-  }
-  return nullptr;
-}
-
-TopicQos GraphSpec::qos_of(const std::string& topic) const {
-  auto it = topics.find(topic);
-  return it == topics.end() ? TopicQos{} : it->second.qos;
-}
-
-namespace {
-
-// A chain of overlays deeper than this is a loop or a mistake rather than a layout.
-constexpr std::size_t kMaxExtendsDepth = 8;
 
 void parse_graph_section(const std::string& file, const YAML::Node& graph, GraphSpec& g) {
   only_keys(file, graph,
@@ -271,6 +167,94 @@ std::vector<std::string> parse_hosts(const std::string& file, const YAML::Node& 
   return out;
 }
 
+ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
+                              const std::set<std::string>& hosts, bool included) {
+  only_keys(file, node, {"name", "type", "host", "parameters", "remap"}, "a component");
+  ComponentSpec c;
+  c.origin = at(file, node);
+  if (!node["name"]) fail(file, node, "component without 'name'");
+  if (!node["type"]) fail(file, node, "component without 'type'");
+  c.name = scalar<std::string>(file, node["name"], "name");
+  c.type = scalar<std::string>(file, node["type"], "type");
+  c.origin = at(file, node["name"]);
+  if (node["host"]) {
+    // An included file serves graphs of other hosts: the graph that includes it places it.
+    if (included)
+      fail(file, node["host"],
+           "component '" + c.name +
+               "' of an included file names a host; give it in the include (host:)");
+    c.host = scalar<std::string>(file, node["host"], "host");
+    if (!hosts.empty() && !hosts.count(c.host))
+      fail(file, node["host"],
+           "component '" + c.name + "' is on unknown host '" + c.host +
+               "' (hosts: " + joined(hosts) + ")");
+  }
+  c.parameters = node["parameters"] ? node["parameters"] : YAML::Node(YAML::NodeType::Map);
+  if (!c.parameters.IsMap() && !c.parameters.IsNull()) {
+    fail(file, node["parameters"], "parameters of '" + c.name + "' must be a map");
+  }
+  if (node["remap"]) graph_parts::parse_remaps(file, node["remap"], c, false);
+  return c;
+}
+
+}  // namespace
+
+ComponentSpec* GraphSpec::find_component(std::string_view name) {
+  for (auto& c : components) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+TopicQos GraphSpec::qos_of(const std::string& topic) const {
+  auto it = topics.find(topic);
+  return it == topics.end() ? TopicQos{} : it->second.qos;
+}
+
+namespace graph_parts {
+
+// A chain of overlays and includes deeper than this is a loop or a mistake rather than a layout.
+constexpr std::size_t kMaxExtendsDepth = 8;
+
+ReferencedFile read_referenced(const std::string& file, const YAML::Node& node,
+                               const std::string& key, const Chain& chain) {
+  const auto named = scalar<std::string>(file, node, key);
+  if (named.empty()) fail(file, node, key + " must name a graph file");
+  namespace fs = std::filesystem;
+  fs::path path(named);
+  if (path.is_relative()) path = fs::path(file).parent_path() / path;
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(path, ec);
+  ReferencedFile ref;
+  ref.label = path.lexically_normal().string();
+  ref.key = ec ? ref.label : canonical.string();
+  if (std::find(chain.begin(), chain.end(), ref.key) != chain.end())
+    fail(file, node, key + " '" + named + "' loops back to a graph being loaded");
+  if (chain.size() >= kMaxExtendsDepth)
+    fail(file, node,
+         "more than " + std::to_string(kMaxExtendsDepth) + " graphs extend or include one another");
+  std::ifstream in(path);
+  if (!in)
+    fail(
+        file, node,
+        std::string(key == "extends" ? "cannot open base graph '" : "cannot open included file '") +
+            path.string() + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  ref.text = text.str();
+  return ref;
+}
+
+YAML::Node load_yaml(const std::string& text, const std::string& file) {
+  require_utf8(text, file);
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw GraphError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
 void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& g,
                   bool may_replace) {
   if (!topics.IsMap())
@@ -288,15 +272,39 @@ void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& 
   }
 }
 
-void append_components(const std::string& file, const YAML::Node& components, GraphSpec& g) {
+void parse_remaps(const std::string& file, const YAML::Node& remap, ComponentSpec& c,
+                  bool may_replace) {
+  if (!remap.IsMap()) fail(file, remap, "remap of '" + c.name + "' must be a map port: /topic");
+  std::set<std::string> here;
+  for (const auto& kv : remap) {
+    const auto port = scalar<std::string>(file, kv.first, "remap port");
+    // yaml-cpp keeps both entries of a repeated key; the map below would keep the last one.
+    if (here.count(port) || (!may_replace && c.remaps.count(port)))
+      fail(file, kv.first, "remap port '" + port + "' of '" + c.name + "' given twice");
+    here.insert(port);
+    const auto topic = scalar<std::string>(file, kv.second, "remap target");
+    if (topic.empty() || topic.front() != '/') {
+      fail(file, kv.second,
+           "remap target '" + topic + "' must be an absolute topic (start with '/')");
+    }
+    c.remap_origins[port] = at(file, kv.first);
+    c.remaps[port] = topic;
+  }
+}
+
+void append_components(const std::string& file, const YAML::Node& components, GraphSpec& g,
+                       ListContext context) {
   if (!components.IsSequence()) fail(file, components, "components must be a list");
   const std::set<std::string> host_set(g.hosts.begin(), g.hosts.end());
-  std::set<std::string> names;
-  for (const auto& c : g.components) names.insert(c.name);
   for (const auto& node : components) {
-    ComponentSpec c = parse_component(file, node, host_set);
-    if (!names.insert(c.name).second)
-      fail(file, node["name"], "component name '" + c.name + "' used twice");
+    if (node.IsMap() && node["include"]) {
+      append_include(file, node, g, context);
+      continue;
+    }
+    ComponentSpec c = parse_component(file, node, host_set, context.included);
+    if (const ComponentSpec* first = g.find_component(c.name))
+      fail(file, node["name"],
+           "component name '" + c.name + "' used twice (first at " + first->origin + ")");
     g.components.push_back(std::move(c));
   }
 }
@@ -307,59 +315,26 @@ std::string component_names(const GraphSpec& g) {
   return out;
 }
 
-// Merges an overlay's parameter values into a component's block: a map merges key by key into a
-// map of the base, anything else replaces the base's value. Every value taken from the overlay
-// is recorded with its file, so that a parameter error points into the file that set it.
-void merge_parameters(const std::string& file, YAML::Node base, const YAML::Node& overlay,
-                      const std::string& path, std::map<std::string, std::string>& files) {
-  std::set<std::string> seen;
-  for (const auto& kv : overlay) {
-    const auto key = key_text(file, kv.first);
-    if (!seen.insert(key).second) fail(file, kv.first, "parameter '" + key + "' given twice");
-    const std::string at_path = path.empty() ? key : path + "." + key;
-    // Looked up through a const node: yaml-cpp's non-const operator[] would add the key.
-    const YAML::Node existing = static_cast<const YAML::Node&>(base)[key];
-    if (kv.second.IsMap() && existing && existing.IsMap()) {
-      merge_parameters(file, existing, kv.second, at_path, files);
-    } else {
-      base[key] = kv.second;
-      files[at_path] = file;
-    }
-  }
-}
+}  // namespace graph_parts
 
-GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
-                     std::vector<std::string>& chain);
+namespace {
+
+using namespace graph_parts;
+
+GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chain& chain);
 
 // An overlay: a base graph (`extends`, a path relative to the overlay) with its graph settings,
 // hosts, topics, component hosts (`place`) and parameter values changed, and components added,
 // so that a layout such as the simulation split over the robot's boards is written once, beside
 // the graph it splits, and follows every change of it.
-GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
-                        std::vector<std::string>& chain) {
+GraphSpec parse_overlay(const std::string& file, const YAML::Node& root, Chain& chain) {
   only_keys(
       file, root,
       {"extends", "graph", "hosts", "topics", "place", "parameters", "components", "security"},
       "a graph overlay");
-  const auto extends = scalar<std::string>(file, root["extends"], "extends");
-  if (extends.empty()) fail(file, root["extends"], "extends must name the base graph file");
-  namespace fs = std::filesystem;
-  fs::path base_path(extends);
-  if (base_path.is_relative()) base_path = fs::path(file).parent_path() / base_path;
-  std::error_code ec;
-  const fs::path canonical = fs::weakly_canonical(base_path, ec);
-  const std::string key = ec ? base_path.lexically_normal().string() : canonical.string();
-  if (std::find(chain.begin(), chain.end(), key) != chain.end())
-    fail(file, root["extends"], "extends '" + extends + "' loops back to a graph being loaded");
-  if (chain.size() >= kMaxExtendsDepth)
-    fail(file, root["extends"],
-         "more than " + std::to_string(kMaxExtendsDepth) + " graphs extend one another");
-  std::ifstream in(base_path);
-  if (!in) fail(file, root["extends"], "cannot open base graph '" + base_path.string() + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  chain.push_back(key);
-  GraphSpec g = parse_text(text.str(), base_path.string(), chain);
+  const ReferencedFile base = read_referenced(file, root["extends"], "extends", chain);
+  chain.push_back(base.key);
+  GraphSpec g = parse_text(base.text, base.label, chain);
   chain.pop_back();
   for (auto& c : g.components) {
     if (c.parameters_file.empty()) c.parameters_file = g.file;
@@ -371,11 +346,13 @@ GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
   if (root["hosts"]) g.hosts = parse_hosts(file, root["hosts"]);
   const std::set<std::string> host_set(g.hosts.begin(), g.hosts.end());
   const auto host_list = [&] {
-    std::string known;
-    for (const auto& h : g.hosts) known += (known.empty() ? "" : ", ") + h;
-    return known.empty() ? std::string("none declared") : known;
+    return host_set.empty() ? std::string("none declared") : joined(host_set);
   };
-  if (root["topics"]) parse_topics(file, root["topics"], g, true);
+  std::set<std::string> own_topics;
+  if (root["topics"]) {
+    parse_topics(file, root["topics"], g, true);
+    for (const auto& kv : root["topics"]) own_topics.insert(kv.first.Scalar());
+  }
   if (const auto place = root["place"]) {
     if (!place.IsMap()) fail(file, place, "place must be a map component: host");
     std::set<std::string> seen;
@@ -402,39 +379,14 @@ GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
                        c.host + "', which is not a host of this graph (hosts: " + host_list() +
                        "); place it on one");
   }
-  if (const auto parameters = root["parameters"]) {
-    if (!parameters.IsMap())
-      fail(file, parameters, "parameters must be a map component: {parameter: value}");
-    std::set<std::string> seen;
-    for (const auto& kv : parameters) {
-      const auto name = key_text(file, kv.first);
-      if (!seen.insert(name).second)
-        fail(file, kv.first, "parameters of component '" + name + "' given twice");
-      ComponentSpec* c = g.find_component(name);
-      if (!c)
-        fail(file, kv.first,
-             "parameters: the base graph has no component '" + name +
-                 "' (components: " + component_names(g) + ")");
-      if (kv.second.IsNull()) continue;
-      if (!kv.second.IsMap()) fail(file, kv.second, "parameters of '" + name + "' must be a map");
-      if (!c->parameters || !c->parameters.IsMap()) c->parameters = YAML::Node(YAML::NodeType::Map);
-      merge_parameters(file, c->parameters, kv.second, "", c->parameter_files);
-    }
-  }
-  if (root["components"]) append_components(file, root["components"], g);
+  if (root["parameters"]) override_parameters(file, root["parameters"], g, "the base graph");
+  if (root["components"])
+    append_components(file, root["components"], g, ListContext{own_topics, chain});
   return g;
 }
 
-GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
-                     std::vector<std::string>& chain) {
-  require_utf8(yaml_text, file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw GraphError(file + ":" + std::to_string(e.mark.line + 1) + ":" +
-                     std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-  }
+GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chain& chain) {
+  const YAML::Node root = load_yaml(yaml_text, file);
   if (!root || !root.IsMap()) throw GraphError(file + ": a graph file must be a YAML map");
   if (root["extends"]) return parse_overlay(file, root, chain);
   only_keys(file, root, {"graph", "hosts", "topics", "components", "security"}, "the graph file");
@@ -444,17 +396,21 @@ GraphSpec parse_text(const std::string& yaml_text, const std::string& file,
   if (const auto graph = root["graph"]) parse_graph_section(file, graph, g);
   if (const auto security = root["security"]) parse_security(file, security, g);
   if (const auto hosts = root["hosts"]) g.hosts = parse_hosts(file, hosts);
-  if (const auto topics = root["topics"]) parse_topics(file, topics, g, false);
+  std::set<std::string> own_topics;
+  if (const auto topics = root["topics"]) {
+    parse_topics(file, topics, g, false);
+    for (const auto& [name, topic] : g.topics) own_topics.insert(name);
+  }
   const auto components = root["components"];
   if (!components) throw GraphError(file + ": the graph has no 'components' list");
-  append_components(file, components, g);
+  append_components(file, components, g, ListContext{own_topics, chain});
   return g;
 }
 
 }  // namespace
 
 GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
-  std::vector<std::string> chain;
+  Chain chain;
   std::error_code ec;
   const auto canonical = std::filesystem::weakly_canonical(file, ec);
   chain.push_back(ec ? file : canonical.string());

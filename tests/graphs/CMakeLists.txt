@@ -25,7 +25,7 @@ add_test(NAME installed_layout
 # The script stops at the first failing step (set -e): its exit code decides.
 set_tests_properties(installed_layout PROPERTIES LABELS graphs TIMEOUT 120)
 
-add_executable(engrais_graph_tests navigation_parameters_test.cpp)
+add_executable(engrais_graph_tests shared_navigation_test.cpp)
 target_link_libraries(engrais_graph_tests PRIVATE engrais::composition GTest::gtest_main
                       engrais_warnings)
 target_compile_definitions(engrais_graph_tests PRIVATE
