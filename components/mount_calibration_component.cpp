@@ -10,6 +10,7 @@
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/parameter_schema.hpp"
+#include "engrais/composition/robot_values.hpp"
 
 namespace engrais::components {
 
@@ -195,3 +196,6 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::MountCalibrationComponent,
                            "front/back line sets and wheel status -> the lidars' mounts "
                            "(yaw, lateral offset) estimated when the graph stops, as an overlay")
 ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::MountCalibration", engrais::components::table)
+// The lidars' mounts from the graph's robot section, unless this block gives them.
+ENGRAIS_REGISTER_ROBOT_VALUES("engrais::MountCalibration",
+                              engrais::composition::lidar_mounts({"front", "back"}))

@@ -11,6 +11,7 @@
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/robot_values.hpp"
 #include "engrais/obstacle/corridor.hpp"
 
 namespace engrais::components {
@@ -216,3 +217,6 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::ObstacleDetectorComponent,
                            "corridor, rows_timeout)")
 ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::ObstacleDetector", engrais::components::table,
                                  engrais::components::diagnostics_docs())
+// The lidars' mounts from the graph's robot section, unless this block gives them.
+ENGRAIS_REGISTER_ROBOT_VALUES("engrais::ObstacleDetector",
+                              engrais::composition::lidar_mounts({"front", "back"}))

@@ -20,6 +20,7 @@
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
+#include "engrais/composition/robot_values.hpp"
 #include "engrais/navigation/control_cycle.hpp"
 #include "engrais/navigation/drive_guard.hpp"
 #include "engrais/safety/watchdog.hpp"
@@ -627,3 +628,6 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::RowFsmComponent, "engrais::RowFs
                            "lane guidance and the row-end state machine")
 ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowFsm", engrais::components::table,
                                  engrais::components::diagnostics_docs())
+// The row-end test's body length is the robot's.
+ENGRAIS_REGISTER_ROBOT_VALUES("engrais::RowFsm", std::vector<engrais::composition::RobotValue>{
+                                                     {"body.length", "fsm.body_length"}})

@@ -12,6 +12,7 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
+#include "engrais/composition/robot_values.hpp"
 #include "engrais/navigation/fusion_consistency.hpp"
 #include "engrais/navigation/row_tracker.hpp"
 #include "engrais/navigation/selector.hpp"
@@ -407,3 +408,6 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::RowSelectorComponent, "engrais::
                            "front/back line sets (and points) -> row selection every period: "
                            "fusion in the robot frame, row selection and prediction")
 ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowSelector", engrais::components::table)
+// The lidars' mounts from the graph's robot section, unless this block gives them.
+ENGRAIS_REGISTER_ROBOT_VALUES("engrais::RowSelector",
+                              engrais::composition::lidar_mounts({"front", "back"}))

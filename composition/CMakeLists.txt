@@ -7,6 +7,7 @@ add_library(engrais_composition STATIC
   src/executor.cpp
   src/graph_include.cpp
   src/graph_loader.cpp
+  src/graph_robot.cpp
   src/graph_yaml.cpp
   src/graph_writer.cpp
   src/host.cpp
@@ -16,6 +17,7 @@ add_library(engrais_composition STATIC
   src/parameters.cpp
   src/registry.cpp
   src/repeat_limited_log.cpp
+  src/robot_values.cpp
   src/stamp_shift.cpp)
 add_library(engrais::composition ALIAS engrais_composition)
 target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

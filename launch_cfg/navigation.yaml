@@ -1,8 +1,9 @@
 # The navigation, as validated in simulation: one file that launch_cfg/sim.yaml and
 # launch_cfg/robot.yaml both include (docs/graph-files.md, "Includes"), so the robot drives with
 # the parameters the simulation tested. Not a graph of its own: the including graph places it on
-# a host, declares the lidars' and wheels' topics it reads, and may override a parameter or a
-# remap for its own hardware (the robot's FSM obeys a heartbeat and a drive mode).
+# a host, declares the lidars' and wheels' topics it reads, describes the robot (the lidars'
+# mounts, the body: its robot section) and may override a parameter or a remap for its own
+# hardware (the robot's FSM obeys a heartbeat and a drive mode).
 #
 #   /front/lines, /back/lines, /front/points, /back/points, /wheels/left|right/status
 #     -> RowSelector -> /nav/selection -> RowFsm -> /nav/control_inputs -> FuzzyController
@@ -20,13 +21,11 @@ topics:
 components:
   # Anything in the corridor ahead (front lidar) or behind (back lidar) that is not a stem or a
   # row's plant (the rows' direction from the selection); the FSM stops for it (obstacle_stop
-  # below). Both lidars' scans come to it (about 100 kB/s on the robot's network).
+  # below). Both lidars' scans come to it (about 100 kB/s on the robot's network). The lidars'
+  # mounts are the robot section's.
   - name: obstacles
     type: engrais::ObstacleDetector
     parameters:
-      lidars:
-        front: {x: 0.50, y: 0.0, yaw: 0.0}
-        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
       corridor: {half_width: 0.40, body_end: 0.55, range: 1.5, stem_width: 0.09}
       diagnostics_period: 1.0  # each lidar's scan rate and corridor
     remap: {front_scan: /front/scan, back_scan: /back/scan, corridor: /nav/corridor,
@@ -34,14 +33,12 @@ components:
 
   # One period every 250 ms: the selector closes the period and publishes the rows, the FSM asks
   # the fuzzy controller for the wheels while it follows a lane and commands them. The TiM's
-  # 0.25 s windows carry about 4 scans x repeats per lidar.
+  # 0.25 s windows carry about 4 scans x repeats per lidar. The selector fuses the lidars' lines
+  # at the robot section's mounts (lidars: {front: {x, y, yaw}} here would replace them).
   - name: selector
     type: engrais::RowSelector
     parameters:
       period: 0.25
-      lidars:
-        front: {x: 0.50, y: 0.0, yaw: 0.0}
-        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793}
       use_points: true   # the filters' points: the FSM's row-end test and wheel clearance
       selector: {num_lines: 4, init_samples: 10, consistency_tolerance: 0.12,
                  consistency_angle: 0.15, refine_spacing: true, spacing_prior_weight: 200.0,

@@ -28,6 +28,9 @@ graph:
 
 hosts: [rasp1, rasp2, rasp3, rasp4, central, pc, monitor]
 
+# The lidars' mounts and frame ids, the track, the wheels and the body, shared with sim.yaml.
+robot: {include: robot_description.yaml}
+
 topics:
   # Scans and points: a late scan is worthless, a fresh one replaces it.
   /back/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
@@ -162,7 +165,7 @@ components:
   - name: mixer
     type: engrais::TeleopMixer
     host: central
-    parameters: {track: 0.55, max_wheel_speed: 0.7, initial_mode: manual}
+    parameters: {max_wheel_speed: 0.7, initial_mode: manual}  # the robot section's track
     remap: {teleop: /teleop/command, mode: /teleop/mode, auto_command: /nav/wheel_command,
             command: /wheels/command}
   # The live view: Foxglove connects to ws://<central>:8765. It shows the topics that reach

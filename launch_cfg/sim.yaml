@@ -8,6 +8,9 @@ graph:
   clock: virtual
   duration: 1800.0  # seconds of simulated time at most; the run ends earlier when the FSM ends
 
+# The simulated robot is the real one: its lidars' mounts, track, wheels and body.
+robot: {include: robot_description.yaml}
+
 topics:
   /front/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
   /back/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5}
@@ -41,11 +44,12 @@ components:
       # (robot.yaml); without a heartbeat here, the wheels stop on silent commands instead.
       command_timeout: 0.5
       start: {x: 0.0, y: 0.0, yaw: 0.0}
-      # The simulated lidars' true mounts. They may differ from the selector's (its own lidars:
-      # block below), which is how a calibration is tested: the navigation believes its graph.
+      # The simulated lidars: mounted and named as the robot section says, unless x, y, yaw or
+      # frame_id are given here (true mounts other than those the navigation believes: how a
+      # calibration is tested; or launch_cfg/overlays/mount_error.yaml).
       lidars:
-        front: {x: 0.50, y: 0.0, yaw: 0.0, frame_id: sick_front_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
-        back: {x: -0.50, y: 0.0, yaw: 3.141592653589793, frame_id: sick_back_link, beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
+        front: {beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
+        back: {beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
       timing_topics: [/front/lines, /back/lines]
       end_states: [End, Lost]
     remap: {front_scan: /front/scan, back_scan: /back/scan, wheel_command: /wheels/command,

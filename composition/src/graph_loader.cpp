@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -321,20 +322,23 @@ namespace {
 
 using namespace graph_parts;
 
-GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chain& chain);
+GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chain& chain,
+                     RobotSection& robot);
 
 // An overlay: a base graph (`extends`, a path relative to the overlay) with its graph settings,
 // hosts, topics, component hosts (`place`) and parameter values changed, and components added,
 // so that a layout such as the simulation split over the robot's boards is written once, beside
 // the graph it splits, and follows every change of it.
-GraphSpec parse_overlay(const std::string& file, const YAML::Node& root, Chain& chain) {
-  only_keys(
-      file, root,
-      {"extends", "graph", "hosts", "topics", "place", "parameters", "components", "security"},
-      "a graph overlay");
+GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
+                        const std::shared_ptr<const std::string>& text, Chain& chain,
+                        RobotSection& robot) {
+  only_keys(file, root,
+            {"extends", "graph", "hosts", "topics", "place", "parameters", "components", "security",
+             "robot"},
+            "a graph overlay");
   const ReferencedFile base = read_referenced(file, root["extends"], "extends", chain);
   chain.push_back(base.key);
-  GraphSpec g = parse_text(base.text, base.label, chain);
+  GraphSpec g = parse_text(base.text, base.label, chain, robot);
   chain.pop_back();
   for (auto& c : g.components) {
     if (c.parameters_file.empty()) c.parameters_file = g.file;
@@ -343,6 +347,7 @@ GraphSpec parse_overlay(const std::string& file, const YAML::Node& root, Chain& 
 
   if (root["graph"]) parse_graph_section(file, root["graph"], g);
   if (root["security"]) parse_security(file, root["security"], g);
+  if (root["robot"]) parse_robot(file, root["robot"], text, robot, chain);
   if (root["hosts"]) g.hosts = parse_hosts(file, root["hosts"]);
   const std::set<std::string> host_set(g.hosts.begin(), g.hosts.end());
   const auto host_list = [&] {
@@ -385,16 +390,20 @@ GraphSpec parse_overlay(const std::string& file, const YAML::Node& root, Chain& 
   return g;
 }
 
-GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chain& chain) {
+GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chain& chain,
+                     RobotSection& robot) {
   const YAML::Node root = load_yaml(yaml_text, file);
   if (!root || !root.IsMap()) throw GraphError(file + ": a graph file must be a YAML map");
-  if (root["extends"]) return parse_overlay(file, root, chain);
-  only_keys(file, root, {"graph", "hosts", "topics", "components", "security"}, "the graph file");
+  const auto text = std::make_shared<const std::string>(yaml_text);
+  if (root["extends"]) return parse_overlay(file, root, text, chain, robot);
+  only_keys(file, root, {"graph", "hosts", "topics", "components", "security", "robot"},
+            "the graph file");
 
   GraphSpec g;
   g.file = file;
   if (const auto graph = root["graph"]) parse_graph_section(file, graph, g);
   if (const auto security = root["security"]) parse_security(file, security, g);
+  if (const auto section = root["robot"]) parse_robot(file, section, text, robot, chain);
   if (const auto hosts = root["hosts"]) g.hosts = parse_hosts(file, hosts);
   std::set<std::string> own_topics;
   if (const auto topics = root["topics"]) {
@@ -414,7 +423,11 @@ GraphSpec parse_graph(const std::string& yaml_text, const std::string& file) {
   std::error_code ec;
   const auto canonical = std::filesystem::weakly_canonical(file, ec);
   chain.push_back(ec ? file : canonical.string());
-  return parse_text(yaml_text, file, chain);
+  RobotSection robot;
+  GraphSpec g = parse_text(yaml_text, file, chain, robot);
+  // Once the whole graph is read, so that an overlay's robot values reach its base's components.
+  fill_robot_values(robot, g);
+  return g;
 }
 
 GraphSpec load_graph(const std::filesystem::path& path) {

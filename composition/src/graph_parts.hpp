@@ -5,6 +5,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -62,6 +64,23 @@ void append_include(const std::string& file, const YAML::Node& item, GraphSpec& 
 // components are looked for in messages ("the base graph", "navigation.yaml").
 void override_parameters(const std::string& file, const YAML::Node& parameters, GraphSpec& g,
                          const std::string& whose);
+
+// The robot section as read (graph_robot.cpp): each value by dotted path ("lidars.front.x"), with
+// the file that gave it and that file's text (from which each component gets a node of its own).
+struct RobotLeaf {
+  std::string file;
+  std::shared_ptr<const std::string> text;
+};
+using RobotSection = std::map<std::string, RobotLeaf>;
+
+// Reads a `robot:` section of `file` (whose text is `text`) into `into`: its values replace
+// those already there (an overlay's replace its base's).
+void parse_robot(const std::string& file, const YAML::Node& robot,
+                 const std::shared_ptr<const std::string>& text, RobotSection& into, Chain& chain);
+
+// Fills the keys that the components' types take from the robot section (robot_values.hpp)
+// where their blocks do not give them, each recorded with the file of its value.
+void fill_robot_values(const RobotSection& robot, GraphSpec& g);
 
 // "a, b, c" of the graph's component names.
 std::string component_names(const GraphSpec& g);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/robot_values.hpp"
 #include "engrais/foxglove/scene.hpp"
 #include "engrais/foxglove/server.hpp"
 #include "engrais/recording/cdr_codec.hpp"
@@ -125,3 +126,10 @@ class FoxgloveBridge final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::FoxgloveBridge, "engrais::FoxgloveBridge",
                            "Foxglove WebSocket live view of the graph's topics and scene "
                            "(port 8765 on 127.0.0.1 by default)");
+// The robot drawn in the scene is the graph's.
+ENGRAIS_REGISTER_ROBOT_VALUES("engrais::FoxgloveBridge",
+                              std::vector<engrais::composition::RobotValue>{
+                                  {"body.length", "robot.length"},
+                                  {"body.width", "robot.width"},
+                                  {"track", "robot.track"},
+                                  {"wheel_radius", "robot.wheel_radius"}})

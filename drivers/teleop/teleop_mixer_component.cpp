@@ -6,6 +6,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/robot_values.hpp"
 #include "engrais/teleop/teleop_mapper.hpp"
 #include "teleop_outputs.hpp"
 
@@ -73,3 +74,6 @@ class TeleopMixerComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::TeleopMixerComponent, "engrais::TeleopMixer",
                            "manual: TeleopCommand -> WheelCommand (track 0.55 m); automatic: "
                            "navigation WheelCommand passed through")
+// Manual set points are mixed for the robot's track.
+ENGRAIS_REGISTER_ROBOT_VALUES("engrais::TeleopMixer",
+                              std::vector<engrais::composition::RobotValue>{{"track", "track"}})

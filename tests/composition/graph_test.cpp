@@ -77,7 +77,7 @@ TEST(GraphFile, YamlSyntaxErrorHasLine) {
 TEST(GraphFile, UnknownTopLevelKey) {
   const std::string what = parse_error(lines({"graph: {name: t}", "compnents: []"}));
   EXPECT_CONTAINS(what, "g.yaml:2:1: unknown key 'compnents' in the graph file");
-  EXPECT_CONTAINS(what, "allowed: components, graph, hosts, security, topics");
+  EXPECT_CONTAINS(what, "allowed: components, graph, hosts, robot, security, topics");
 }
 
 TEST(GraphFile, UnknownKeyInGraphSection) {

@@ -1,9 +1,10 @@
 // Test-only component types: a LaserScan subscriber (for type clashes with the demo counter), one
-// with a required parameter, one with a nested parameter block, and an echo that logs every count
-// it receives (for the reproducibility test).
+// with a required parameter, one with a nested parameter block, one that takes values of the
+// robot section, and an echo that logs every count it receives (for the reproducibility test).
 #include "test_components.hpp"
 
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/robot_values.hpp"
 
 namespace engrais::composition::testing {
 
@@ -15,6 +16,13 @@ std::string lines(const std::vector<std::string>& rows) {
 
 NestedLidar::NestedLidar(Context& context) {
   range_ = context.parameters().child("lidar").get<double>("range", 10.0);
+}
+
+Wheeled::Wheeled(Context& context) {
+  track_ = context.parameters().get<double>("track", 0.0);
+  const Parameters lidar = context.parameters().child("lidar");
+  lidar_x_ = lidar.get<double>("x", 0.0);
+  lidar.check(lidar_x_ < 5, "x", "must be less than 5 m");
 }
 
 namespace {
@@ -63,3 +71,8 @@ ENGRAIS_REGISTER_COMPONENT(engrais::composition::testing::NestedLidar, "test::Ne
                            "test: reads lidar.range")
 ENGRAIS_REGISTER_COMPONENT(engrais::composition::testing::Echo, "test::Echo",
                            "test: logs every count it receives")
+ENGRAIS_REGISTER_COMPONENT(engrais::composition::testing::Wheeled, "test::Wheeled",
+                           "test: reads track and lidar.x")
+ENGRAIS_REGISTER_ROBOT_VALUES("test::Wheeled",
+                              std::vector<engrais::composition::RobotValue>{
+                                  {"track", "track"}, {"lidars.front.x", "lidar.x"}})

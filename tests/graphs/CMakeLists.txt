@@ -26,8 +26,9 @@ add_test(NAME installed_layout
 set_tests_properties(installed_layout PROPERTIES LABELS graphs TIMEOUT 120)
 
 add_executable(engrais_graph_tests shared_navigation_test.cpp)
-target_link_libraries(engrais_graph_tests PRIVATE engrais::composition GTest::gtest_main
-                      engrais_warnings)
+# The component types (their registrations) fill the graphs' robot values.
+target_link_libraries(engrais_graph_tests PRIVATE engrais::composition engrais_components
+                      engrais_drivers GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_graph_tests PRIVATE
   ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg")
 gtest_discover_tests(engrais_graph_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS graphs)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engrais/composition/graph.hpp"
+#include "engrais/composition/robot_values.hpp"
 
 namespace {
 
@@ -54,6 +55,15 @@ bool same_tree(const YAML::Node& a, const YAML::Node& b, const std::string& path
   return true;
 }
 
+// The value at a dotted path, or an invalid node (recursive: assigning a YAML::Node variable
+// would rebind the node it refers to).
+YAML::Node at_path(const YAML::Node& node, const std::string& path) {
+  const std::size_t dot = path.find('.');
+  const YAML::Node value = node[path.substr(0, dot)];
+  if (dot == std::string::npos || !value) return value;
+  return at_path(value, path.substr(dot + 1));
+}
+
 std::string canonical(const std::string& path) {
   return std::filesystem::weakly_canonical(path).string();
 }
@@ -65,6 +75,7 @@ TEST(ShippedGraphs, RobotAndSimulationIncludeOneNavigation) {
   const auto sim = engrais::composition::load_graph(ENGRAIS_LAUNCH_CFG_DIR "/sim.yaml");
   const auto robot = engrais::composition::load_graph(ENGRAIS_LAUNCH_CFG_DIR "/robot.yaml");
   const std::string navigation = canonical(ENGRAIS_LAUNCH_CFG_DIR "/navigation.yaml");
+  const std::string description = canonical(ENGRAIS_LAUNCH_CFG_DIR "/robot_description.yaml");
   const std::set<std::string> robot_only_parameters{"use_heartbeat", "heartbeat_timeout",
                                                     "use_mode", "initial_mode"};
   const std::set<std::string> robot_only_ports{"wheel_command", "heartbeat", "mode"};
@@ -72,7 +83,15 @@ TEST(ShippedGraphs, RobotAndSimulationIncludeOneNavigation) {
   for (const ComponentSpec& c : sim.components) {
     if (c.parameters_file.empty() || canonical(c.parameters_file) != navigation) continue;
     ++shared;
-    EXPECT_TRUE(c.parameter_files.empty()) << c.name << ": sim.yaml overrides a navigation value";
+    // Values set outside navigation.yaml: the robot description's (checked below) and overrides.
+    const auto overrides = [&](const ComponentSpec& spec) {
+      std::set<std::string> keys;
+      for (const auto& [key, file] : spec.parameter_files) {
+        if (canonical(file) != description) keys.insert(key);
+      }
+      return keys;
+    };
+    EXPECT_TRUE(overrides(c).empty()) << c.name << ": sim.yaml overrides a navigation value";
     const ComponentSpec* twin = nullptr;
     for (const auto& r : robot.components) {
       if (r.name == c.name) twin = &r;
@@ -81,7 +100,7 @@ TEST(ShippedGraphs, RobotAndSimulationIncludeOneNavigation) {
     EXPECT_EQ(twin->type, c.type);
     ASSERT_FALSE(twin->parameters_file.empty()) << c.name;
     EXPECT_EQ(canonical(twin->parameters_file), navigation) << c.name;
-    for (const auto& [key, file] : twin->parameter_files)
+    for (const auto& key : overrides(*twin))
       EXPECT_TRUE(robot_only_parameters.count(key))
           << c.name << "." << key << ": robot.yaml overrides a value validated in simulation";
     YAML::Node robot_parameters = YAML::Clone(twin->parameters);
@@ -94,4 +113,32 @@ TEST(ShippedGraphs, RobotAndSimulationIncludeOneNavigation) {
     }
   }
   EXPECT_EQ(shared, 4u);  // obstacles, selector, fuzzy, fsm
+}
+
+// Both graphs describe one robot (launch_cfg/robot_description.yaml): every component that needs
+// the lidars' mounts, the track or the body takes them from it, none writes them again.
+TEST(ShippedGraphs, RobotAndSimulationDescribeOneRobot) {
+  const std::string description = canonical(ENGRAIS_LAUNCH_CFG_DIR "/robot_description.yaml");
+  const YAML::Node robot = YAML::LoadFile(description)["robot"];
+  std::size_t filled = 0;
+  for (const char* graph : {"/sim.yaml", "/robot.yaml", "/sim_split.yaml"}) {
+    const auto g = engrais::composition::load_graph(std::string(ENGRAIS_LAUNCH_CFG_DIR) + graph);
+    for (const auto& c : g.components) {
+      for (const auto& v : engrais::composition::RobotValueRegistry::global().values_of(c.type)) {
+        const YAML::Node expected = at_path(robot, v.robot_key);
+        const YAML::Node got = at_path(c.parameters, v.parameter_key);
+        ASSERT_TRUE(expected) << v.robot_key << " missing from robot_description.yaml";
+        ASSERT_TRUE(got) << graph << " " << c.name << ": " << v.parameter_key << " not filled";
+        EXPECT_EQ(got.Scalar(), expected.Scalar())
+            << graph << " " << c.name << "." << v.parameter_key;
+        ASSERT_TRUE(c.parameter_files.count(v.parameter_key))
+            << graph << " " << c.name << "." << v.parameter_key << " written in the graph";
+        EXPECT_EQ(canonical(c.parameter_files.at(v.parameter_key)), description);
+        ++filled;
+      }
+    }
+  }
+  // sim: field 13, obstacles 6, selector 6, fsm 1; robot: obstacles, selector, fsm, mixer 1,
+  // live view 4; sim_split as sim.
+  EXPECT_EQ(filled, 26u + 18u + 26u);
 }

@@ -72,12 +72,12 @@ struct GraphSpec {
   TopicQos qos_of(const std::string& topic) const;
 };
 
-// Parses a graph file; every structural mistake is a GraphError "file:line:col: what".
-// A file with an `extends: BASE.yaml` key is an overlay of that graph (a path relative to the
-// overlay): its `graph` keys, `hosts` list and `topics` entries replace the base's, `place`
-// (component: host) moves components to hosts, `parameters` (component: {key: value}) merges
-// values into the components' blocks (maps key by key), and `components` adds components. The
-// result's `file` is the overlay; the base's components keep their own origins.
+// Parses a graph file (docs/graph-files.md); every mistake is a GraphError "file:line:col: what".
+// The result is flat: an `include: FILE` item of a components list is that file's components
+// (keeping their origins and parameters_file, on the include's host, overrides recorded in
+// parameter_files), the robot section's values fill the blocks of the components whose types
+// take them (robot_values.hpp), and a file with `extends: BASE.yaml` is the base with its changes
+// (the result's `file` is the overlay; the base's components keep their own origins).
 GraphSpec load_graph(const std::filesystem::path& path);
 GraphSpec parse_graph(const std::string& yaml_text, const std::string& file_label);
 
