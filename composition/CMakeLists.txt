@@ -22,7 +22,7 @@ add_library(engrais_composition STATIC
 add_library(engrais::composition ALIAS engrais_composition)
 target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps Threads::Threads
-                      PRIVATE engrais_warnings)
+                      PRIVATE engrais::statistics engrais_warnings)
 # data_path(): the installed data folder relative to the installed programs, and the sources.
 file(RELATIVE_PATH engrais_data_from_bin "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}"
      "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/engrais")

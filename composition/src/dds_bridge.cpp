@@ -30,6 +30,7 @@
 #include "engrais/composition/dds_loopback.hpp"
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/stamp_shift.hpp"
+#include "engrais/statistics/percentile.hpp"
 
 namespace engrais::composition {
 
@@ -214,23 +215,20 @@ class ReaderListener final : public dds::DataReaderListener {
 
   const std::string& topic_name() const { return topic_->name(); }
 
-  // "N samples, p50 ..., p99 ..., max ..." of the delays recorded so far, or "" when none.
+  // "N samples, p50 ..., p99 ..., max ..." of the delays recorded so far (the project's one
+  // percentile, statistics/percentile.hpp), or "" when none.
   std::string delay_summary() const {
-    std::vector<std::int64_t> d;
+    std::vector<double> ms;
     {
       std::lock_guard lock(mutex_);
-      d = delays_ns_;
+      ms.reserve(delays_ns_.size());
+      for (const std::int64_t ns : delays_ns_) ms.push_back(static_cast<double>(ns) * 1e-6);
     }
-    if (d.empty()) return {};
-    std::sort(d.begin(), d.end());
-    const auto at = [&](double q) {
-      return static_cast<double>(
-                 d[static_cast<std::size_t>(q * static_cast<double>(d.size() - 1))]) *
-             1e-6;
-    };
+    if (ms.empty()) return {};
+    const auto at = [&](double q) { return statistics::percentile(ms, q); };
     char text[160];
     std::snprintf(text, sizeof text,
-                  "%zu samples, p50 %.3f ms, p99 %.3f ms, min %.3f ms, max %.3f ms", d.size(),
+                  "%zu samples, p50 %.3f ms, p99 %.3f ms, min %.3f ms, max %.3f ms", ms.size(),
                   at(0.5), at(0.99), at(0.0), at(1.0));
     return text;
   }

@@ -106,6 +106,30 @@ TEST(Progress, FormatsDurations) {
   EXPECT_EQ(ex::format_duration(-1), "?");
 }
 
+// One definition: the histogram's percentile is statistics::percentile of its samples, each
+// moved to its bin's centre (what a one-sample histogram returns), interpolation included.
+TEST(LogHistogram, PercentileIsTheExactOneOfTheBinnedSamples) {
+  std::mt19937_64 rng(7);
+  std::lognormal_distribution<double> time(std::log(2e-4), 0.6);
+  engrais::statistics::LogHistogram h(1e-7, 10.0, 0.01);
+  std::vector<double> binned;
+  for (int i = 0; i < 1001; ++i) {
+    const double t = time(rng);
+    h.add(t);
+    engrais::statistics::LogHistogram one(1e-7, 10.0, 0.01);
+    one.add(t);
+    binned.push_back(one.percentile(0.5));
+  }
+  for (const double q : {0.0, 0.25, 0.5, 0.9, 0.99, 0.999, 1.0}) {
+    EXPECT_DOUBLE_EQ(h.percentile(q), engrais::statistics::percentile(binned, q)) << "q " << q;
+  }
+  // Two samples: the median lies halfway between their bins, as the exact percentile's does.
+  engrais::statistics::LogHistogram two(1e-3, 1.0, 0.01);
+  two.add(0.01);
+  two.add(0.1);
+  EXPECT_NEAR(two.percentile(0.5), 0.5 * (two.percentile(0.0) + two.percentile(1.0)), 1e-15);
+}
+
 // engrais-sim's findlines median and p99 over hours of scans, without keeping each scan's time:
 // within half a 1 % bin of the exact percentile of the same samples.
 TEST(LogHistogram, PercentilesWithinHalfABinOfTheExactOnes) {

@@ -37,22 +37,36 @@ class LogHistogram {
   std::size_t count() const { return count_; }
   std::size_t bins() const { return counts_.size(); }
 
-  // The geometric centre of the bin that holds the value of rank q * (count - 1) (q clamped to
-  // [0, 1]), which statistics::percentile would return to within half a bin; NaN when empty.
+  // statistics::percentile's definition (linear between the ranks around q * (count - 1), q
+  // clamped to [0, 1]) applied to the samples as the histogram holds them, each at its bin's
+  // geometric centre: so within half a bin of the exact percentile of the same samples. NaN when
+  // empty.
   double percentile(double q) const {
     if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
     q = q < 0 ? 0 : (q > 1 ? 1 : q);
-    const auto rank = static_cast<std::size_t>(std::llround(q * static_cast<double>(count_ - 1)));
+    const double pos = q * static_cast<double>(count_ - 1);
+    const auto lower_rank = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t upper_rank = lower_rank + 1 < count_ ? lower_rank + 1 : lower_rank;
+    const double lower = centre(bin_of_rank(lower_rank));
+    const double upper = centre(bin_of_rank(upper_rank));
+    return lower + (upper - lower) * (pos - static_cast<double>(lower_rank));
+  }
+
+ private:
+  // The bin holding the sample of this rank (0: the smallest) once the samples are sorted.
+  std::size_t bin_of_rank(std::size_t rank) const {
     std::size_t seen = 0;
     std::size_t bin = 0;
     for (; bin + 1 < counts_.size(); ++bin) {
       seen += counts_[bin];
       if (seen > rank) break;
     }
+    return bin;
+  }
+  double centre(std::size_t bin) const {
     return lo_ * std::exp((static_cast<double>(bin) + 0.5) * log_ratio_);
   }
 
- private:
   double lo_;
   double log_ratio_;
   std::vector<std::size_t> counts_;
