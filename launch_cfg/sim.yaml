@@ -25,6 +25,8 @@ topics:
   /teleop/mode: {type: engrais_msgs/msg/DriveMode, durability: transient_local, depth: 1,
                  external: true}
   /sim/truth: {type: engrais_msgs/msg/Pose2DStamped, reliability: best_effort, depth: 10}
+  /sim/world: {type: engrais_msgs/msg/SimWorld, durability: transient_local, depth: 1}
+  /sim/true_pose: {type: engrais_msgs/msg/TruePose, depth: 10}
   /diagnostics: {type: diagnostic_msgs/msg/DiagnosticArray, depth: 20}
 
 components:
@@ -38,7 +40,6 @@ components:
       # {slip_mean: 0.05}, lidars: {front: {noise_sigma: 0.01}}, mount_error: {offset: 0.02}).
       profile: realistic
       physics_rate: 200.0
-      trajectory_rate: 20.0
       wheel_status_rate: 4.0  # the Ez-Wheel bridges' poll_period of 0.25 s in robot.yaml
       # The motor bridges stop the wheels once central's heartbeat has been silent for 0.5 s
       # (robot.yaml); without a heartbeat here, the wheels stop on silent commands instead.
@@ -50,11 +51,20 @@ components:
       lidars:
         front: {beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
         back: {beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
-      timing_topics: [/front/lines, /back/lines]
-      end_states: [End, Lost]
     remap: {front_scan: /front/scan, back_scan: /back/scan, wheel_command: /wheels/command,
             left_status: /wheels/left/status, right_status: /wheels/right/status,
-            truth: /sim/truth, nav_state: /nav/state}
+            truth: /sim/truth, world: /sim/world, true_pose: /sim/true_pose}
+
+  # The referee, apart from the field it judges: scores every physics step's true pose (crushed
+  # crops, lanes driven, in-lane MSE, obstacles touched), ends the run once navigation reaches an
+  # end state and writes the run's files (engrais-sim sets output_dir, label and lanes).
+  - name: referee
+    type: engrais::SimReferee
+    parameters:
+      trajectory_rate: 20.0
+      timing_topics: [/front/lines, /back/lines]
+      end_states: [End, Lost]
+    remap: {world: /sim/world, true_pose: /sim/true_pose, nav_state: /nav/state}
 
   - name: filter_front
     type: engrais::LidarFilter

@@ -16,6 +16,7 @@ hosts: [field, rasp4, rasp3, central]
 
 place:
   field: field
+  referee: field
   filter_front: rasp4
   findlines_front: rasp4
   filter_back: rasp3

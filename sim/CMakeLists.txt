@@ -10,6 +10,7 @@ add_library(engrais_sim
   src/lidar.cpp
   src/robot.cpp
   src/scoring.cpp
+  src/referee.cpp
   src/scripted_driver.cpp
   src/simulation.cpp
   src/profile.cpp

@@ -8,6 +8,7 @@
 
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/lidar.hpp"
+#include "engrais/sim/referee.hpp"
 #include "engrais/sim/simulation.hpp"
 
 namespace es = engrais::sim;
@@ -75,8 +76,9 @@ void BM_ScriptedFiveMinuteDrive(benchmark::State& state) {
     es::SimulationParams params;
     params.seed = 7;
     es::Simulation sim(field, params);
-    sim.run(driver, kDuration);
-    benchmark::DoNotOptimize(sim.score().mse);
+    es::Referee referee(field, {});
+    es::run_refereed(sim, driver, kDuration, referee);
+    benchmark::DoNotOptimize(referee.score().mse);
   }
   state.counters["real_time_factor"] = benchmark::Counter(
       kDuration * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

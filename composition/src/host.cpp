@@ -12,7 +12,7 @@ bool on_host(const ComponentSpec& c, const std::string& host) {
 }
 
 std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpec& spec, Bus& bus,
-                                      std::shared_ptr<LogSink> sink) {
+                                      std::shared_ptr<LogSink> sink, Services services = {}) {
   Context::Config config;
   config.name = spec.name;
   config.type = spec.type;
@@ -27,6 +27,7 @@ std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpe
   config.remap_origins = spec.remap_origins;
   config.graph_seed = graph.seed;
   config.log_sink = std::move(sink);
+  config.services = std::move(services);
   return std::make_unique<Context>(std::move(config), bus);
 }
 
@@ -160,7 +161,7 @@ void Host::build_local() {
   expect_declared_types(graph_, *bus_);
   for (const auto& spec : graph_.components) {
     if (!on_host(spec, options_.host)) continue;
-    auto context = make_context(graph_, spec, *bus_, sink_);
+    auto context = make_context(graph_, spec, *bus_, sink_, options_.services);
     auto component = create_checked(spec, *context);
     components_.emplace_back(spec.name, std::move(component));
     contexts_.push_back(std::move(context));

@@ -30,7 +30,7 @@ StampShift stamp_shift_for(std::string_view type_name) {
   using namespace engrais_msgs::msg;
   return find<sensor_msgs::msg::LaserScan, PointSet, LineSet, WheelCommand, Heartbeat, DriveMode,
               TeleopCommand, WheelStatus, NavState, RowSelection, ControlInputs, LaneShift,
-              Pose2DStamped, Count>(type_name);
+              Pose2DStamped, TruePose, SimWorld, Count>(type_name);
 }
 
 }  // namespace engrais::composition

@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <numeric>
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/sim/profile.hpp"
-#include "engrais/statistics/percentile.hpp"
+#include "engrais/sim/run_record.hpp"
 
 namespace engrais::drivers {
 
@@ -77,8 +75,7 @@ std::string parameter_at_fault(const std::string& message) {
   for (const auto& [field, parameter] :
        {std::pair{"RobotParams", "robot"}, std::pair{"LidarParams", "lidars"},
         std::pair{"mount_error", "mount_error"},
-        std::pair{"wheel_status_rate", "wheel_status_rate"},
-        std::pair{"trajectory_rate", "trajectory_rate"}}) {
+        std::pair{"wheel_status_rate", "wheel_status_rate"}}) {
     if (message.find(field) != std::string::npos) return parameter;
   }
   return "physics_rate";
@@ -99,9 +96,6 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   }
   sim::SimulationParams params;
   params.physics_rate_hz = p.get<double>("physics_rate", params.physics_rate_hz);
-  params.trajectory_rate_hz = p.get<double>("trajectory_rate", params.trajectory_rate_hz);
-  keep_history_ = p.get<bool>("keep_history", true);
-  params.keep_trajectory = keep_history_;
   params.wheel_status_rate_hz = p.get<double>("wheel_status_rate", params.wheel_status_rate_hz);
   params.seed = p.get<std::uint64_t>("seed", context.seed());
   const Parameters start = p.child("start");
@@ -109,9 +103,9 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
                   start.get<double>("yaw", 0.0)};
   // The profile sets the world's imperfections; the graph's own values then override them one
   // by one.
-  profile_ = p.get<std::string>("profile", "realistic");
+  const auto profile = p.get<std::string>("profile", "realistic");
   try {
-    sim::apply_profile(profile_, params);
+    sim::apply_profile(profile, params);
   } catch (const std::invalid_argument& e) {
     p.fail("profile", e.what());
   }
@@ -120,24 +114,9 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   const Parameters lidars = p.child("lidars");
   params.lidars = {read_lidar(lidars.child("front"), params.lidars.at(0)),
                    read_lidar(lidars.child("back"), params.lidars.at(1))};
-  output_dir_ = p.get<std::string>("output_dir", "");
-  // A run asked to drive fewer lanes than the field has succeeds on those lanes.
-  lanes_ = p.get<int>("lanes", 0);
-  p.check(lanes_ >= 0, "lanes", "must be >= 0 (0: every lane of the field)");
-  // A lane pattern visits lanes in its own order: the run succeeds when each of these (lane
-  // indices of the field, 0 = the start lane) was driven end to end.
-  for (const double lane : p.get<std::vector<double>>("lanes_required", {})) {
-    p.check(lane >= 0 && lane < 1000 && lane == std::floor(lane), "lanes_required",
-            "must hold whole lane indices of the field, from 0");
-    lanes_required_.push_back(static_cast<std::size_t>(lane));
-  }
-  label_ = p.get<std::string>("label", "");
-  end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
-  linger_ = p.get<double>("linger", 1.0);
   command_timeout_ = p.get<double>("command_timeout", 0.0);
   p.check(command_timeout_ >= 0 && std::isfinite(command_timeout_), "command_timeout",
           "must be >= 0 seconds (0: the wheels keep the last command)");
-  p.check(linger_ >= 0, "linger", "must be >= 0 seconds");
   const double truth_rate = p.get<double>("truth_rate", 50.0);
   p.check(truth_rate > 0, "truth_rate", "must be positive (Hz)");
   try {
@@ -147,11 +126,25 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   }
   truth_every_ = std::max<std::uint64_t>(
       1, static_cast<std::uint64_t>(params.physics_rate_hz / truth_rate + 0.5));
+  world_.field(field_name);
+  world_.fields_dir(fields_dir);
+  world_.profile(profile);
+  world_.wheel_radius(params.robot.wheel_radius);
+  world_.wheel_width(params.robot.wheel_width);
+  world_.track(params.robot.track);
+  world_.body_length(params.robot.body_length);
+  world_.body_width(params.robot.body_width);
+  if (const auto record = context.service<sim::RunRecord>()) {
+    record->field_name = simulation_->field().name;
+    record->lane_count = simulation_->field().layout.lane_count();
+  }
 
   for (const char* name : {"front_scan", "back_scan"}) {
     scan_publishers_.push_back(context.publisher<sensor_msgs::msg::LaserScan>(name));
   }
   truth_publisher_ = context.publisher<engrais_msgs::msg::Pose2DStamped>("truth");
+  true_pose_publisher_ = context.publisher<engrais_msgs::msg::TruePose>("true_pose");
+  world_publisher_ = context.publisher<engrais_msgs::msg::SimWorld>("world");
   left_status_ = context.publisher<engrais_msgs::msg::WheelStatus>("left_status");
   right_status_ = context.publisher<engrais_msgs::msg::WheelStatus>("right_status");
   context.subscribe<engrais_msgs::msg::WheelCommand>(
@@ -166,114 +159,21 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
           context_.logger().info("wheel commands again: the wheels follow them");
         command_timed_out_ = false;
       });
-  for (const auto& topic : p.get<std::vector<std::string>>("timing_topics", {})) {
-    context.subscribe<engrais_msgs::msg::LineSet>(
-        topic, [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
-          const auto points = static_cast<double>(m->input_points());
-          if (keep_history_) calls_.emplace_back(points, m->compute_time());
-          ++call_count_;
-          call_time_sum_ += m->compute_time();
-          call_points_sum_ += points;
-          call_times_.add(m->compute_time());
-        });
-  }
-  context.subscribe<engrais_msgs::msg::NavState>(
-      "nav_state",
-      [this](const std::shared_ptr<const engrais_msgs::msg::NavState>& m) { on_nav_state(*m); });
   context.timer(composition::from_seconds(1.0 / params.physics_rate_hz), [this] { step(); });
 }
 
 void SimulatedFieldComponent::start() {
-  if (!output_dir_.empty()) {
-    std::filesystem::create_directories(output_dir_);
-    trajectory_csv_.emplace(std::filesystem::path(output_dir_) / "trajectory.csv");
-    trajectory_csv_->add(simulation_->last_trajectory_sample());
-  }
-  drawn_path_.add(simulation_->last_trajectory_sample());
-  wall_start_ = std::chrono::steady_clock::now();
+  // The world first, then the start pose: the referee needs the one to judge the other.
+  world_.header(components::make_header(context_.now(), "field"));
+  world_publisher_.publish(world_);
+  publish_true_pose(context_.now());
   auto line = context_.logger().info();
-  line << "profile " << profile_ << "; true lidar mounts";
+  line << "profile " << world_.profile() << "; true lidar mounts";
   for (std::size_t i = 0; i < simulation_->lidar_count(); ++i) {
     const sim::LidarParams& l = simulation_->lidar(i);
     line << " " << l.frame_id << " (" << l.mount.x << ", " << l.mount.y << ", " << l.mount.yaw
          << ")";
   }
-}
-
-void SimulatedFieldComponent::finish_summary(double wall_seconds) {
-  summary_ = {};
-  summary_.field = simulation_->field().name;
-  summary_.label = label_;
-  summary_.score = simulation_->score();
-  if (lanes_ > 0 && static_cast<std::size_t>(lanes_) < summary_.score.lanes_driven.size()) {
-    const auto& driven = summary_.score.lanes_driven;
-    summary_.score.success =
-        summary_.score.crushed.empty() && summary_.score.obstacle_contacts.empty() &&
-        std::all_of(driven.begin(), driven.begin() + lanes_, [](bool d) { return d; });
-    summary_.notes["lanes_required"] = std::to_string(lanes_);
-  }
-  if (!lanes_required_.empty()) {
-    const auto& driven = summary_.score.lanes_driven;
-    std::string list;
-    bool all = true;
-    for (const std::size_t lane : lanes_required_) {
-      all = all && lane < driven.size() && driven[lane];
-      list += (list.empty() ? "" : ",") + std::to_string(lane);
-    }
-    summary_.score.success =
-        summary_.score.crushed.empty() && summary_.score.obstacle_contacts.empty() && all;
-    summary_.notes["lanes_required"] = list;
-  }
-  summary_.sim_time = simulation_->time();
-  summary_.wall_time = wall_seconds;
-  if (!calls_.empty()) {
-    std::vector<double> times, points;
-    for (const auto& [n, t] : calls_) {
-      points.push_back(n);
-      times.push_back(t);
-    }
-    const auto count = static_cast<double>(calls_.size());
-    summary_.extra["findlines_time_mean_s"] =
-        std::accumulate(times.begin(), times.end(), 0.0) / count;
-    summary_.extra["findlines_time_median_s"] = statistics::percentile(times, 0.5);
-    summary_.extra["findlines_time_p99_s"] = statistics::percentile(times, 0.99);
-    summary_.extra["findlines_calls"] = count;
-    summary_.extra["points_per_scan_mean"] =
-        std::accumulate(points.begin(), points.end(), 0.0) / count;
-  } else if (call_count_ > 0) {
-    const auto count = static_cast<double>(call_count_);
-    summary_.extra["findlines_time_mean_s"] = call_time_sum_ / count;
-    summary_.extra["findlines_time_median_s"] = call_times_.percentile(0.5);
-    summary_.extra["findlines_time_p99_s"] = call_times_.percentile(0.99);
-    summary_.extra["findlines_calls"] = count;
-    summary_.extra["points_per_scan_mean"] = call_points_sum_ / count;
-  }
-  summary_.extra["obstacle_stops"] = static_cast<double>(obstacle_stops_);
-  summary_.notes["profile"] = profile_;
-  summary_.notes["final_state"] = final_state_;
-  summary_.notes["final_reason"] = final_reason_;
-}
-
-void SimulatedFieldComponent::stop() {
-  finish_summary(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count());
-  const sim::Score& score = summary_.score;
-  context_.logger().info() << (score.success ? "SUCCESS" : "FAILURE") << ": lanes "
-                           << score.lanes_driven_count() << "/" << score.lanes_driven.size()
-                           << ", crushed " << score.crushed.size() << ", obstacles touched "
-                           << score.obstacle_contacts.size() << ", MSE " << score.mse << " m^2, "
-                           << summary_.sim_time << " s simulated in " << summary_.wall_time << " s";
-  if (output_dir_.empty()) return;
-  const std::filesystem::path dir(output_dir_);
-  if (trajectory_csv_) trajectory_csv_->close();
-  sim::write_summary_json(dir / "summary.json", summary_);
-  // A generated field exists only in memory; its plants beside the run make a failure
-  // inspectable and let the same field be driven again with --field FILE.
-  sim::write_field_csv(simulation_->field(), dir / "field.csv");
-  const std::string title = summary_.field + (label_.empty() ? "" : " - " + label_) + " - " +
-                            (score.success ? "success" : "failure");
-  sim::write_trajectory_svg(dir / "trajectory.svg", simulation_->field(), drawn_path_.samples(),
-                            score.crushed, title);
 }
 
 void SimulatedFieldComponent::step() {
@@ -287,11 +187,7 @@ void SimulatedFieldComponent::step() {
   }
   simulation_->step();
   ++ticks_;
-  if (simulation_->trajectory_fired()) {
-    const sim::TrajectorySample& sample = simulation_->last_trajectory_sample();
-    if (trajectory_csv_) trajectory_csv_->add(sample);
-    drawn_path_.add(sample);
-  }
+  publish_true_pose(now);
   for (std::size_t i : simulation_->fired()) publish_scan(i, now);
   if (simulation_->wheel_status_fired()) {
     const sim::WheelSpeeds& measured = simulation_->wheel_status();
@@ -306,6 +202,18 @@ void SimulatedFieldComponent::step() {
     truth.pose().theta(simulation_->pose().yaw);
     truth_publisher_.publish(std::move(truth));
   }
+}
+
+// Every physics step's, for the referee: a subsampled pose (the truth port's) would score the run
+// differently.
+void SimulatedFieldComponent::publish_true_pose(composition::Time now) {
+  engrais_msgs::msg::TruePose m;
+  m.header(components::make_header(now, "field"));
+  m.pose().x(simulation_->pose().x);
+  m.pose().y(simulation_->pose().y);
+  m.pose().theta(simulation_->pose().yaw);
+  m.time(simulation_->time());
+  true_pose_publisher_.publish(std::move(m));
 }
 
 void SimulatedFieldComponent::publish_scan(std::size_t i, composition::Time now) {
@@ -324,29 +232,10 @@ void SimulatedFieldComponent::publish_scan(std::size_t i, composition::Time now)
   scan_publishers_[i].publish(std::move(m));
 }
 
-void SimulatedFieldComponent::on_nav_state(const engrais_msgs::msg::NavState& state) {
-  // Each stop for an obstacle, counted where it begins: on a field without obstacles every one
-  // is a false stop.
-  const bool obstacle = state.reason().rfind("obstacle ", 0) == 0;
-  if (obstacle && !in_obstacle_stop_) ++obstacle_stops_;
-  in_obstacle_stop_ = obstacle;
-  if (state.state() != final_state_) {
-    final_state_ = state.state();
-    final_reason_ = state.reason();
-  }
-  if (ending_) return;
-  if (std::find(end_states_.begin(), end_states_.end(), state.state()) != end_states_.end()) {
-    ending_ = true;
-    context_.logger().info() << "navigation reached " << state.state() << " (" << state.reason()
-                             << "); ending the run in " << linger_ << " s";
-    context_.timer(composition::from_seconds(std::max(linger_, 1e-3)),
-                   [this] { context_.shutdown(0); });
-  }
-}
-
 }  // namespace engrais::drivers
 
 ENGRAIS_REGISTER_COMPONENT(
     engrais::drivers::SimulatedFieldComponent, "engrais::SimulatedField",
-    "simulated field: both lidars, both wheels (commands in, wheel status out) "
-    "and the ground truth (field, profile, lidars, robot, output_dir)")
+    "simulated field: both lidars, both wheels (commands in, wheel status out), the ground truth "
+    "and, for its referee, the world and every physics step's true pose (field, profile, lidars, "
+    "robot)")

@@ -7,9 +7,9 @@
 #include "engrais/composition/data_path.hpp"
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
-#include "engrais/drivers/simulated_field.hpp"
 #include "engrais/experiments/graph_overlay.hpp"
 #include "engrais/navigation/fsm.hpp"
+#include "engrais/sim/run_record.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::experiments {
@@ -64,12 +64,19 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
   // A CSV path is made absolute so that the graph's fields_dir does not reinterpret it.
   std::string field = r.field;
   if (std::filesystem::exists(field)) field = std::filesystem::absolute(field).string();
-  bool has_field = false;
+  bool has_field = false, has_referee = false;
   for (auto& c : graph.components) {
     if (c.type == "engrais::SimulatedField") {
       has_field = true;
       c.parameters["field"] = field;
       if (!r.profile.empty()) c.parameters["profile"] = r.profile;
+      if (r.start) {
+        c.parameters["start"]["x"] = r.start->x;
+        c.parameters["start"]["y"] = r.start->y;
+        c.parameters["start"]["yaw"] = r.start->yaw;
+      }
+    } else if (c.type == "engrais::SimReferee") {
+      has_referee = true;
       if (r.lanes) c.parameters["lanes"] = *r.lanes;
       if (!pattern_lanes.empty()) c.parameters["lanes_required"] = pattern_lanes;
       c.parameters["label"] =
@@ -77,11 +84,6 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
       if (!r.out_dir.empty())
         c.parameters["output_dir"] = std::filesystem::absolute(r.out_dir).string();
       if (!r.keep_history) c.parameters["keep_history"] = false;
-      if (r.start) {
-        c.parameters["start"]["x"] = r.start->x;
-        c.parameters["start"]["y"] = r.start->y;
-        c.parameters["start"]["yaw"] = r.start->yaw;
-      }
     } else if (c.type == "engrais::Findlines") {
       c.parameters["algorithm"] = r.algorithm;
     } else if (c.type == "engrais::RowFsm" && r.lanes) {
@@ -113,6 +115,9 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
   if (!has_field)
     throw composition::GraphError(graph.file +
                                   ": the graph has no engrais::SimulatedField component");
+  if (!has_referee)
+    throw composition::GraphError(graph.file +
+                                  ": the graph has no engrais::SimReferee component to score it");
   return graph;
 }
 
@@ -120,31 +125,30 @@ SimRunResult run_simulation(const SimRunRequest& r) {
   composition::HostOptions options;
   options.clock = composition::ClockKind::kVirtual;
   options.log_sink = r.log_sink ? r.log_sink : std::make_shared<composition::MemorySink>();
+  // The simulated field and its referee fill this record in (the field once it is built, the
+  // referee once it has stopped): the run's results by type, whatever the components' names.
+  const auto record = std::make_shared<sim::RunRecord>();
+  options.services.provide(record);
   composition::GraphSpec graph = compose_sim_graph(r);
   if (r.extend_graph) r.extend_graph(graph);
   composition::Host host(std::move(graph), options);
-  drivers::SimulatedFieldComponent* field = nullptr;
-  for (const auto& c : host.graph().components) {
-    if (c.type == "engrais::SimulatedField") {
-      field = dynamic_cast<drivers::SimulatedFieldComponent*>(host.find_component(c.name));
-    }
-  }
-  if (!field)
+  if (record->lane_count < 0)
     throw composition::GraphError(host.graph().file + ": the simulated field did not start");
   // More lanes than the field has would end as a plain failure after the whole run.
-  const int lanes = field->simulation().field().layout.lane_count();
-  if (r.lanes && *r.lanes > lanes) {
+  if (r.lanes && *r.lanes > record->lane_count) {
     throw std::invalid_argument("lanes " + std::to_string(*r.lanes) + ": field '" +
-                                field->simulation().field().name + "' has " +
-                                std::to_string(lanes) + " lanes");
+                                record->field_name + "' has " + std::to_string(record->lane_count) +
+                                " lanes");
   }
   SimRunResult result;
   if (r.before_run) r.before_run(host);
   result.exit_code = host.run();
   if (r.after_run) r.after_run(host);
-  result.summary = field->summary();
-  result.trajectory = field->simulation().trajectory();
-  result.findlines_calls = field->findlines_calls();
+  if (!record->scored)
+    throw composition::GraphError(host.graph().file + ": the referee did not score the run");
+  result.summary = std::move(record->summary);
+  result.trajectory = std::move(record->trajectory);
+  result.findlines_calls = std::move(record->findlines_calls);
   return result;
 }
 

@@ -76,6 +76,14 @@ const std::map<std::string_view, Definition>& definitions() {
       {"engrais_msgs/msg/Pose2DStamped",
        {"std_msgs/Header header\ngeometry_msgs/Pose2D pose\n",
         {"std_msgs/msg/Header", "geometry_msgs/msg/Pose2D"}}},
+      {"engrais_msgs/msg/SimWorld",
+       {"std_msgs/Header header\nstring field\nstring fields_dir\nstring profile\n"
+        "float64 wheel_radius\nfloat64 wheel_width\nfloat64 track\nfloat64 body_length\n"
+        "float64 body_width\n",
+        {"std_msgs/msg/Header"}}},
+      {"engrais_msgs/msg/TruePose",
+       {"std_msgs/Header header\ngeometry_msgs/Pose2D pose\nfloat64 time\n",
+        {"std_msgs/msg/Header", "geometry_msgs/msg/Pose2D"}}},
       {"engrais_msgs/msg/MountCheck",
        {"std_msgs/Header header\nbool valid\nfloat64 angle\nfloat64 offset\n"
         "float64 angle_threshold\nfloat64 offset_threshold\nbool exceeded\nfloat64 observed\n"

@@ -9,13 +9,9 @@ Simulation::Simulation(Field field, SimulationParams params)
     : field_(std::move(field)),
       params_(std::move(params)),
       index_(field_),
-      robot_(params_.robot, params_.start),
-      scorer_(field_, index_, params_.robot, params_.scoring) {
+      robot_(params_.robot, params_.start) {
   if (!(params_.physics_rate_hz >= 200.0)) {
     throw std::invalid_argument("SimulationParams.physics_rate_hz must be >= 200");
-  }
-  if (!(params_.trajectory_rate_hz > 0.0)) {
-    throw std::invalid_argument("SimulationParams.trajectory_rate_hz must be positive");
   }
   if (!(params_.wheel_status_rate_hz > 0.0)) {
     throw std::invalid_argument("SimulationParams.wheel_status_rate_hz must be positive");
@@ -42,24 +38,9 @@ Simulation::Simulation(Field field, SimulationParams params)
     }
     lidars_.emplace_back(p);
   }
-  const RobotParams& r = params_.robot;
-  footprint_ = {0.5 * r.body_length, 0.5 * r.body_width, r.wheel_radius, 0.5 * r.wheel_width,
-                0.5 * r.track};
-  touched_.assign(field_.obstacles.size(), false);
   shapes_ = sim::obstacle_shapes(field_.obstacles, 0.0);
   scans_.resize(lidars_.size());
   scans_done_.assign(lidars_.size(), 0);
-  scorer_.update(0.0, robot_.pose());
-  last_sample_ = {0.0, robot_.pose().x, robot_.pose().y, robot_.pose().yaw};
-  if (params_.keep_trajectory) trajectory_.push_back(last_sample_);
-  samples_done_ = 1;
-}
-
-Score Simulation::score() const {
-  Score s = scorer_.score();
-  s.obstacle_contacts = contacts_;
-  if (!contacts_.empty()) s.success = false;
-  return s;
 }
 
 void Simulation::set_command(const WheelSpeeds& command) {
@@ -71,24 +52,9 @@ void Simulation::step() {
   ++tick_;
   const double t = time();
   const geometry::Pose2& pose = robot_.pose();
-  scorer_.update(t, pose);
-  if (!field_.obstacles.empty()) {
-    shapes_ = sim::obstacle_shapes(field_.obstacles, t);
-    // The body moves a millimetre per step at the robot's speeds: no subdivision needed.
-    const long hit = touched_obstacle(shapes_, pose, footprint_);
-    if (hit >= 0 && !touched_[static_cast<std::size_t>(hit)]) {
-      touched_[static_cast<std::size_t>(hit)] = true;
-      contacts_.push_back({static_cast<std::size_t>(hit), t, pose.x, pose.y});
-    }
-  }
+  if (!field_.obstacles.empty()) shapes_ = sim::obstacle_shapes(field_.obstacles, t);
   // Events are due at k / rate; comparing against the tick time avoids accumulating drift.
   constexpr double kSlack = 1e-9;
-  sample_fired_ = t + kSlack >= static_cast<double>(samples_done_) / params_.trajectory_rate_hz;
-  if (sample_fired_) {
-    last_sample_ = {t, pose.x, pose.y, pose.yaw};
-    if (params_.keep_trajectory) trajectory_.push_back(last_sample_);
-    ++samples_done_;
-  }
   fired_.clear();
   for (std::size_t i = 0; i < lidars_.size(); ++i) {
     if (t + kSlack >= static_cast<double>(scans_done_[i]) / lidars_[i].params().rate_hz) {
@@ -105,7 +71,8 @@ void Simulation::step() {
   }
 }
 
-void Simulation::run(const ScriptedDriver& driver, double t_end) {
+void Simulation::run(const ScriptedDriver& driver, double t_end,
+                     const std::function<void(const Simulation&)>& after_step) {
   WheelSpeeds last{std::numeric_limits<double>::quiet_NaN(), 0.0};
   while (time() < t_end - 1e-12) {
     const WheelSpeeds c = driver.command_at(time());
@@ -115,6 +82,7 @@ void Simulation::run(const ScriptedDriver& driver, double t_end) {
       last = c;
     }
     step();
+    if (after_step) after_step(*this);
   }
 }
 

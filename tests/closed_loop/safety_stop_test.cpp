@@ -100,10 +100,10 @@ composition::GraphSpec shipped_graph(const std::string& field, double duration) 
   g.duration = composition::from_seconds(duration);
   composition::ComponentSpec* sim = g.find_component("field");
   EXPECT_NE(sim, nullptr) << "sim.yaml has no component 'field'";
-  if (sim != nullptr) {
-    sim->parameters["field"] = field;
-    sim->parameters["end_states"] = YAML::Load("[End]");
-  }
+  if (sim != nullptr) sim->parameters["field"] = field;
+  composition::ComponentSpec* referee = g.find_component("referee");
+  EXPECT_NE(referee, nullptr) << "sim.yaml has no component 'referee'";
+  if (referee != nullptr) referee->parameters["end_states"] = YAML::Load("[End]");
   composition::ComponentSpec probe;
   probe.name = "probe";
   probe.type = "test::Probe";

@@ -181,7 +181,8 @@ TEST(SimSplitGraph, IsTheSimulationPlacedOnTheRobotsHosts) {
     EXPECT_EQ(p.remaps, s.remaps);
     EXPECT_EQ(YAML::Dump(p.parameters), YAML::Dump(s.parameters)) << s.name;
     ASSERT_FALSE(p.host.empty()) << s.name;
-    if (s.type == "engrais::SimulatedField") continue;
+    // The simulation's own components (the field, its referee) have no place on the robot.
+    if (s.type == "engrais::SimulatedField" || s.type == "engrais::SimReferee") continue;
     const auto* real = const_cast<GraphSpec&>(robot).find_component(s.name);
     ASSERT_NE(real, nullptr) << s.name;
     EXPECT_EQ(p.host, real->host) << s.name;

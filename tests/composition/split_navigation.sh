@@ -162,8 +162,8 @@ cat >"$work/graph.yaml" <<EOF
 extends: $src/launch_cfg/sim_split.yaml
 graph: {domain_id: $domain$peers}
 parameters:
-  field: {field: $src/tests/composition/data/short_field.csv, output_dir: $work/out, lanes: 1,
-          end_states: $end_states}
+  field: {field: $src/tests/composition/data/short_field.csv}
+  referee: {output_dir: $work/out, lanes: 1, end_states: $end_states}
   fsm: {fsm: {lanes: 2}}
 EOF
 if [ -n "$secure" ]; then

@@ -30,14 +30,15 @@ cat >"$work/observed.yaml" <<EOF
 extends: $src/launch_cfg/sim.yaml
 graph: {domain_id: $domain, loopback_only: true}
 hosts: [robot]
-place: {field: robot, filter_front: robot, filter_back: robot, findlines_front: robot,
+place: {field: robot, referee: robot, filter_front: robot, filter_back: robot, findlines_front: robot,
         findlines_back: robot, selector: robot, fuzzy: robot, fsm: robot, obstacles: robot}
 topics:
   /front/scan: {type: sensor_msgs/msg/LaserScan, reliability: best_effort, depth: 5,
                 observe: true}
   /nav/state: {type: engrais_msgs/msg/NavState, depth: 10, observe: true}
 parameters:
-  field: {field: $src/tests/composition/data/short_field.csv, output_dir: $work/out}
+  field: {field: $src/tests/composition/data/short_field.csv}
+  referee: {output_dir: $work/out}
 EOF
 
 "$cyclone" read "$domain" 40 3 25 >"$work/cyclone_read.log" 2>&1 &

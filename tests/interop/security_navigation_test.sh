@@ -35,7 +35,8 @@ graph() {
     echo "extends: $src/launch_cfg/sim_split.yaml"
     echo "graph: {domain_id: $domain, loopback_only: true}"
     echo "parameters:"
-    echo "  field: {field: $src/tests/composition/data/short_field.csv, output_dir: $work/$1/out}"
+    echo "  field: {field: $src/tests/composition/data/short_field.csv}"
+    echo "  referee: {output_dir: $work/$1/out}"
     [ "${2:-}" = secure ] && echo "security: {directory: $work/sec}"
   } >"$work/$1.yaml"
 }

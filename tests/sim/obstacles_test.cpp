@@ -8,6 +8,7 @@
 
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/lidar.hpp"
+#include "engrais/sim/referee.hpp"
 #include "engrais/sim/simulation.hpp"
 
 namespace es = engrais::sim;
@@ -143,9 +144,14 @@ TEST(Obstacles, TheLidarSeesABoxAndItHidesThePlantsBehindIt) {
 TEST(Obstacles, DrivingIntoABoxIsARecordedFailure) {
   es::Field f = parse("x,y,kind,radius,length,width\n" + rows(",,") + "2.0,0.0,box,0.1,0.3,0.3\n");
   es::Simulation sim(f, {});
+  es::Referee referee(f, {});
+  referee.observe(sim.time(), sim.pose());
   sim.set_command({0.3, 0.3});
-  for (int i = 0; i < 200 * 6; ++i) sim.step();  // 6 s at 0.3 m/s: the body end reaches x = 2.35
-  const es::Score s = sim.score();
+  for (int i = 0; i < 200 * 6; ++i) {  // 6 s at 0.3 m/s: the body end reaches x = 2.35
+    sim.step();
+    referee.observe(sim.time(), sim.pose());
+  }
+  const es::Score s = referee.score();
   ASSERT_EQ(s.obstacle_contacts.size(), 1U);
   // Body end (0.55 m ahead of the centre) meets the box's near face at x = 1.85.
   EXPECT_NEAR(s.obstacle_contacts[0].x, 1.85 - 0.55, 0.01);

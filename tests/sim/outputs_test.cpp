@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "../support/scratch_dir.hpp"
+#include "engrais/sim/referee.hpp"
 #include "engrais/sim/run_outputs.hpp"
 #include "engrais/sim/simulation.hpp"
 
@@ -25,20 +26,26 @@ std::string slurp(const std::filesystem::path& p) {
 
 // A long run need not keep its trajectory: each sample is handed out as it is taken, the same
 // samples a kept trajectory holds.
-TEST(Simulation, TrajectoryNotKeptIsHandedOutSampleBySample) {
+TEST(Referee, TrajectoryNotKeptIsHandedOutSampleBySample) {
   const es::Field field = es::load_field("engrais1", kFields);
   es::SimulationParams params;
   params.seed = 3;
-  es::Simulation kept(field, params);
-  params.keep_trajectory = false;
-  es::Simulation streamed(field, params);
-  std::vector<es::TrajectorySample> taken{streamed.last_trajectory_sample()};
-  for (int i = 0; i < 2000; ++i) {
-    kept.set_command({0.4, 0.42});
-    streamed.set_command({0.4, 0.42});
-    kept.step();
-    streamed.step();
+  es::Simulation sim(field, params);
+  es::Referee kept(field, {});
+  es::RefereeParams streaming;
+  streaming.keep_trajectory = false;
+  es::Referee streamed(field, streaming);
+  std::vector<es::TrajectorySample> taken;
+  const auto observe = [&] {
+    kept.observe(sim.time(), sim.pose());
+    streamed.observe(sim.time(), sim.pose());
     if (streamed.trajectory_fired()) taken.push_back(streamed.last_trajectory_sample());
+  };
+  observe();
+  for (int i = 0; i < 2000; ++i) {
+    sim.set_command({0.4, 0.42});
+    sim.step();
+    observe();
   }
   EXPECT_TRUE(streamed.trajectory().empty());
   ASSERT_EQ(taken.size(), kept.trajectory().size());
@@ -92,16 +99,19 @@ TEST(Simulation, IdenticalSeedsGiveIdenticalOutputs) {
   const auto run = [&](std::uint64_t seed) {
     params.seed = seed;
     es::Simulation sim(field, params);
+    es::Referee referee(field, {});
+    referee.observe(sim.time(), sim.pose());
     std::vector<float> ranges;
     const auto driver = es::ScriptedDriver::from_commands({{0.0, {0.5, 0.5}}, {3.0, {0.45, 0.5}}});
     while (sim.time() < 6.0) {
       sim.set_command(driver.command_at(sim.time()));
       sim.step();
+      referee.observe(sim.time(), sim.pose());
       for (std::size_t i : sim.fired()) {
         ranges.insert(ranges.end(), sim.scan(i).ranges.begin(), sim.scan(i).ranges.end());
       }
     }
-    return std::make_pair(sim.trajectory(), ranges);
+    return std::make_pair(referee.trajectory(), ranges);
   };
   const auto a = run(11), b = run(11), c = run(12);
   ASSERT_EQ(a.first.size(), b.first.size());
@@ -127,9 +137,11 @@ TEST(Simulation, RejectsSlowPhysics) {
 
 TEST(Simulation, StraightDownLaneZeroDrivesItCleanly) {
   es::SimulationParams p;
-  es::Simulation sim(es::load_field("engrais1", kFields), p);
-  sim.run(es::ScriptedDriver::constant({1.0, 1.0}), 12.0);
-  const es::Score s = sim.score();
+  const es::Field field = es::load_field("engrais1", kFields);
+  es::Simulation sim(field, p);
+  es::Referee referee(field, {});
+  es::run_refereed(sim, es::ScriptedDriver::constant({1.0, 1.0}), 12.0, referee);
+  const es::Score s = referee.score();
   EXPECT_TRUE(s.crushed.empty());
   EXPECT_EQ(s.lanes_driven, (std::vector<bool>{true, false, false, false, false}));
   EXPECT_LT(s.mse, 1e-20);

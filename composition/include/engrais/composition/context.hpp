@@ -12,6 +12,7 @@
 #include "engrais/composition/bus.hpp"
 #include "engrais/composition/logger.hpp"
 #include "engrais/composition/parameters.hpp"
+#include "engrais/composition/services.hpp"
 
 namespace engrais::composition {
 
@@ -46,6 +47,7 @@ class Context {
     std::map<std::string, std::string> remap_origins;  // port -> "file:line:col"
     std::uint64_t graph_seed = 0;
     std::shared_ptr<LogSink> log_sink;
+    Services services;  // the front end's (services.hpp); none for engrais-host
   };
 
   Context(Config config, Bus& bus);
@@ -95,6 +97,11 @@ class Context {
   std::uint64_t seed() const { return seed_; }
   std::mt19937_64 make_rng(std::string_view stream = {}) const;
 
+  // The front end's service of type T (services.hpp), or nullptr.
+  template <class T>
+  std::shared_ptr<T> service() const {
+    return config_.services.find<T>();
+  }
   // Ends the run (for example when the robot reaches the end of the field).
   void shutdown(int exit_code) { bus_->executor().request_stop(exit_code); }
 

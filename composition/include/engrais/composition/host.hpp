@@ -11,6 +11,7 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/logger.hpp"
+#include "engrais/composition/services.hpp"
 
 namespace engrais::composition {
 
@@ -38,6 +39,7 @@ struct HostOptions {
   std::optional<Duration> duration;  // default: the graph's; none: until stopped
   std::string discovery_server;      // overrides the graph's
   std::shared_ptr<LogSink> log_sink;  // default: stderr
+  Services services;                  // handed to every component of this process
 };
 
 // Builds the share of a graph that runs in this process, wires its topics (in-process, or over

@@ -1,6 +1,6 @@
 // One simulated run: the simulation graph of launch_cfg/ composed with a run's overrides, run on
-// the virtual clock, and its results read back from the simulated field. engrais-sim runs one;
-// engrais-bench runs many in parallel.
+// the virtual clock, and its results read back from its referee (sim::RunRecord). engrais-sim runs
+// one; engrais-bench runs many in parallel.
 #pragma once
 
 #include <cstdint>

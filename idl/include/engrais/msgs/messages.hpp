@@ -47,6 +47,8 @@ ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::RowSelection, "engrais_msgs/msg/RowSel
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::ControlInputs, "engrais_msgs/msg/ControlInputs");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::LaneShift, "engrais_msgs/msg/LaneShift");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::Pose2DStamped, "engrais_msgs/msg/Pose2DStamped");
+ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::SimWorld, "engrais_msgs/msg/SimWorld");
+ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::TruePose, "engrais_msgs/msg/TruePose");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::MountCheck, "engrais_msgs/msg/MountCheck");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::Count, "engrais_msgs/msg/Count");
 ENGRAIS_MESSAGE_TRAITS(engrais_msgs::msg::CorridorCheck, "engrais_msgs/msg/CorridorCheck");

@@ -1,16 +1,17 @@
-// Fixed-rate stepping of robot, lidars, scoring and trajectory logging on one field.
+// Fixed-rate stepping of the robot and the lidars on one field: sensors, actuators and the true
+// pose. Scoring and the true-pose log are the Referee's (referee.hpp), fed the true poses.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/lidar.hpp"
+#include "engrais/sim/obstacles.hpp"
 #include "engrais/sim/plant_index.hpp"
 #include "engrais/sim/robot.hpp"
-#include "engrais/sim/run_outputs.hpp"
-#include "engrais/sim/scoring.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::sim {
@@ -24,18 +25,13 @@ struct MountError {
 };
 
 struct SimulationParams {
-  double physics_rate_hz = 200.0;    // >= 200
-  double trajectory_rate_hz = 20.0;  // true-pose log
-  // false: trajectory() stays empty and a caller takes each sample as it comes
-  // (trajectory_fired()), so that a run of any length holds no growing log.
-  bool keep_trajectory = true;
+  double physics_rate_hz = 200.0;  // >= 200
   RobotParams robot;
   std::vector<LidarParams> lidars{front_lidar_params(), back_lidar_params()};
   MountError mount_error;
   // Both wheels' measured speeds are sampled at this rate, the Ez-Wheel bridge's polling rate.
   double wheel_status_rate_hz = 4.0;
   geometry::Pose2 start{};  // the original spawns every world at (0, 0, 0)
-  ScoringParams scoring;
   // Command noise, slip, each lidar's noise and dropouts and the mount errors each get their own
   // engine drawn from this one, so that enabling one leaves the others' draws unchanged.
   std::uint64_t seed = 0;
@@ -45,7 +41,7 @@ class Simulation {
  public:
   // Throws std::invalid_argument for a rate below 200 Hz or bad lidar/robot parameters.
   Simulation(Field field, SimulationParams params);
-  // The scorer points into the plant index, so a Simulation stays where it was built.
+  // The lidars read the plant index it holds, so a Simulation stays where it was built.
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
@@ -53,8 +49,10 @@ class Simulation {
   // One physics step; afterwards fired() lists the lidars whose scan(i) is new, and
   // wheel_status_fired() says whether wheel_status() is new.
   void step();
-  // Steps until time() >= t_end, feeding the driver's command before each step.
-  void run(const ScriptedDriver& driver, double t_end);
+  // Steps until time() >= t_end, feeding the driver's command before each step and calling
+  // after_step (if any) after each.
+  void run(const ScriptedDriver& driver, double t_end,
+           const std::function<void(const Simulation&)>& after_step = {});
 
   double time() const { return static_cast<double>(tick_) * dt_; }
   const geometry::Pose2& pose() const { return robot_.pose(); }
@@ -66,13 +64,6 @@ class Simulation {
   // The lidars' true mounts, mount errors included.
   const LidarParams& lidar(std::size_t i) const { return lidars_.at(i).params(); }
   std::size_t lidar_count() const { return lidars_.size(); }
-  // Every sample so far, unless keep_trajectory is false.
-  const std::vector<TrajectorySample>& trajectory() const { return trajectory_; }
-  // Whether the last step() took a trajectory sample; the latest one (at construction, t = 0).
-  bool trajectory_fired() const { return sample_fired_; }
-  const TrajectorySample& last_trajectory_sample() const { return last_sample_; }
-  // The scorer's, with the obstacle contacts: touching one fails the run.
-  Score score() const;
   // What the obstacles occupy now (empty without obstacles).
   const ObstacleShapes& obstacle_shapes() const { return shapes_; }
   const Field& field() const { return field_; }
@@ -83,7 +74,6 @@ class Simulation {
   SimulationParams params_;
   PlantIndex index_;
   DiffDriveRobot robot_;
-  Scorer scorer_;
   std::vector<Lidar> lidars_;
   std::vector<LaserScan> scans_;
   std::vector<std::uint64_t> scans_done_;
@@ -95,15 +85,8 @@ class Simulation {
   std::uint64_t statuses_done_ = 0;
   bool status_fired_ = false;
   std::vector<std::size_t> fired_;
-  std::vector<TrajectorySample> trajectory_;
-  TrajectorySample last_sample_;
-  bool sample_fired_ = false;
   ObstacleShapes shapes_;
-  Footprint footprint_;
-  std::vector<ObstacleContact> contacts_;
-  std::vector<bool> touched_;
   std::uint64_t tick_ = 0;
-  std::uint64_t samples_done_ = 0;
   double dt_ = 0.005;
 };
 
