@@ -11,6 +11,7 @@
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
 #include "error_of.hpp"
+#include "graph_file_fixture.hpp"
 #include "test_components.hpp"
 
 namespace engrais::composition {
@@ -23,12 +24,11 @@ using testing::lines;
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
 
-class GraphInclude : public ::testing::Test {
+class GraphInclude : public test_support::GraphFileTest {
  protected:
+  GraphInclude() : GraphFileTest("engrais_include") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("engrais_include_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    GraphFileTest::SetUp();
     fs::create_directories(dir_ / "blocks");
     write("blocks/pair.yaml", {"topics:",                                            // 1
                                "  /n: {type: engrais_msgs/msg/Count, depth: 5}",     // 2
@@ -42,27 +42,13 @@ class GraphInclude : public ::testing::Test {
                                "      lidar: {range: 4}",                            // 10
                                "    remap: {scan: /front/scan, points: /points}"});  // 11
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::vector<std::string>& rows) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << lines(rows);
-    return path;
-  }
   std::string graph_error(const std::vector<std::string>& rows) {
-    const fs::path path = write("graph.yaml", rows);
-    return error_of([&] { load_graph(path); });
+    return load_error("graph.yaml", rows);
   }
   std::string host_error(const std::vector<std::string>& rows) {
-    const fs::path path = write("graph.yaml", rows);
-    return error_of([&] {
-      HostOptions options;
-      options.log_sink = std::make_shared<MemorySink>();
-      Host host(load_graph(path), options);
-    });
+    return GraphFileTest::host_error("graph.yaml", rows);
   }
   std::string pair() const { return (dir_ / "blocks/pair.yaml").string(); }
-  fs::path dir_;
 };
 
 TEST_F(GraphInclude, AddsTheFilesComponentsWhereTheIncludeStandsWithItsOverrides) {

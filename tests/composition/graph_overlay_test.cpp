@@ -11,6 +11,7 @@
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
 #include "error_of.hpp"
+#include "graph_file_fixture.hpp"
 #include "test_components.hpp"
 
 namespace engrais::composition {
@@ -23,13 +24,11 @@ using testing::lines;
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
 
-class GraphOverlay : public ::testing::Test {
+class GraphOverlay : public test_support::GraphFileTest {
  protected:
+  GraphOverlay() : GraphFileTest("engrais_overlay") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("engrais_overlay_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    GraphFileTest::SetUp();
     write("base.yaml", {"graph: {name: base, seed: 3, clock: virtual}",    // 1
                         "hosts: [a, b]",                                   // 2
                         "topics:",                                         // 3
@@ -45,26 +44,12 @@ class GraphOverlay : public ::testing::Test {
                         "    parameters:",                                 // 13
                         "      lidar: {range: 4}"});                       // 14
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::vector<std::string>& rows) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << lines(rows);
-    return path;
-  }
   std::string overlay_error(const std::vector<std::string>& rows) {
-    const fs::path path = write("overlay.yaml", rows);
-    return error_of([&] { load_graph(path); });
+    return load_error("overlay.yaml", rows);
   }
   std::string host_error(const std::vector<std::string>& rows) {
-    const fs::path path = write("overlay.yaml", rows);
-    return error_of([&] {
-      HostOptions options;
-      options.log_sink = std::make_shared<MemorySink>();
-      Host host(load_graph(path), options);
-    });
+    return GraphFileTest::host_error("overlay.yaml", rows);
   }
-  fs::path dir_;
 };
 
 TEST_F(GraphOverlay, ChangesHostsPlacementsParametersTopicsAndGraphSettings) {

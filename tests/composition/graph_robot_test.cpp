@@ -11,6 +11,7 @@
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
 #include "error_of.hpp"
+#include "graph_file_fixture.hpp"
 #include "test_components.hpp"
 
 namespace engrais::composition {
@@ -23,28 +24,18 @@ using testing::lines;
 #define EXPECT_CONTAINS(haystack, needle) \
   EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
 
-class GraphRobot : public ::testing::Test {
+class GraphRobot : public test_support::GraphFileTest {
  protected:
+  GraphRobot() : GraphFileTest("engrais_robot") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("engrais_robot_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    GraphFileTest::SetUp();
     write("description.yaml", {"robot:",                                            // 1
                                "  track: 0.6",                                      // 2
                                "  lidars:",                                         // 3
                                "    front: {frame_id: f, x: 0.4, y: 0, yaw: 0}"});  // 4
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::vector<std::string>& rows) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << lines(rows);
-    return path;
-  }
   std::string graph_error(const std::vector<std::string>& rows) {
-    const fs::path path = write("graph.yaml", rows);
-    return error_of([&] { load_graph(path); });
+    return load_error("graph.yaml", rows);
   }
   // The two components' (track, lidar.x) as built.
   std::pair<double, double> built(const GraphSpec& g, const std::string& name) {
@@ -55,7 +46,6 @@ class GraphRobot : public ::testing::Test {
     if (!w) return {-1, -1};
     return {w->track(), w->lidar_x()};
   }
-  fs::path dir_;
 };
 
 TEST_F(GraphRobot, FillsTheKeysTheTypesTakeUnlessTheBlockGivesThem) {
