@@ -42,11 +42,16 @@ void require_utf8(const std::string& text, const std::string& file) {
     }
     constexpr std::uint32_t kLeast[] = {0, 0, 0x80, 0x800, 0x10000};
     ok = ok && code >= kLeast[n] && code <= 0x10FFFF && (code < 0xD800 || code > 0xDFFF);
-    if (!ok) {
+    // Nor does YAML allow control characters other than tab and line breaks; a NUL inside a
+    // name is cut off where the name is written back.
+    const bool control =
+        ok && (code < 0x20 || code == 0x7F) && code != '\t' && code != '\n' && code != '\r';
+    if (!ok || control) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02X", c);
       throw GraphError(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                       ": not UTF-8 text (byte " + hex + ")");
+                       (control ? ": a control character (byte " : ": not UTF-8 text (byte ") +
+                       hex + ")");
     }
     if (c == '\n') {
       ++line;

@@ -108,6 +108,10 @@ TEST(GraphText, BytesThatAreNotUtf8AreALocatedError) {
                   "g.yaml:2:3: not UTF-8 text (byte 0xED)");  // a surrogate
   EXPECT_NO_THROW(
       parse_graph("graph: {name: \"champ \xC3\xA0 Angers\"}\ncomponents: []\n", "g.yaml"));
+  EXPECT_CONTAINS(error_of([] {
+                    parse_graph(std::string("graph: {name: a\0b}\ncomponents: []\n", 34), "g.yaml");
+                  }),
+                  "g.yaml:1:16: a control character (byte 0x00)");
 }
 
 TEST(GraphText, AWrittenGraphLoadsToTheSameGraph) {
