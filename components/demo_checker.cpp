@@ -1,6 +1,7 @@
 // Checks that counted messages arrive complete and in order, then ends the run: the demo graph's
 // sink, and the end-to-end check of the transport in the integration tests.
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::components {
 

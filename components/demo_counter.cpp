@@ -1,5 +1,6 @@
 // Publishes `count` counted messages, one every `period` seconds: the demo graph's source.
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::components {
 

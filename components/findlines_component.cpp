@@ -14,6 +14,7 @@
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/findlines/line_extractor.hpp"
 #include "engrais/findlines/repeat.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::components {
 
@@ -345,11 +346,11 @@ class FindlinesComponent final : public composition::Component {
       d.name = context_.name() + ": findlines time";
       char text[160];
       if (calls_ == 0) {
-        d.level = msgs::kDiagnosticStale;
+        d.level = diagnostic_level::STALE;
         d.message = "no points to work on";
       } else {
         const double mean = time_sum_ / static_cast<double>(calls_);
-        d.level = time_max_ > budget ? msgs::kDiagnosticWarn : msgs::kDiagnosticOk;
+        d.level = time_max_ > budget ? diagnostic_level::WARN : diagnostic_level::OK;
         std::snprintf(text, sizeof text, "%s: mean %.1f ms, max %.1f ms, budget %.1f ms",
                       algorithm_.c_str(), 1e3 * mean, 1e3 * time_max_, 1e3 * budget);
         d.message = text;

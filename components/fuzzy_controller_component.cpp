@@ -9,6 +9,7 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/composition/parameter_table.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
 
 namespace engrais::components {

@@ -4,6 +4,8 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/lidar_filter/lidar_filter.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 
 namespace engrais::components {
 

@@ -11,6 +11,7 @@
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::components {
 

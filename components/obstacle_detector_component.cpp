@@ -12,6 +12,8 @@
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/obstacle/corridor.hpp"
 
 namespace engrais::components {
@@ -132,12 +134,12 @@ class ObstacleDetectorComponent final : public composition::Component {
         const double rate = span > 0 ? static_cast<double>(s.scans) / span : 0.0;
         char text[200];
         if (s.scans == 0) {
-          d.level = msgs::kDiagnosticError;
+          d.level = diagnostic_level::ERROR;
           d.message = s.last ? "no scan for " +
                                    std::to_string(composition::to_seconds(now - *s.last)) + " s"
                              : "no scan yet";
         } else {
-          d.level = s.report.blocked ? msgs::kDiagnosticWarn : msgs::kDiagnosticOk;
+          d.level = s.report.blocked ? diagnostic_level::WARN : diagnostic_level::OK;
           std::snprintf(text, sizeof text, "%.1f Hz; corridor %s", rate,
                         s.report.blocked ? s.report.what.c_str() : "clear");
           d.message = text;

@@ -21,6 +21,8 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/msgs/builtin_interfaces.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/navigation/control_cycle.hpp"
 #include "engrais/navigation/drive_guard.hpp"
 #include "engrais/safety/watchdog.hpp"
@@ -299,7 +301,9 @@ class RowFsmComponent final : public composition::Component {
     if (resume_after_ > 0) {
       context.subscribe<engrais_msgs::msg::DriveMode>(
           "resume", [this](const std::shared_ptr<const engrais_msgs::msg::DriveMode>& m) {
-            if (m->mode() != msgs::kDriveModeAutomatic || !awaiting_operator_) return;
+            if (m->mode() != engrais_msgs::msg::DriveMode_Constants::AUTOMATIC ||
+                !awaiting_operator_)
+              return;
             awaiting_operator_ = false;
             context_.logger().info("resumed by the operator");
           });
@@ -381,7 +385,7 @@ class RowFsmComponent final : public composition::Component {
       automatic_ = settings.initial_mode == "automatic";
       context_.subscribe<engrais_msgs::msg::DriveMode>(
           "mode", [this](const std::shared_ptr<const engrais_msgs::msg::DriveMode>& m) {
-            on_mode(m->mode() == msgs::kDriveModeAutomatic);
+            on_mode(m->mode() == engrais_msgs::msg::DriveMode_Constants::AUTOMATIC);
           });
     }
   }
@@ -416,22 +420,21 @@ class RowFsmComponent final : public composition::Component {
     std::vector<Diagnostic> out;
     Diagnostic nav;
     nav.name = context_.name() + ": navigation";
-    nav.level = state_name_ == "Lost" ? msgs::kDiagnosticError
-                : !held_.empty()      ? msgs::kDiagnosticWarn
-                                      : msgs::kDiagnosticOk;
-    nav.message = state_name_ + (last_reason_.empty() ? "" : ": " + last_reason_);
-    nav.add("state", state_name_)
-        .add("held", held_)
-        .add("automatic", automatic_ ? "true" : "false");
+    const std::string state_name = navigation::to_string(state_);
+    nav.level = state_ == navigation::FsmState::Lost ? diagnostic_level::ERROR
+                : !held_.empty()                     ? diagnostic_level::WARN
+                                                     : diagnostic_level::OK;
+    nav.message = state_name + (last_reason_.empty() ? "" : ": " + last_reason_);
+    nav.add("state", state_name).add("held", held_).add("automatic", automatic_ ? "true" : "false");
     out.push_back(std::move(nav));
     Diagnostic lidars;
     lidars.name = context_.name() + ": lidars";
     const auto lost = guard_->lost_lidar(now_s());
     if (lidar_silence_ > silence_timeout_) {
-      lidars.level = msgs::kDiagnosticError;
+      lidars.level = diagnostic_level::ERROR;
       lidars.message = "no line set for " + std::to_string(lidar_silence_) + " s";
     } else if (lost) {
-      lidars.level = msgs::kDiagnosticWarn;
+      lidars.level = diagnostic_level::WARN;
       lidars.message = std::string(*lost == navigation::LidarId::Front ? "front" : "back") +
                        " lidar lost: driving on the other at reduced speed";
     } else {
@@ -443,7 +446,8 @@ class RowFsmComponent final : public composition::Component {
       Diagnostic battery;
       battery.name = context_.name() + ": battery";
       const double low = std::fmin(battery_[0], battery_[1]);
-      battery.level = held_.rfind("battery", 0) == 0 ? msgs::kDiagnosticError : msgs::kDiagnosticOk;
+      battery.level =
+          held_.rfind("battery", 0) == 0 ? diagnostic_level::ERROR : diagnostic_level::OK;
       battery.message = std::to_string(low) + " %";
       battery.add("left_percent", std::to_string(battery_[0]))
           .add("right_percent", std::to_string(battery_[1]));
@@ -453,7 +457,7 @@ class RowFsmComponent final : public composition::Component {
       Diagnostic beat;
       beat.name = context_.name() + ": heartbeat";
       const std::string why = watchdog_->reason(context_.now());
-      beat.level = why.empty() ? msgs::kDiagnosticOk : msgs::kDiagnosticError;
+      beat.level = why.empty() ? diagnostic_level::OK : diagnostic_level::ERROR;
       beat.message = why.empty() ? "fresh" : why;
       out.push_back(std::move(beat));
     }
@@ -472,7 +476,7 @@ class RowFsmComponent final : public composition::Component {
     }
     const auto selection = to_selection(message);
     if (!selection) {
-      hold("row selection with unknown status '" + message.status() + "'");
+      hold("row selection with unknown status " + std::to_string(message.status()));
       return;
     }
     lidar_silence_ = message.lidar_silence();
@@ -496,8 +500,10 @@ class RowFsmComponent final : public composition::Component {
   // Stops the wheels without stepping the FSM while the line sets are silent and, after a long
   // silence, until the operator resumes; false when the FSM may go on.
   bool held_for_silence() {
-    const std::string state = navigation::to_string(cycle_->fsm().state());
-    if (state == "Initial" || state == "End" || state == "Lost") return false;
+    using navigation::FsmState;
+    const FsmState state = cycle_->fsm().state();
+    if (state == FsmState::Initial || state == FsmState::End || state == FsmState::Lost)
+      return false;
     if (lidar_silence_ > silence_timeout_) {
       if (resume_after_ > 0 && lidar_silence_ > resume_after_ && !awaiting_operator_) {
         awaiting_operator_ = true;
@@ -564,7 +570,7 @@ class RowFsmComponent final : public composition::Component {
     }
     const navigation::GuardVerdict verdict = guard_->apply(now_s(), out.command, imposed_stop());
     held_ = verdict.reason;
-    state_name_ = state_name;
+    state_ = out.state;
     out.command = verdict.command;
     if (!verdict.reason.empty()) reason = verdict.reason;
     // The state topic keeps the last reason: say that the stop is over.
@@ -583,7 +589,7 @@ class RowFsmComponent final : public composition::Component {
 
     engrais_msgs::msg::NavState state;
     state.header(make_header(now, frame_id_));
-    state.state(state_name);
+    state.state(to_message(out.state));
     state.lane_index(static_cast<std::uint32_t>(out.lane));
     state.ratio(out.inputs ? out.inputs->ratio : std::nan(""));
     state.angle(out.inputs ? out.inputs->angle : std::nan(""));
@@ -604,7 +610,7 @@ class RowFsmComponent final : public composition::Component {
   std::optional<safety::HeartbeatWatchdog> watchdog_;
   bool automatic_ = true;  // without a mode topic navigation always drives
   std::string held_;       // what the guard held the robot for in the last period
-  std::string state_name_ = "Initial";
+  navigation::FsmState state_ = navigation::FsmState::Initial;
   double battery_[2] = {std::nan(""), std::nan("")};
   // The period being closed: its stamp pairs the controller's answer with it.
   builtin_interfaces::msg::Time stamp_;

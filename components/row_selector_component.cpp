@@ -13,6 +13,7 @@
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/navigation/fusion_consistency.hpp"
 #include "engrais/navigation/row_tracker.hpp"
 #include "engrais/navigation/selector.hpp"

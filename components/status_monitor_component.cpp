@@ -10,6 +10,7 @@
 
 #include "engrais/components/diagnostics.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/diagnostic_msgs.hpp"
 
 namespace engrais::components {
 
@@ -41,7 +42,7 @@ class StatusMonitorComponent final : public composition::Component {
     for (const auto& [name, entry] : latest_) {
       const double age = composition::to_seconds(now - entry.at);
       const std::uint8_t level = age > stale_after_
-                                     ? msgs::kDiagnosticStale
+                                     ? diagnostic_level::STALE
                                      : std::min<std::uint8_t>(entry.status.level(), 3);
       ++counts[level];
       worst = std::max<std::size_t>(worst, level);

@@ -17,8 +17,7 @@ add_library(engrais_composition STATIC
   src/parameters.cpp
   src/registry.cpp
   src/repeat_limited_log.cpp
-  src/robot_values.cpp
-  src/stamp_shift.cpp)
+  src/robot_values.cpp)
 add_library(engrais::composition ALIAS engrais_composition)
 target_include_directories(engrais_composition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_composition PUBLIC engrais::msgs yaml-cpp fastrtps Threads::Threads

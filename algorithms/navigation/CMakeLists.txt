@@ -13,7 +13,8 @@ add_library(engrais_navigation
   src/path_clearance.cpp
   src/row_direction.cpp
   src/row_tracker.cpp
-  src/selector.cpp)
+  src/selector.cpp
+  src/types.cpp)
 add_library(engrais::navigation ALIAS engrais_navigation)
 target_include_directories(engrais_navigation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(engrais_navigation

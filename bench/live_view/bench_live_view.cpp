@@ -13,6 +13,8 @@
 
 #include "engrais/composition/type_support.hpp"
 #include "engrais/foxglove/server.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/recording/cdr_codec.hpp"
 #include "engrais/recording/mcap_writer.hpp"
 #include "engrais/recording/ros2_definitions.hpp"
@@ -37,7 +39,7 @@ engrais_msgs::msg::RowSelection make_selection() {
   s.header().frame_id("base_link");
   s.lines().resize(4);
   s.points().resize(150);
-  s.status("tracking");
+  s.status(engrais_msgs::msg::RowSelection_Constants::TRACKING);
   return s;
 }
 

@@ -41,6 +41,7 @@
 #include "engrais/composition/context.hpp"
 #include "engrais/composition/dds_bridge.hpp"
 #include "engrais/composition/dds_loopback.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/statistics/percentile.hpp"
 
 // ---- allocation counting --------------------------------------------------------------------

@@ -29,7 +29,6 @@
 #include "engrais/composition/clock_offset.hpp"
 #include "engrais/composition/dds_loopback.hpp"
 #include "engrais/composition/error.hpp"
-#include "engrais/composition/stamp_shift.hpp"
 #include "engrais/statistics/percentile.hpp"
 
 namespace engrais::composition {
@@ -185,7 +184,7 @@ class ReaderListener final : public dds::DataReaderListener {
         type_(std::move(type)),
         own_prefix_(own_prefix),
         clocks_(&clocks),
-        shift_(stamp_shift_for(topic.type_name())) {}
+        shift_(topic.type()->shift_stamp) {}
 
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
@@ -248,7 +247,7 @@ class ReaderListener final : public dds::DataReaderListener {
   dds::TypeSupport type_;
   rtps::GuidPrefix_t own_prefix_;
   ClockWatch* clocks_;
-  StampShift shift_;
+  TypeSupport::StampShift shift_;
 };
 
 rtps::Locator_t parse_server(const std::string& text) {

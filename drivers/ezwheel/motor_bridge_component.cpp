@@ -14,6 +14,7 @@
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
 #include "engrais/ezwheel/wheel_link.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::drivers {
 

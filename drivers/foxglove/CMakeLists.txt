@@ -7,8 +7,10 @@ endif()
 add_library(engrais_foxglove STATIC src/server.cpp src/scene.cpp)
 add_library(engrais::foxglove ALIAS engrais_foxglove)
 target_include_directories(engrais_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The scene names navigation states and statuses as the navigation library does.
 target_link_libraries(engrais_foxglove PUBLIC JsonCpp::JsonCpp engrais::msgs
-                      PRIVATE Boost::boost Threads::Threads engrais_warnings)
+                      PRIVATE engrais_components_support engrais::navigation Boost::boost
+                              Threads::Threads engrais_warnings)
 
 add_library(engrais_driver_foxglove OBJECT foxglove_bridge_component.cpp)
 target_link_libraries(engrais_driver_foxglove PUBLIC engrais::composition engrais::recording

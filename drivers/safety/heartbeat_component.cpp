@@ -7,6 +7,7 @@
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::drivers {
 

@@ -15,6 +15,7 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/sick_tim/cola_b.hpp"
 #include "engrais/sick_tim/scan_clock.hpp"
 #include "engrais/sick_tim/tcp_client.hpp"

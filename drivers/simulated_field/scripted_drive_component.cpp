@@ -2,6 +2,7 @@
 // in place of the navigation, to exercise the simulated field (engrais-sim --script).
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::drivers {

@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "engrais/components/navigation_values.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/referee.hpp"
 #include "engrais/sim/run_outputs.hpp"
@@ -54,12 +56,12 @@ class SimRefereeComponent final : public composition::Component {
   double trajectory_rate_ = 20.0;
   std::string output_dir_;
   std::string label_;
-  std::vector<std::string> end_states_;
+  std::vector<std::uint8_t> end_states_;  // NavState values
   double linger_ = 1.0;
   int lanes_ = 0;
   std::vector<std::size_t> lanes_required_;
   bool ending_ = false;
-  std::string final_state_;
+  std::optional<std::uint8_t> final_state_;  // none before the first navigation state
   std::string final_reason_;
   std::size_t obstacle_stops_ = 0;
   bool in_obstacle_stop_ = false;
@@ -95,7 +97,12 @@ SimRefereeComponent::SimRefereeComponent(Context& context)
     lanes_required_.push_back(static_cast<std::size_t>(lane));
   }
   label_ = p.get<std::string>("label", "");
-  end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
+  for (const auto& name : p.get<std::vector<std::string>>("end_states", {"End", "Lost"})) {
+    const auto state = navigation::fsm_state_named(name);
+    p.check(state.has_value(), "end_states",
+            "'" + name + "' is no navigation state (" + navigation::fsm_state_names() + ")");
+    end_states_.push_back(components::to_message(*state));
+  }
   linger_ = p.get<double>("linger", 1.0);
   p.check(linger_ >= 0, "linger", "must be >= 0 seconds");
 
@@ -180,8 +187,9 @@ void SimRefereeComponent::on_nav_state(const engrais_msgs::msg::NavState& state)
   if (ending_) return;
   if (std::find(end_states_.begin(), end_states_.end(), state.state()) != end_states_.end()) {
     ending_ = true;
-    context_.logger().info() << "navigation reached " << state.state() << " (" << state.reason()
-                             << "); ending the run in " << linger_ << " s";
+    context_.logger().info() << "navigation reached " << components::nav_state_name(state.state())
+                             << " (" << state.reason() << "); ending the run in " << linger_
+                             << " s";
     // From a timer, not from here: the physics steps of the same instant reach the referee
     // before the run ends.
     context_.timer(composition::from_seconds(std::max(linger_, 1e-3)),
@@ -244,7 +252,7 @@ void SimRefereeComponent::finish_summary(double wall_seconds) {
   }
   summary_.extra["obstacle_stops"] = static_cast<double>(obstacle_stops_);
   summary_.notes["profile"] = profile_;
-  summary_.notes["final_state"] = final_state_;
+  summary_.notes["final_state"] = final_state_ ? components::nav_state_name(*final_state_) : "";
   summary_.notes["final_reason"] = final_reason_;
 }
 

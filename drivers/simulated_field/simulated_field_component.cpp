@@ -5,6 +5,8 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/data_path.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/sim/profile.hpp"
 #include "engrais/sim/run_record.hpp"
 

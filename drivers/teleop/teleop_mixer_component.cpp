@@ -7,6 +7,7 @@
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/teleop/teleop_mapper.hpp"
 #include "teleop_outputs.hpp"
 
@@ -43,7 +44,8 @@ class TeleopMixerComponent final : public composition::Component {
                                       out_.publish(m);  // passed through untouched, header included
                                     });
     context.subscribe<DriveMode>("mode", [this](const std::shared_ptr<const DriveMode>& m) {
-      const auto mode = m->mode() == 1 ? teleop::Mode::kAutomatic : teleop::Mode::kManual;
+      const auto mode =
+          m->mode() == drive_mode::AUTOMATIC ? teleop::Mode::kAutomatic : teleop::Mode::kManual;
       if (mode == mode_) return;
       mode_ = mode;
       send(0.0, 0.0);

@@ -6,9 +6,15 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/teleop/teleop_mapper.hpp"
 
 namespace engrais::drivers {
+
+namespace drive_mode = engrais_msgs::msg::DriveMode_Constants;
+// DriveMode.mode carries a teleop::Mode as its value.
+static_assert(drive_mode::MANUAL == static_cast<std::uint8_t>(teleop::Mode::kManual) &&
+              drive_mode::AUTOMATIC == static_cast<std::uint8_t>(teleop::Mode::kAutomatic));
 
 class TeleopOutputs {
  public:

@@ -19,7 +19,7 @@
 #include "engrais/composition/host.hpp"
 #include "engrais/experiments/graph_overlay.hpp"
 #include "engrais/experiments/sim_run.hpp"
-#include "engrais/msgs/messages.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/recording/mcap_error.hpp"
 #include "engrais/recording/record_replay.hpp"
 

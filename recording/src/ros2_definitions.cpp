@@ -43,7 +43,8 @@ const std::map<std::string_view, Definition>& definitions() {
        {"std_msgs/Header header\nbool emergency\nstring sender\nuint32 sequence_number\n",
         {"std_msgs/msg/Header"}}},
       {"engrais_msgs/msg/DriveMode",
-       {"std_msgs/Header header\nuint8 mode\n", {"std_msgs/msg/Header"}}},
+       {"uint8 MANUAL=0\nuint8 AUTOMATIC=1\nstd_msgs/Header header\nuint8 mode\n",
+        {"std_msgs/msg/Header"}}},
       {"engrais_msgs/msg/TeleopCommand",
        {"std_msgs/Header header\nfloat64 linear\nfloat64 angular\nbool deadman\nbool emergency\n",
         {"std_msgs/msg/Header"}}},
@@ -52,14 +53,20 @@ const std::map<std::string_view, Definition>& definitions() {
         "float64 battery_percent\nuint32 status_bits\n",
         {"std_msgs/msg/Header"}}},
       {"engrais_msgs/msg/NavState",
-       {"std_msgs/Header header\nstring state\nuint32 lane_index\nfloat64 ratio\nfloat64 angle\n"
+       {"uint8 INITIAL=0\nuint8 ENTRY_TURN=1\nuint8 ENTRY_DRIVE=2\nuint8 ENTRY_BACK=3\n"
+        "uint8 FORWARD=4\nuint8 BACKWARD=5\nuint8 LINEAR_STOP=6\nuint8 ANGULAR_STOP=7\n"
+        "uint8 LEFT_TURN_BEGIN=8\nuint8 LEFT_TURN_MID=9\nuint8 LEFT_TURN_MERGE=10\n"
+        "uint8 RIGHT_TURN_BEGIN=11\nuint8 RIGHT_TURN_MID=12\nuint8 RIGHT_TURN_MERGE=13\n"
+        "uint8 END=14\nuint8 LOST=15\n"
+        "std_msgs/Header header\nuint8 state\nuint32 lane_index\nfloat64 ratio\nfloat64 angle\n"
         "float64 row_spacing\nstring reason\nengrais_msgs/LineModel[] selected\n",
         {"std_msgs/msg/Header", "engrais_msgs/msg/LineModel"}}},
       {"engrais_msgs/msg/SelectedLine",
        {"engrais_msgs/LineModel line\nbool found\n", {"engrais_msgs/msg/LineModel"}}},
       {"engrais_msgs/msg/RowSelection",
-       {"std_msgs/Header header\nengrais_msgs/SelectedLine[] lines\nfloat64 row_spacing\n"
-        "string status\nuint32 found_count\nuint32 init_samples\nuint32 missed_cycles\n"
+       {"uint8 INITIALISING=0\nuint8 TRACKING=1\nuint8 LOST=2\n"
+        "std_msgs/Header header\nengrais_msgs/SelectedLine[] lines\nfloat64 row_spacing\n"
+        "uint8 status\nuint32 found_count\nuint32 init_samples\nuint32 missed_cycles\n"
         "int32 lane_shifts\nfloat64 lidar_silence\nengrais_msgs/Point2D[] points\n"
         "engrais_msgs/LaneEstimate estimate\nstring note\nuint32 rejected_inputs\n"
         "float64 init_heading\n",

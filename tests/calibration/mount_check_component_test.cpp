@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "support/component_rig.hpp"
 
 namespace engrais {

@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "../support/scratch_dir.hpp"
+#include "engrais/components/navigation_values.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/logger.hpp"
 #include "engrais/experiments/sim_run.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/sim/obstacles.hpp"
 
 namespace engrais::tests {
@@ -30,7 +32,8 @@ class StateLog final : public composition::Component {
   explicit StateLog(composition::Context& c) : context_(c) {
     c.subscribe<engrais_msgs::msg::NavState>(
         "state", [this](const std::shared_ptr<const engrais_msgs::msg::NavState>& m) {
-          entries.push_back({composition::to_seconds(context_.now()), m->state(), m->reason()});
+          entries.push_back({composition::to_seconds(context_.now()),
+                             components::nav_state_name(m->state()), m->reason()});
         });
   }
   std::vector<Entry> entries;

@@ -14,9 +14,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../support/scratch_dir.hpp"
+#include "engrais/components/navigation_values.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::tests {
 namespace {
@@ -210,7 +212,7 @@ TEST(SafetyStop, AbsurdLineSetsAreRejectedAndTheRobotStaysStill) {
   expect_still_after(*run.probe, 0.0, 10.0, 0.005);
   EXPECT_TRUE(run.log->contains("non-finite"));
   ASSERT_TRUE(run.probe->last_state);
-  EXPECT_EQ(run.probe->last_state->state(), "Initial");
+  EXPECT_EQ(run.probe->last_state->state(), components::nav_state::INITIAL);
 }
 
 TEST(SafetyStop, AFieldWithNothingToFollowNeverStartsTheRobot) {
@@ -228,7 +230,7 @@ TEST(SafetyStop, AFieldWithNothingToFollowNeverStartsTheRobot) {
   run.host->run();
   expect_still_after(*run.probe, 0.0, 10.0, 0.005);
   ASSERT_TRUE(run.probe->last_state);
-  EXPECT_EQ(run.probe->last_state->state(), "Initial");
+  EXPECT_EQ(run.probe->last_state->state(), components::nav_state::INITIAL);
   EXPECT_FALSE(run.probe->last_state->reason().empty());
 }
 
@@ -272,7 +274,7 @@ TEST(SafetyStop, OneLidarLostTheRobotGoesOnWithTheOtherAtReducedSpeed) {
   EXPECT_GT(after, 0.3 * before);
   EXPECT_LT(after, 0.7 * before);
   ASSERT_TRUE(run.probe->last_state);
-  EXPECT_EQ(run.probe->last_state->state(), "Forward");
+  EXPECT_EQ(run.probe->last_state->state(), components::nav_state::FORWARD);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/graph.hpp"
 #include "engrais/composition/host.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::tests {
 namespace {

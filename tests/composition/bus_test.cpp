@@ -4,6 +4,8 @@
 
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/error.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 
 namespace engrais::composition {
 namespace {

@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include "engrais/composition/clock_offset.hpp"
-#include "engrais/composition/stamp_shift.hpp"
-#include "engrais/msgs/messages.hpp"
+#include "engrais/composition/type_support.hpp"
+#include "engrais/msgs/diagnostic_msgs.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/geometry_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 
 namespace engrais::composition {
 namespace {
@@ -55,15 +58,15 @@ TEST(ClockOffsetEstimator, AReplayedBacklogIsNotTakenForAClockOffset) {
 }
 
 TEST(StampShift, MovesTheHeaderStampOfTypesWithAHeader) {
-  const StampShift shift = stamp_shift_for("engrais_msgs/msg/LineSet");
+  const auto shift = type_support_for<engrais_msgs::msg::LineSet>().shift_stamp;
   ASSERT_NE(shift, nullptr);
   engrais_msgs::msg::LineSet lines;
   lines.header().stamp(to_stamp(at(10.25)));
   shift(&lines, from_seconds(-2.5));
   EXPECT_EQ(from_stamp(lines.header().stamp()), at(7.75));
-  EXPECT_NE(stamp_shift_for("sensor_msgs/msg/LaserScan"), nullptr);
-  EXPECT_EQ(stamp_shift_for("geometry_msgs/msg/Pose2D"), nullptr);  // no header
-  EXPECT_EQ(stamp_shift_for("no/msg/Such"), nullptr);
+  EXPECT_NE(type_support_for<sensor_msgs::msg::LaserScan>().shift_stamp, nullptr);
+  EXPECT_NE(type_support_for<diagnostic_msgs::msg::DiagnosticArray>().shift_stamp, nullptr);
+  EXPECT_EQ(type_support_for<geometry_msgs::msg::Pose2D>().shift_stamp, nullptr);  // no header
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 
 namespace engrais::composition::testing {
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <thread>
 
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "support/component_rig.hpp"
 #include "support/fake_ezwheel.hpp"
 

@@ -13,6 +13,7 @@
 #include <numbers>
 #include <thread>
 
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/sick_tim/cola_b.hpp"
 #include "support/component_rig.hpp"
 #include "support/pcapng.hpp"

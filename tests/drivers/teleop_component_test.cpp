@@ -11,6 +11,7 @@
 
 #include <filesystem>
 
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "support/component_rig.hpp"
 
 namespace engrais {

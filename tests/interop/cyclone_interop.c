@@ -80,7 +80,7 @@ static int do_read(dds_entity_t participant, long scans, long states, long secon
     if (dds_take(state_reader, samples, info, 1, 1) > 0) {
       const engrais_msgs_msg_dds__NavState_* n = samples[0];
       if (info[0].valid_data) {
-        printf("state: %s, lane %u, %u lines, reason '%s'\n", n->state, n->lane_index,
+        printf("state: %u, lane %u, %u lines, reason '%s'\n", (unsigned)n->state, n->lane_index,
                n->selected._length, n->reason);
         ++got_states;
       }

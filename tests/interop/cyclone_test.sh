@@ -51,7 +51,8 @@ grep -q "exporting /front/scan" "$work/robot.log" || fail "/front/scan not expor
 grep -q "exporting /nav/state" "$work/robot.log" || fail "/nav/state not exported"
 grep -q "^scan: frame_id sick_front_link, .* 360 ranges" "$work/cyclone_read.log" ||
   fail "scan fields not as the simulated lidar sends them"
-grep -qE "^state: (Initial|Forward)" "$work/cyclone_read.log" || fail "no state decoded"
+# NavState_Constants: INITIAL = 0, FORWARD = 4.
+grep -qE "^state: (0|4), " "$work/cyclone_read.log" || fail "no state decoded"
 cat "$work/cyclone_read.log" | sed 's/^/  /' | head -n 8
 echo "ok   Cyclone decoded rt/front/scan and rt/nav/state from engrais-host"
 # /teleop/mode has a subscriber (the FSM's resume port) and no publisher in the graph: it is read

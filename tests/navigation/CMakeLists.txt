@@ -37,3 +37,12 @@ target_link_libraries(engrais_row_fsm_guards_tests PRIVATE engrais_components
 target_compile_definitions(engrais_row_fsm_guards_tests PRIVATE
   ENGRAIS_LAUNCH_CFG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../launch_cfg")
 gtest_discover_tests(engrais_row_fsm_guards_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
+# The navigation messages' state and status values against their names, and a state name given as
+# a parameter (the simulation referee's end_states).
+add_executable(engrais_navigation_values_tests navigation_values_test.cpp)
+target_include_directories(engrais_navigation_values_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/tests/drivers ${PROJECT_SOURCE_DIR}/tests/composition)
+target_link_libraries(engrais_navigation_values_tests PRIVATE engrais_components engrais_drivers
+  engrais::composition yaml-cpp GTest::gtest_main engrais_warnings)
+gtest_discover_tests(engrais_navigation_values_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engrais/components/navigation_conversions.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/navigation/fuzzy_controller.hpp"
 #include "engrais/navigation/navigator.hpp"
 #include "error_of.hpp"
@@ -126,7 +127,7 @@ TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
   const RowSelection& last = s.got.selections.back();
   EXPECT_DOUBLE_EQ(seconds(last.header()), 3.0);
   EXPECT_EQ(last.header().frame_id(), "base_link");
-  EXPECT_EQ(last.status(), "tracking");
+  EXPECT_EQ(last.status(), components::track_status::TRACKING);
   EXPECT_NEAR(last.row_spacing(), 1.2, 1e-9);
   ASSERT_EQ(last.lines().size(), 4u);
   // Robot frame: the front lidar sits 0.5 m ahead of the robot centre.
@@ -136,7 +137,7 @@ TEST(RowSelectorComponent, PublishesTheFusedSelectionEveryPeriod) {
   EXPECT_EQ(last.found_count(), 4u);
   EXPECT_LE(last.lidar_silence(), 0.25);  // lines came at the start of the period
   EXPECT_EQ(last.lane_shifts(), 0);
-  EXPECT_EQ(s.got.selections.front().status(), "initialising");
+  EXPECT_EQ(s.got.selections.front().status(), components::track_status::INITIALISING);
 }
 
 TEST(RowSelectorComponent, ReindexesTheLanesAsTheRobotCrossesIntoTheNext) {
@@ -252,7 +253,7 @@ TEST(RowFsmComponent, AsksTheControllerWhileFollowingAndDrivesOnItsAnswer) {
   // Initial -> Forward needs no controller: the command comes at once.
   f.select(tracking_selection(composition::from_seconds(0.25)));
   ASSERT_EQ(f.got.wheels.size(), 1u);
-  EXPECT_EQ(f.got.states.back().state(), "Forward");
+  EXPECT_EQ(f.got.states.back().state(), components::nav_state::FORWARD);
   EXPECT_TRUE(f.got.inputs.empty());
   // Following the lane: a request with the selection's stamp, and no command until the answer.
   f.select(tracking_selection(composition::from_seconds(0.5), 0.1));
@@ -269,7 +270,7 @@ TEST(RowFsmComponent, AsksTheControllerWhileFollowingAndDrivesOnItsAnswer) {
   ASSERT_EQ(f.got.wheels.size(), 2u);
   EXPECT_DOUBLE_EQ(f.got.wheels.back().left(), 0.21);
   EXPECT_DOUBLE_EQ(f.got.wheels.back().right(), 0.17);
-  EXPECT_EQ(f.got.states.back().state(), "Forward");
+  EXPECT_EQ(f.got.states.back().state(), components::nav_state::FORWARD);
   EXPECT_EQ(f.got.states.back().selected().size(), 4u);
 }
 
@@ -312,7 +313,7 @@ TEST(RowFsmComponent, LidarSilenceFreezesTheFsmAndALongOneWaitsForTheOperator) {
   auto mode = f.rig.context("operator").publisher<engrais_msgs::msg::DriveMode>("/teleop/mode");
   double t = 0.25;
   f.period(tracking_selection(composition::from_seconds(t)));
-  ASSERT_EQ(f.got.states.back().state(), "Forward");
+  ASSERT_EQ(f.got.states.back().state(), components::nav_state::FORWARD);
   // Up to 1.5 s of silence: stopped, not stepped (no request to the controller), then driving.
   const std::size_t asked = f.got.inputs.size();
   for (double silence = 0.75; silence <= 1.5; silence += 0.25) {
@@ -320,7 +321,7 @@ TEST(RowFsmComponent, LidarSilenceFreezesTheFsmAndALongOneWaitsForTheOperator) {
     s.lidar_silence(silence);
     f.period(s);
     EXPECT_EQ(f.got.wheels.back().left(), 0.0);
-    EXPECT_EQ(f.got.states.back().state(), "Forward");
+    EXPECT_EQ(f.got.states.back().state(), components::nav_state::FORWARD);
     EXPECT_NE(f.got.states.back().reason().find("resuming when line sets return"),
               std::string::npos)
         << f.got.states.back().reason();
@@ -339,24 +340,24 @@ TEST(RowFsmComponent, LidarSilenceFreezesTheFsmAndALongOneWaitsForTheOperator) {
   for (int i = 0; i < 4; ++i) {
     f.period(tracking_selection(composition::from_seconds(t += 0.25)));
     EXPECT_EQ(f.got.wheels.back().left(), 0.0);
-    EXPECT_EQ(f.got.states.back().state(), "Forward");
+    EXPECT_EQ(f.got.states.back().state(), components::nav_state::FORWARD);
     EXPECT_NE(f.got.states.back().reason().find("waiting for the operator to resume"),
               std::string::npos)
         << f.got.states.back().reason();
   }
   // Manual mode does not resume; automatic does, and the FSM goes on in its lane.
   engrais_msgs::msg::DriveMode m;
-  m.mode(msgs::kDriveModeManual);
+  m.mode(engrais_msgs::msg::DriveMode_Constants::MANUAL);
   mode.publish(m);
   f.rig.executor.drain();
   f.period(tracking_selection(composition::from_seconds(t += 0.25)));
   EXPECT_EQ(f.got.wheels.back().left(), 0.0);
-  m.mode(msgs::kDriveModeAutomatic);
+  m.mode(engrais_msgs::msg::DriveMode_Constants::AUTOMATIC);
   mode.publish(m);
   f.rig.executor.drain();
   f.period(tracking_selection(composition::from_seconds(t += 0.25)));
   EXPECT_DOUBLE_EQ(f.got.wheels.back().left(), 0.2);
-  EXPECT_EQ(f.got.states.back().state(), "Forward");
+  EXPECT_EQ(f.got.states.back().state(), components::nav_state::FORWARD);
   EXPECT_TRUE(f.rig.log->contains("resumed by the operator"));
 }
 
@@ -379,16 +380,16 @@ TEST(RowFsmComponent, StopStatesEndOnTheWheelStatusWhenAsked) {
   f.period(tracking_selection(composition::from_seconds(t)));
   for (int i = 0; i < 3; ++i)  // every row ends 2.5 m behind: end of row
     f.period(tracking_selection(composition::from_seconds(t += 0.25), 0.0, 0, -6.0, -2.5));
-  ASSERT_EQ(f.got.states.back().state(), "LinearStop");
+  ASSERT_EQ(f.got.states.back().state(), components::nav_state::LINEAR_STOP);
   engrais_msgs::msg::WheelStatus still;
   still.speed(0.0);
-  for (int i = 0; i < 4 && f.got.states.back().state() == "LinearStop"; ++i) {
+  for (int i = 0; i < 4 && f.got.states.back().state() == components::nav_state::LINEAR_STOP; ++i) {
     f.rig.run_for(milliseconds(250));
     left.publish(still);
     right.publish(still);
     f.period(tracking_selection(composition::from_seconds(t += 0.25), 0.0, 0, -6.0, -2.5));
   }
-  EXPECT_EQ(f.got.states.back().state(), "LeftTurnBegin");
+  EXPECT_EQ(f.got.states.back().state(), components::nav_state::LEFT_TURN_BEGIN);
   EXPECT_NE(f.got.states.back().reason().find("wheels <="), std::string::npos)
       << f.got.states.back().reason();
 }
@@ -440,7 +441,7 @@ TEST(NavigationComponents, WiredByTopicsTheyDriveExactlyAsTheNavigatorFacade) {
     SCOPED_TRACE("period " + std::to_string(i));
     EXPECT_EQ(got.wheels[i].left(), expected[i].command.left);
     EXPECT_EQ(got.wheels[i].right(), expected[i].command.right);
-    EXPECT_EQ(got.states[i].state(), expected[i].nav.state);
+    EXPECT_EQ(components::nav_state_name(got.states[i].state()), expected[i].nav.state);
     states.insert(expected[i].nav.state);
   }
   EXPECT_TRUE(states.count("Forward"));

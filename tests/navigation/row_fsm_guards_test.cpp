@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "engrais/components/navigation_conversions.hpp"
+#include "engrais/msgs/diagnostic_msgs.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "support/component_rig.hpp"
 #include "test_helpers.hpp"
 
@@ -121,31 +123,32 @@ TEST(RowFsmGuards, ManualModePausesAutomaticRestartsAndLeavesEnd) {
   f.period();
   EXPECT_EQ(f.left(), 0.0);
   EXPECT_EQ(f.reason(), "manual mode");
-  set(msgs::kDriveModeAutomatic);
+  set(engrais_msgs::msg::DriveMode_Constants::AUTOMATIC);
   f.period();
   f.period();
-  EXPECT_EQ(f.states.back().state(), "Forward");
+  EXPECT_EQ(f.states.back().state(), components::nav_state::FORWARD);
   EXPECT_GT(f.left(), 0.1);
   // The rows end behind the robot: the one lane is done, the FSM stops and ends.
-  for (int i = 0; i < 12 && f.states.back().state() != "End"; ++i) f.period(-6.0, -2.5);
-  ASSERT_EQ(f.states.back().state(), "End");
+  for (int i = 0; i < 12 && f.states.back().state() != components::nav_state::END; ++i)
+    f.period(-6.0, -2.5);
+  ASSERT_EQ(f.states.back().state(), components::nav_state::END);
   f.period();
   EXPECT_EQ(f.left(), 0.0);
   // The operator's automatic command starts a new mission from Initial.
-  set(msgs::kDriveModeAutomatic);
+  set(engrais_msgs::msg::DriveMode_Constants::AUTOMATIC);
   EXPECT_TRUE(f.rig.log->contains("navigation re-initialised (was End)"));
   f.period();
-  EXPECT_EQ(f.states.back().state(), "Forward");
+  EXPECT_EQ(f.states.back().state(), components::nav_state::FORWARD);
   // Manual pauses; back to automatic re-initialises (Initial, then the lane again).
-  set(msgs::kDriveModeManual);
+  set(engrais_msgs::msg::DriveMode_Constants::MANUAL);
   f.period();
   EXPECT_EQ(f.left(), 0.0);
   EXPECT_EQ(f.reason(), "manual mode");
-  EXPECT_EQ(f.states.back().state(), "Forward") << "paused, not reset";
-  set(msgs::kDriveModeAutomatic);
+  EXPECT_EQ(f.states.back().state(), components::nav_state::FORWARD) << "paused, not reset";
+  set(engrais_msgs::msg::DriveMode_Constants::AUTOMATIC);
   EXPECT_TRUE(f.rig.log->contains("automatic mode: navigation re-initialised"));
   f.period();
-  EXPECT_EQ(f.states.back().state(), "Forward");
+  EXPECT_EQ(f.states.back().state(), components::nav_state::FORWARD);
   EXPECT_NE(f.reason().find("Initial -> Forward"), std::string::npos) << f.reason();
 }
 
@@ -193,7 +196,7 @@ TEST(RowFsmGuards, OneLidarLostGoesOnAtReducedSpeedWithAWarningNamingIt) {
   bool lidars_warn = false, navigation = false;
   for (const auto& s : diagnostics.back().status()) {
     if (s.name() == "fsm: lidars")
-      lidars_warn = s.level() == msgs::kDiagnosticWarn &&
+      lidars_warn = s.level() == diagnostic_msgs::msg::DiagnosticStatus_Constants::WARN &&
                     s.message().find("front lidar lost") != std::string::npos;
     navigation = navigation || s.name() == "fsm: navigation";
     EXPECT_EQ(s.hardware_id(), "fsm");

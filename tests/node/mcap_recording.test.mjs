@@ -120,8 +120,31 @@ test("every channel decodes with its schema; a scan decodes to the simulated lid
   assert.ok(hits.length > 10, `only ${hits.length} returns in the first scan`);
   const selection = decoded.get("/nav/selection");
   assert.ok(Array.isArray(selection.lines));
-  assert.equal(typeof selection.status, "string");
+  assert.equal(typeof selection.status, "number");
   const state = decoded.get("/nav/state");
-  assert.equal(typeof state.state, "string");
-  assert.ok(state.state.length > 0);
+  assert.equal(typeof state.state, "number");
+});
+
+// A state or status is an integer; the schema's constants give its name, as Foxglove shows it.
+test("the state and status values are named by their schemas' constants", async () => {
+  const indexed = await McapIndexedReader.Initialize({ readable: fileReadable(await open(file)) });
+  const names = new Map();  // topic -> (value -> constant name)
+  const seen = new Map();   // topic -> values decoded
+  const field = { "/nav/state": "state", "/nav/selection": "status" };
+  for await (const message of indexed.readMessages({ topics: Object.keys(field) })) {
+    const channel = indexed.channelsById.get(message.channelId);
+    const schema = indexed.schemasById.get(channel.schemaId);
+    if (!names.has(channel.topic)) {
+      const text = new TextDecoder().decode(schema.data);
+      const own = parseMessageDefinition(text, { ros2: true })[0].definitions;
+      names.set(channel.topic, new Map(own.filter((d) => d.isConstant).map((d) => [d.value, d.name])));
+      seen.set(channel.topic, new Set());
+    }
+    seen.get(channel.topic).add(readerFor(schema).readMessage(message.data)[field[channel.topic]]);
+  }
+  const stateNames = [...seen.get("/nav/state")].map((v) => names.get("/nav/state").get(v));
+  assert.ok(stateNames.includes("FORWARD"), `states seen: ${stateNames}`);
+  for (const name of stateNames) assert.ok(name, "a state value without a constant");
+  const statusNames = [...seen.get("/nav/selection")].map((v) => names.get("/nav/selection").get(v));
+  assert.ok(statusNames.includes("TRACKING"), `statuses seen: ${statusNames}`);
 });

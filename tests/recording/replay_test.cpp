@@ -9,6 +9,7 @@
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/recording/cdr_codec.hpp"
 #include "engrais/recording/replayer.hpp"
 #include "engrais/recording/topic_recorder.hpp"

@@ -27,7 +27,7 @@ std::string ros_type(std::string idl, const std::string& package) {
       {"double", "float64"},       {"float", "float32"},   {"boolean", "bool"},
       {"octet", "uint8"},          {"string", "string"},   {"long", "int32"},
       {"unsigned long", "uint32"}, {"long long", "int64"}, {"unsigned long long", "uint64"},
-      {"int32", "int32"},          {"uint32", "uint32"},
+      {"int32", "int32"},          {"uint32", "uint32"},   {"uint8", "uint8"},
   };
   std::string suffix;
   static const std::regex sequence(R"(sequence<\s*(.+?)\s*>)");
@@ -42,65 +42,102 @@ std::string ros_type(std::string idl, const std::string& package) {
   return package + "/" + idl + suffix;  // a type of the same module
 }
 
-// Every struct of every idl/*.idl file: "pkg/msg/Type" -> its fields.
-std::map<std::string, std::vector<Field>> idl_structs() {
-  std::map<std::string, std::vector<Field>> out;
+struct IdlFile {
+  std::map<std::string, std::vector<Field>> structs;  // "pkg/msg/Type" -> its fields
+  // "pkg/msg/Type" -> the constants of its module Type_Constants, as "uint8 NAME=value"
+  std::map<std::string, std::vector<std::string>> constants;
+};
+
+// Every struct and constant of every idl/*.idl file.
+IdlFile idl_files() {
+  IdlFile out;
   const std::regex module(R"(^\s*module\s+(\w+)\s*\{)");
+  const std::regex open_constants(R"(^\s*module\s+(\w+)_Constants\s*\{)");
+  const std::regex constant(R"(^\s*const\s+(\w+)\s+(\w+)\s*=\s*(\w+)\s*;)");
   const std::regex open_struct(R"(^\s*struct\s+(\w+)\s*\{)");
   const std::regex member(R"(^\s*(.+?)\s+(\w+)\s*;)");
   for (const auto& entry : std::filesystem::directory_iterator(ENGRAIS_SOURCE_TREE "/idl")) {
     if (entry.path().extension() != ".idl") continue;
     std::ifstream in(entry.path());
-    std::string line, package, current;
+    std::string line, package, current, constants_of;
     while (std::getline(in, line)) {
       line = line.substr(0, line.find("//"));
       std::smatch m;
       if (package.empty() && std::regex_search(line, m, module)) {
         package = m[1];
+      } else if (std::regex_search(line, m, open_constants)) {
+        constants_of = package + "/msg/" + std::string(m[1]);
+      } else if (!constants_of.empty() && std::regex_search(line, m, constant)) {
+        out.constants[constants_of].push_back(ros_type(m[1], package) + " " + std::string(m[2]) +
+                                              "=" + std::string(m[3]));
+      } else if (!constants_of.empty() && line.find("};") != std::string::npos) {
+        constants_of.clear();
       } else if (std::regex_search(line, m, open_struct)) {
         current = package + "/msg/" + std::string(m[1]);
-        out[current];
+        out.structs[current];
       } else if (!current.empty() && line.find("};") != std::string::npos) {
         current.clear();
       } else if (!current.empty() && std::regex_search(line, m, member)) {
-        out[current].push_back({ros_type(m[1], package), m[2]});
+        out.structs[current].push_back({ros_type(m[1], package), m[2]});
       }
     }
   }
   return out;
 }
 
-// The fields of the type's own section (before the first "=====" line of used types).
-std::vector<Field> definition_fields(const std::string& type_name) {
-  std::istringstream text(engrais::recording::ros2_message_definition(type_name));
+// The fields of the type's own section (before the first "=====" line of used types), and its
+// constants ("byte OK=0", "uint8 FORWARD=4"), which are no fields of the CDR layout.
+struct Definition {
   std::vector<Field> fields;
+  std::vector<std::string> constants;
+};
+
+Definition definition_of(const std::string& type_name) {
+  std::istringstream text(engrais::recording::ros2_message_definition(type_name));
+  Definition d;
   std::string line;
   while (std::getline(text, line) && line.rfind("====", 0) != 0) {
     std::istringstream words(line);
     Field f;
-    // Constants ("byte OK=0") are not fields of the CDR layout.
-    if (words >> f.type >> f.name && f.name.find('=') == std::string::npos) {
-      if (f.type == "byte") f.type = "uint8";  // ROS 2's alias of octet
-      fields.push_back(f);
+    if (!(words >> f.type >> f.name)) continue;
+    if (f.type == "byte") f.type = "uint8";  // ROS 2's alias of octet
+    if (f.name.find('=') == std::string::npos) {
+      d.fields.push_back(f);
+    } else {
+      d.constants.push_back(f.type + " " + f.name);
     }
   }
-  return fields;
+  return d;
 }
 
 TEST(Ros2Definitions, EveryIdlStructHasTheSameFieldsInItsDefinition) {
-  const auto structs = idl_structs();
+  const auto structs = idl_files().structs;
   ASSERT_GE(structs.size(), 15u) << "idl/ not parsed";
   ASSERT_TRUE(structs.count("engrais_msgs/msg/RowSelection"));
   for (const auto& [name, fields] : structs) {
     SCOPED_TRACE(name);
     ASSERT_FALSE(fields.empty());
     std::vector<Field> defined;
-    ASSERT_NO_THROW(defined = definition_fields(name));
+    ASSERT_NO_THROW(defined = definition_of(name).fields);
     ASSERT_EQ(defined.size(), fields.size());
     for (std::size_t i = 0; i < fields.size(); ++i) {
       EXPECT_EQ(defined[i].name, fields[i].name) << "field " << i;
       EXPECT_EQ(defined[i].type, fields[i].type) << fields[i].name;
     }
+  }
+}
+
+// A state, status, mode or level is an integer whose names ROS 2 tools and Foxglove read from the
+// definition's constants: those are the IDL's Type_Constants, name for name and value for value.
+TEST(Ros2Definitions, EveryIdlConstantIsInItsTypesDefinition) {
+  const auto constants = idl_files().constants;
+  ASSERT_TRUE(constants.count("engrais_msgs/msg/NavState")) << "no NavState_Constants in idl/";
+  ASSERT_TRUE(constants.count("diagnostic_msgs/msg/DiagnosticStatus"));
+  for (const auto& [name, expected] : constants) {
+    SCOPED_TRACE(name);
+    std::vector<std::string> defined;
+    ASSERT_NO_THROW(defined = definition_of(name).constants);
+    EXPECT_EQ(defined, expected);
   }
 }
 

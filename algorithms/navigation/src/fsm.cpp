@@ -46,6 +46,21 @@ const char* to_string(FsmState s) {
   return "Unknown";
 }
 
+std::optional<FsmState> fsm_state_named(std::string_view name) {
+  for (int i = 0; i <= static_cast<int>(FsmState::Lost); ++i) {
+    const auto s = static_cast<FsmState>(i);
+    if (name == to_string(s)) return s;
+  }
+  return std::nullopt;
+}
+
+std::string fsm_state_names() {
+  std::string names;
+  for (int i = 0; i <= static_cast<int>(FsmState::Lost); ++i)
+    names += (i == 0 ? "" : ", ") + std::string(to_string(static_cast<FsmState>(i)));
+  return names;
+}
+
 std::vector<int> parse_lane_pattern(std::string_view pattern) {
   std::vector<std::string_view> items;
   std::size_t start = 0;

@@ -8,18 +8,6 @@
 
 namespace engrais::navigation {
 
-const char* to_string(TrackStatus s) {
-  switch (s) {
-    case TrackStatus::Initialising:
-      return "initialising";
-    case TrackStatus::Tracking:
-      return "tracking";
-    case TrackStatus::Lost:
-      return "lost";
-  }
-  return "unknown";
-}
-
 namespace {
 
 std::unique_ptr<fl::Engine> import_fll(const std::string& text_or_path, bool is_file) {

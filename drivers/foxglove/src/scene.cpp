@@ -6,7 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engrais/msgs/messages.hpp"
+#include "engrais/components/navigation_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::foxglove {
 
@@ -132,7 +133,7 @@ std::vector<Json::Value> row_selection(const void* m, const std::string& topic, 
                                                     : color(0.5, 0.5, 0.5, 0.6);
     rows["lines"].append(row_line(slot.line(), c, 0.05));
   }
-  rows["texts"].append(text(s.status() + ", spacing " +
+  rows["texts"].append(text(components::track_status_name(s.status()) + std::string(", spacing ") +
                                 std::to_string(s.row_spacing()).substr(0, 5) + " m, " +
                                 std::to_string(s.found_count()) + " found",
                             -1.0, 0.0, color(1, 1, 1)));
@@ -162,7 +163,8 @@ std::vector<Json::Value> nav_state(const void* m, const std::string& topic,
   std::snprintf(summary, sizeof summary, "lane %u  ratio %+.2f  angle %+.1f deg", s.lane_index(),
                 s.ratio(), s.angle() * 180.0 / M_PI);
   lane["texts"].append(
-      text(s.state() + (s.reason().empty() ? "" : ": " + s.reason()), 0.0, 0.0, color(1, 1, 1)));
+      text(components::nav_state_name(s.state()) + (s.reason().empty() ? "" : ": " + s.reason()),
+           0.0, 0.0, color(1, 1, 1)));
   lane["texts"].append(text(summary, 0.0, -0.3, color(0.8, 0.8, 1.0)));
 
   Json::Value body = entity(s.header(), topic + "/robot");

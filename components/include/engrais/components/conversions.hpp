@@ -6,7 +6,7 @@
 
 #include "engrais/composition/clock.hpp"
 #include "engrais/geometry/types.hpp"
-#include "engrais/msgs/messages.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 
 namespace engrais::components {
 

@@ -11,11 +11,14 @@
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
+#include "engrais/msgs/diagnostic_msgs.hpp"
 
 namespace engrais::components {
 
+namespace diagnostic_level = diagnostic_msgs::msg::DiagnosticStatus_Constants;
+
 struct Diagnostic {
-  std::uint8_t level = msgs::kDiagnosticOk;
+  std::uint8_t level = diagnostic_level::OK;
   std::string name;  // "<component>: <what>", as ROS's aggregators group them
   std::string message;
   std::vector<std::pair<std::string, std::string>> values;
@@ -28,11 +31,11 @@ struct Diagnostic {
 
 inline const char* level_name(std::uint8_t level) {
   switch (level) {
-    case msgs::kDiagnosticOk:
+    case diagnostic_level::OK:
       return "OK";
-    case msgs::kDiagnosticWarn:
+    case diagnostic_level::WARN:
       return "WARN";
-    case msgs::kDiagnosticError:
+    case diagnostic_level::ERROR:
       return "ERROR";
     default:
       return "STALE";

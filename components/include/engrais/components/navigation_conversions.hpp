@@ -5,19 +5,13 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <string_view>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/navigation_values.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::components {
-
-inline std::optional<navigation::TrackStatus> parse_track_status(std::string_view text) {
-  using navigation::TrackStatus;
-  for (TrackStatus s : {TrackStatus::Initialising, TrackStatus::Tracking, TrackStatus::Lost})
-    if (text == navigation::to_string(s)) return s;
-  return std::nullopt;
-}
 
 // The selection's fields; the caller fills the header and the transport's own fields
 // (lane_shifts, lidar_silence).
@@ -31,7 +25,7 @@ inline engrais_msgs::msg::RowSelection to_message(const navigation::Selection& s
     m.lines().push_back(std::move(s));
   }
   m.row_spacing(sel.row_spacing);
-  m.status(navigation::to_string(sel.status));
+  m.status(to_message(sel.status));
   m.found_count(static_cast<std::uint32_t>(sel.found_count));
   m.init_samples(static_cast<std::uint32_t>(sel.init_samples));
   m.missed_cycles(static_cast<std::uint32_t>(sel.missed_cycles));
@@ -52,9 +46,9 @@ inline engrais_msgs::msg::RowSelection to_message(const navigation::Selection& s
   return m;
 }
 
-// nullopt when the status is not one of navigation::to_string(TrackStatus).
+// nullopt when the status is no navigation::TrackStatus.
 inline std::optional<navigation::Selection> to_selection(const engrais_msgs::msg::RowSelection& m) {
-  const auto status = parse_track_status(m.status());
+  const auto status = track_status_of(m.status());
   if (!status) return std::nullopt;
   navigation::Selection sel;
   sel.lines.reserve(m.lines().size());

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engrais/msgs/messages.hpp"
+#include "engrais/msgs/builtin_interfaces.hpp"
 
 namespace engrais::composition {
 

@@ -44,7 +44,12 @@ enum class FsmState {
   Lost,
 };
 
+// The state's name ("Forward"), as logs, run outputs and graph parameters (a referee's
+// end_states) write it; fsm_state_named is its inverse, nullopt for a name that is no state.
 const char* to_string(FsmState s);
+std::optional<FsmState> fsm_state_named(std::string_view name);
+// Every state's name, comma separated, for an error about a name that is none.
+std::string fsm_state_names();
 
 // A lane pattern as the Field Robot Event writes it: "S-3L-2L-2R-1R-5L-F" (start, then after
 // each row end enter the N-th lane to the left or right of the direction of travel, then

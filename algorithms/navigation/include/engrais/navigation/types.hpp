@@ -3,7 +3,9 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engrais/geometry/types.hpp"
@@ -27,7 +29,10 @@ struct WheelSpeeds {
 
 enum class TrackStatus { Initialising, Tracking, Lost };
 
+// "initialising", "tracking", "lost", as logs and the live view print them; track_status_named
+// is its inverse, nullopt for a name that is no status.
 const char* to_string(TrackStatus s);
+std::optional<TrackStatus> track_status_named(std::string_view name);
 
 // One slot of the selection. `found`: matched to a fused line this cycle. `line.predicted`:
 // computed this cycle from the row spacing and the found lines. Neither: held over from an

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "engrais/composition/component.hpp"
+#include "engrais/msgs/engrais_msgs.hpp"
+#include "engrais/msgs/sensor_msgs.hpp"
 #include "engrais/sim/simulation.hpp"
 
 namespace engrais::drivers {
