@@ -77,6 +77,8 @@ ParameterTable<navigation::RowDirectionParams> row_direction_table() {
            "directions tried from the robot's heading");
   t.number("step", &R::step, Range::above(0), "rad", "between the directions tried");
   t.number("band", &R::band, Range::above(0), "m", "width of the bands across a direction");
+  t.number("object_cell", &R::object_cell, Range::at_least(0), "m",
+           "returns in one cell of this grid count as one object (0: each return counts)");
   t.integer<std::size_t>("min_points", &R::min_points, Range::any(), "points",
                          "fewer points show no direction");
   t.number("min_contrast", &R::min_contrast, Range::at_least(0), "",

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -10,12 +11,20 @@ using engrais::geometry::PointSet;
 
 namespace {
 
+// The returns a lidar at (0.5, 0) gets from an object 4 cm wide at (x, y): one per 0.33 degree
+// step of its beam that the object spans, so about seven at a metre and two at four metres.
+void seen(double x, double y, std::mt19937& rng, PointSet& out) {
+  constexpr double kWidth = 0.04, kBeamStep = 0.0058;
+  std::normal_distribution<double> surface(0.0, 0.01);
+  const double range = std::hypot(x - 0.5, y);
+  const int returns = std::max(1, static_cast<int>(std::lround(kWidth / (range * kBeamStep))));
+  for (int k = 0; k < returns; ++k) out.push_back({x + surface(rng), y + surface(rng), 1.0});
+}
+
 // Rows `spacing` apart running at `angle` (robot frame), plants every `step` m from about 2 to
-// 4 m ahead with `jitter` of sowing scatter, each plant seen as `returns` lidar returns.
-PointSet rows_ahead(double angle, double spacing, double step, double jitter, std::mt19937& rng,
-                    int returns = 3) {
+// 4 m ahead with `jitter` of sowing scatter.
+PointSet rows_ahead(double angle, double spacing, double step, double jitter, std::mt19937& rng) {
   std::uniform_real_distribution<double> scatter(-jitter, jitter);
-  std::normal_distribution<double> noise(0.0, 0.01);
   PointSet out;
   const double c = std::cos(angle), s = std::sin(angle);
   std::uniform_real_distribution<double> phase(0.0, step);  // rows are not sown in step
@@ -23,38 +32,75 @@ PointSet rows_ahead(double angle, double spacing, double step, double jitter, st
     const double across = (row + 0.5) * spacing;
     for (double along = 2.0 + phase(rng); along <= 4.0; along += step) {
       const double a = along + scatter(rng), b = across + scatter(rng);
-      for (int k = 0; k < returns; ++k)
-        out.push_back({c * a - s * b + noise(rng), s * a + c * b + noise(rng), 1.0});
+      seen(c * a - s * b, s * a + c * b, rng, out);
     }
   }
   return out;
 }
 
+// Weeds as large as the plants (the lidar cannot tell them apart), strewn ahead of the robot.
 PointSet weeds(int n, std::mt19937& rng) {
   std::uniform_real_distribution<double> x(1.0, 4.5), y(-2.0, 2.0);
   PointSet out;
-  for (int i = 0; i < n; ++i) out.push_back({x(rng), y(rng), 1.0});
+  for (int i = 0; i < n; ++i) seen(x(rng), y(rng), rng, out);
   return out;
 }
 
-TEST(RowDirection, FindsSparseScatteredRowsAmongWeeds) {
-  // Rows 0.94 m apart, a plant every 0.58 m with 7 cm of scatter (a field where the lines
-  // findlines returns from 2.6 m before the rows are as often across them), 30 weeds: about
-  // as many weeds as plants in view.
+struct Tally {
   int found = 0, wrong = 0;
+};
+
+// Sparse rows at -0.3, 0 and 0.2 rad among `weed_count` weeds, 20 draws of each.
+Tally sparse_rows_among_weeds(int weed_count, const nav::RowDirectionParams& p = {}) {
+  Tally t;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     std::mt19937 rng(seed);
     for (double angle : {-0.3, 0.0, 0.2}) {
       auto points = rows_ahead(angle, 0.94, 0.58, 0.07, rng);
-      const auto w = weeds(30, rng);
+      const auto w = weeds(weed_count, rng);
       points.insert(points.end(), w.begin(), w.end());
-      const auto d = nav::row_direction(points);
-      if (d && std::abs(*d - angle) < 0.06) ++found;
-      if (d && !(std::abs(*d - angle) < 0.06)) ++wrong;
+      const auto d = nav::row_direction(points, p);
+      if (d && std::abs(*d - angle) < 0.06) ++t.found;
+      if (d && !(std::abs(*d - angle) < 0.06)) ++t.wrong;
     }
   }
-  EXPECT_GE(found, 54);  // of 60
-  EXPECT_LE(wrong, 4);
+  return t;
+}
+
+TEST(RowDirection, FindsSparseScatteredRowsAmongWeeds) {
+  // Rows 0.94 m apart, a plant every 0.58 m with 7 cm of scatter (a field where the lines
+  // findlines returns from 2.6 m before the rows are as often across them), about as many
+  // weeds as plants in view. Counting lidar returns rather than objects finds 23 and is wrong 8
+  // times: the nearest objects decide.
+  const Tally many = sparse_rows_among_weeds(14);
+  EXPECT_GE(many.found, 30);  // of 60
+  EXPECT_LE(many.wrong, 10);
+  // Half as many weeds as plants.
+  const Tally few = sparse_rows_among_weeds(7);
+  EXPECT_GE(few.found, 40);
+  EXPECT_LE(few.wrong, 12);
+}
+
+TEST(RowDirection, ANearWeedLineDoesNotOutweighTheRowsFurtherOn) {
+  // A lidar returns an object as more points the nearer it is: three weeds in a line across
+  // the rows, 1-2.4 m ahead, return as many points as a dozen plants further on. Counting
+  // returns finds the rows 7 times of 20 and the weeds' line 11 times.
+  int found = 0, wrong = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937 rng(seed);
+    const double angle = -0.3;
+    auto points = rows_ahead(angle, 1.45, 0.7, 0.05, rng);
+    seen(1.0, 0.4, rng, points);
+    seen(1.6, 0.64, rng, points);
+    seen(2.4, 0.96, rng, points);
+    const auto w = weeds(6, rng);
+    points.insert(points.end(), w.begin(), w.end());
+    const auto d = nav::row_direction(points);
+    if (d && std::abs(*d - angle) < 0.06) ++found;
+    if (d && !(std::abs(*d - angle) < 0.06)) ++wrong;
+  }
+  EXPECT_GE(found, 12);  // of 20
+  EXPECT_LE(wrong, 7);
 }
 
 TEST(RowDirection, WeedsAloneShowNoRows) {

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace engrais::navigation {
@@ -27,13 +29,37 @@ double concentration(const geometry::PointSet& points, double angle, double band
   return total;
 }
 
+// One point per occupied cell of a `cell` grid, at the mean of the returns in it. A lidar
+// returns a plant a metre away as about four times as many points as one four metres away, so
+// counting returns lets a weed beside the robot outweigh a row of plants further on: the
+// profile has to count objects.
+geometry::PointSet one_point_per_object(const geometry::PointSet& points, double cell) {
+  std::map<std::pair<long, long>, std::pair<geometry::Point2, double>> cells;
+  for (const auto& q : points) {
+    auto& [sum, n] = cells[{static_cast<long>(std::floor(q.x / cell)),
+                            static_cast<long>(std::floor(q.y / cell))}];
+    sum.x += q.x, sum.y += q.y, n += 1.0;
+  }
+  geometry::PointSet out;
+  out.reserve(cells.size());
+  for (const auto& [key, value] : cells) {
+    geometry::Point2 m = value.first;
+    m.x /= value.second, m.y /= value.second;
+    out.push_back(m);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::optional<double> row_direction(const geometry::PointSet& points, const RowDirectionParams& p) {
-  geometry::PointSet usable;
+  geometry::PointSet finite;
   for (const auto& q : points)
-    if (std::isfinite(q.x) && std::isfinite(q.y)) usable.push_back(q);
-  if (usable.size() < p.min_points || !(p.step > 0.0) || !(p.band > 0.0)) return std::nullopt;
+    if (std::isfinite(q.x) && std::isfinite(q.y)) finite.push_back(q);
+  if (!(p.step > 0.0) || !(p.band > 0.0) || !(p.object_cell >= 0.0)) return std::nullopt;
+  const geometry::PointSet usable =
+      p.object_cell > 0.0 ? one_point_per_object(finite, p.object_cell) : finite;
+  if (usable.size() < p.min_points) return std::nullopt;
   const int n = static_cast<int>(std::floor(p.max_angle / p.step));
   std::vector<double> scores;
   double best = -1.0;

@@ -5,7 +5,8 @@
 // across any other direction they smear out; weeds smear out across every direction. So the
 // direction whose projection is most concentrated (the sum of squared band counts) is the
 // rows', a projection profile as crop-row detectors use on camera images. The robot uses it to
-// face along the rows before it creeps toward them.
+// face along the rows before it creeps toward them. The bands count objects, not lidar returns:
+// a plant a metre away returns four times as many points as one four metres away.
 #pragma once
 
 #include <optional>
@@ -21,7 +22,10 @@ struct RowDirectionParams {
   double step = 0.01;       // rad
   // Width of the bands across the direction: about a row's sowing scatter.
   double band = 0.1;  // m
-  // At least this many points, and the best direction's concentration at least min_contrast
+  // The returns in one cell of this grid count as one object (0: every return counts): about a
+  // stem's width, so that two plants rarely share a cell.
+  double object_cell = 0.05;  // m
+  // At least this many objects, and the best direction's concentration at least min_contrast
   // times the median over the directions tried (weeds alone stay below 1.35, sparse rows among
   // as many weeds reach 1.4 and more): otherwise nothing in view runs in rows.
   std::size_t min_points = 12;
