@@ -88,6 +88,32 @@ TEST(Navigator, ShiftsTheTargetAwayFromPlantsNearTheWheelPath) {
   EXPECT_NEAR(*out.nav.ratio, 0.0, 1e-6);
 }
 
+TEST(Navigator, KeepsClearOfAPlantUntilTheWheelIsBesideIt) {
+  // The wheels are on the robot's axle: a plant 0.3 m ahead is the one they reach next, and the
+  // target must still stand away from it (a window that starts further ahead lets the target
+  // return to the centre just as the wheel passes the plant).
+  auto wanting = params();
+  wanting.clearance.margin = 0.15;
+  const auto ratio_with = [&](double near) {
+    auto p = wanting;
+    p.clearance.near = near;
+    nav::Navigator n(p);
+    nav::NavOutput out;
+    double t = 0;
+    // A left-row plant 0.14 m into the lane 0.3 m ahead of the axle (lidar frame: x - 0.5).
+    const engrais::geometry::PointSet plants{{-0.2, 0.46}};
+    for (int i = 0; i < 30; ++i) {
+      n.add_lines(nav::LidarId::Front, t, front_rows_impl(),
+                  i >= 12 ? plants : engrais::geometry::PointSet{});
+      out = n.step(t += 0.25);
+    }
+    EXPECT_EQ(out.nav.state, "Forward");
+    return out.nav.ratio.value_or(NAN);
+  };
+  EXPECT_LT(ratio_with(params().clearance.near), 0.595 / 0.605 - 1.0);
+  EXPECT_NEAR(ratio_with(0.5), 0.0, 1e-3);
+}
+
 TEST(Navigator, InANarrowLaneAPlantBeyondTheRowBandStillCountsNearAWheel) {
   // Rows 1.0 m apart: a centred wheel's outer edge (0.35 m) is 0.15 m from each row, and the
   // band that counts as a row is 0.125 m. A left-row plant 0.16 m into the lane, 0.01 m from

@@ -84,7 +84,7 @@ components:
       ratio_gain: 1.5
       lane_filter: {enabled: true, offset_gain: 0.35, angle_gain: 0.35, offset_gate: 0.08,
                     angle_gate: 0.12, max_rejects: 4}
-      clearance: {enabled: true, near: 0.5, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
+      clearance: {enabled: true, near: 0.0, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
                   max_shift: 0.03, gain: 0.3}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3}
     remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,

@@ -15,14 +15,17 @@ namespace engrais::navigation {
 
 // Lane following keeps the wheels clear of the actual plants, not only of the fitted rows:
 // the innermost plants of the two lane rows seen between `near` and `far` m ahead (in the
-// direction of travel; the wheels reach them a few seconds later) must stay `margin` beyond the
-// wheels' outer edges (wheel_outer from the robot centre). When the lane centre leaves less,
-// the target moves away from the offending plants (between both sides' limits, or midway when
-// both are violated), by at most max_shift. Rows scattered by +-0.10 m (engrais2) leave the
-// wheels 0.05 m in the worst case; on wide lanes (engrais1, engrais3) nothing moves.
+// direction of travel) must stay `margin` beyond the wheels' outer edges (wheel_outer from the
+// robot centre). When the lane centre leaves less, the target moves away from the offending plants
+// (between both sides' limits, or midway when both are violated), by at most max_shift. Rows
+// scattered by +-0.10 m (engrais2) leave the wheels 0.05 m in the worst case; on wide lanes
+// (engrais1, engrais3) nothing moves.
 struct ClearanceParams {
   bool enabled = true;
-  double near = 0.5;  // m ahead of the robot centre
+  // From the axle, where the wheels are: a plant counts until a wheel is beside it. (A window
+  // from 0.5 m let the target return to the centre in the seconds the wheel took to reach the
+  // plant, and engrais2's plants 0.1 m inside their row were grazed.)
+  double near = 0.0;  // m ahead of the robot centre
   double far = 1.8;   // m
   double band = 0.2;  // m, half-width around a lane row that counts as that row
   // A plant counts as its side's however far it stands inside the row, as long as it is at most
