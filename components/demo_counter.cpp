@@ -1,21 +1,47 @@
 // Publishes `count` counted messages, one every `period` seconds: the demo graph's source.
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 
 namespace engrais::components {
 
 using composition::Context;
 
+namespace {
+
+struct DemoCounterSettings {
+  std::uint64_t count = 100;
+  double period = 0.01;
+};
+
+const composition::ParameterTable<DemoCounterSettings>& counter_table() {
+  static const composition::ParameterTable<DemoCounterSettings> t = [] {
+    using S = DemoCounterSettings;
+    composition::ParameterTable<S> t;
+    t.integer<std::uint64_t>("count", &S::count, composition::Range::any(), "messages",
+                             "messages to publish, numbered from 1");
+    t.seconds_number("period", &S::period, 1e9, "one message this often");
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
+
 class DemoCounter final : public composition::Component {
  public:
   explicit DemoCounter(Context& context)
+      : DemoCounter(context, counter_table().read(context.parameters())) {}
+
+ private:
+  DemoCounter(Context& context, const DemoCounterSettings& settings)
       : context_(context),
-        count_(context.parameters().get<std::uint64_t>("count", 100)),
-        period_(context.parameters().get_seconds("period", 0.01)),
+        count_(settings.count),
+        period_(settings.period),
         publisher_(context.publisher<engrais_msgs::msg::Count>("count")) {
     timer_ = context.timer(composition::from_seconds(period_), [this] { tick(); });
   }
 
- private:
   void tick() {
     if (sent_ >= count_) {
       context_.cancel_timer(timer_);
@@ -41,3 +67,4 @@ class DemoCounter final : public composition::Component {
 
 ENGRAIS_REGISTER_COMPONENT(engrais::components::DemoCounter, "engrais::DemoCounter",
                            "demo: publishes counted messages (count, period)")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::DemoCounter", engrais::components::counter_table)

@@ -9,22 +9,44 @@
 #include <sstream>
 
 #include "engrais/components/diagnostics.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 
 namespace engrais::components {
+
+namespace {
+
+struct StatusMonitorSettings {
+  double period = 1.0;
+  double stale_after = 3.0;
+  bool to_stdout = true;
+};
+
+const composition::ParameterTable<StatusMonitorSettings>& status_monitor_table() {
+  static const composition::ParameterTable<StatusMonitorSettings> t = [] {
+    using S = StatusMonitorSettings;
+    using composition::Range;
+    composition::ParameterTable<S> t;
+    t.number("period", &S::period, Range::open(0, 3600), "s", "the table is printed this often");
+    t.number("stale_after", &S::stale_after, Range::open(0, 3600), "s",
+             "a status not renewed for this long reads STALE");
+    t.choice<bool>("output", &S::to_stdout, {{"stdout", true}, {"log", false}},
+                   "where the table goes: standard output, or the log (info)");
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
 
 class StatusMonitorComponent final : public composition::Component {
  public:
   explicit StatusMonitorComponent(composition::Context& context) : context_(context) {
-    const composition::Parameters& p = context.parameters();
-    const double period = p.get<double>("period", 1.0);
-    p.check(period > 0 && period < 3600, "period", "must be in (0, 3600) seconds");
-    stale_after_ = p.get<double>("stale_after", 3.0);
-    p.check(stale_after_ > 0 && stale_after_ < 3600, "stale_after", "must be in (0, 3600) seconds");
-    const std::string output = p.get<std::string>("output", "stdout");
-    p.check(output == "stdout" || output == "log", "output",
-            "must be stdout or log, got '" + output + "'");
-    to_stdout_ = output == "stdout";
+    const StatusMonitorSettings settings = status_monitor_table().read(context.parameters());
+    const double period = settings.period;
+    stale_after_ = settings.stale_after;
+    to_stdout_ = settings.to_stdout;
     context.subscribe<diagnostic_msgs::msg::DiagnosticArray>(
         "diagnostics",
         [this](const std::shared_ptr<const diagnostic_msgs::msg::DiagnosticArray>& m) {
@@ -84,3 +106,5 @@ class StatusMonitorComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::components::StatusMonitorComponent, "engrais::StatusMonitor",
                            "diagnostics -> a table of the graph's health every period (period, "
                            "stale_after, output: stdout or log)")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::StatusMonitor",
+                                 engrais::components::status_monitor_table)

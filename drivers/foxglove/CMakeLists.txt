@@ -12,6 +12,7 @@ target_link_libraries(engrais_foxglove PUBLIC JsonCpp::JsonCpp engrais::msgs
 
 add_library(engrais_driver_foxglove OBJECT foxglove_bridge_component.cpp)
 target_link_libraries(engrais_driver_foxglove PUBLIC engrais::composition engrais::recording
+                      engrais_components_support
                       engrais::foxglove PRIVATE engrais_warnings)
 target_link_libraries(engrais_drivers INTERFACE engrais_driver_foxglove
                       $<TARGET_OBJECTS:engrais_driver_foxglove>)

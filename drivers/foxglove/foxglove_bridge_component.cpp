@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <memory>
 
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/robot_values.hpp"
 #include "engrais/foxglove/scene.hpp"
 #include "engrais/foxglove/server.hpp"
@@ -24,29 +26,69 @@ std::uint64_t nanoseconds(composition::Time t) {
   return static_cast<std::uint64_t>(std::max<std::int64_t>(0, t.count()));
 }
 
+struct FoxgloveBridgeSettings {
+  foxglove::ServerOptions server;
+  double max_queued_mb = 8.0;
+  std::vector<std::string> topics;
+  bool scene = true;
+  double time_period = 0.05;
+  foxglove::RobotShape robot;
+};
+
+composition::ParameterTable<foxglove::RobotShape> robot_shape_table() {
+  using R = foxglove::RobotShape;
+  using composition::Range;
+  composition::ParameterTable<R> t;
+  t.number("length", &R::length, Range::above(0), "m", "the body's length");
+  t.number("width", &R::width, Range::above(0), "m", "the body's width");
+  t.number("track", &R::track, Range::above(0), "m", "wheel centre to wheel centre");
+  t.number("wheel_radius", &R::wheel_radius, Range::above(0), "m", "the wheels' radius");
+  t.number("wheel_width", &R::wheel_width, Range::above(0), "m", "the wheels' width");
+  return t;
+}
+
+const composition::ParameterTable<FoxgloveBridgeSettings>& foxglove_table() {
+  static const composition::ParameterTable<FoxgloveBridgeSettings> t = [] {
+    using S = FoxgloveBridgeSettings;
+    using composition::Range;
+    composition::ParameterTable<S> t;
+    t.text(
+        "address", [](S& s) -> std::string& { return s.server.address; },
+        "the address the server listens on (0.0.0.0: every interface)");
+    t.integer<std::uint16_t>(
+        "port", [](S& s) -> std::uint16_t& { return s.server.port; }, Range::closed(0, 65535), "",
+        "its TCP port (0: any free port)");
+    t.text(
+        "name", [](S& s) -> std::string& { return s.server.name; },
+        "the server's name that clients show");
+    t.number("max_queued_mb", &S::max_queued_mb, Range::above(0), "MB",
+             "a client this far behind loses message data until its queue drains");
+    t.integer<std::size_t>(
+        "max_client_frame", [](S& s) -> std::size_t& { return s.server.max_client_frame; },
+        Range::at_least(1), "bytes", "a larger frame from a client ends its connection");
+    t.texts("topics", &S::topics, "the topics served (none: every typed topic of the graph)");
+    t.flag("scene", &S::scene, "serve the scene channel /foxglove/scene too");
+    t.number("time_period", &S::time_period, Range::above(0), "s",
+             "the graph's time is broadcast this often");
+    t.block<foxglove::RobotShape>("robot", &S::robot, robot_shape_table(),
+                                  "the robot drawn in the scene");
+    return t;
+  }();
+  return t;
+}
+
 }  // namespace
 
 class FoxgloveBridge final : public composition::Component {
  public:
   explicit FoxgloveBridge(Context& context) : context_(context) {
-    const auto& p = context.parameters();
-    options_.address = p.get<std::string>("address", options_.address);
-    const int port = p.get<int>("port", options_.port);
-    p.check(port >= 0 && port <= 65535, "port", "must be 0..65535 (0: any free port)");
-    options_.port = static_cast<std::uint16_t>(port);
-    const double queue_mb = p.get<double>("max_queued_mb", 8.0);
-    p.check(queue_mb > 0, "max_queued_mb", "must be positive");
-    options_.max_queued_bytes = static_cast<std::size_t>(queue_mb * 1e6);
-    topics_ = p.get<std::vector<std::string>>("topics", {});
-    scene_ = p.get<bool>("scene", true);
-    const double time_period = p.get<double>("time_period", 0.05);
-    p.check(time_period > 0, "time_period", "must be positive (s)");
-    time_period_ = composition::from_seconds(time_period);
-    const auto r = p.child("robot");
-    robot_.length = r.get<double>("length", robot_.length);
-    robot_.width = r.get<double>("width", robot_.width);
-    robot_.track = r.get<double>("track", robot_.track);
-    robot_.wheel_radius = r.get<double>("wheel_radius", robot_.wheel_radius);
+    const FoxgloveBridgeSettings settings = foxglove_table().read(context.parameters());
+    options_ = settings.server;
+    options_.max_queued_bytes = static_cast<std::size_t>(settings.max_queued_mb * 1e6);
+    topics_ = settings.topics;
+    scene_ = settings.scene;
+    time_period_ = composition::from_seconds(settings.time_period);
+    robot_ = settings.robot;
   }
 
   void start() override {
@@ -126,6 +168,7 @@ class FoxgloveBridge final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::FoxgloveBridge, "engrais::FoxgloveBridge",
                            "Foxglove WebSocket live view of the graph's topics and scene "
                            "(port 8765 on 127.0.0.1 by default)");
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::FoxgloveBridge", engrais::drivers::foxglove_table)
 // The robot drawn in the scene is the graph's.
 ENGRAIS_REGISTER_ROBOT_VALUES("engrais::FoxgloveBridge",
                               std::vector<engrais::composition::RobotValue>{

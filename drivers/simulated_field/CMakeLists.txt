@@ -1,4 +1,5 @@
 add_library(engrais_driver_simulated_field OBJECT simulated_field_component.cpp
+            simulated_field_parameters.cpp
             simulated_field_robot_values.cpp sim_referee_component.cpp
             scripted_drive_component.cpp)
 target_include_directories(engrais_driver_simulated_field PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

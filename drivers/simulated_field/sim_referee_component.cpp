@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/referee.hpp"
 #include "engrais/sim/run_outputs.hpp"
@@ -32,6 +34,65 @@ namespace {
 
 using composition::Context;
 using composition::Parameters;
+
+struct SimRefereeSettings {
+  double trajectory_rate = 20.0;
+  bool keep_history = true;
+  std::string output_dir;
+  int lanes = 0;
+  std::vector<std::size_t> lanes_required;
+  std::string label;
+  std::vector<std::string> end_states{"End", "Lost"};
+  double linger = 1.0;
+  std::vector<std::string> timing_topics;
+};
+
+const composition::ParameterTable<SimRefereeSettings>& referee_table() {
+  static const composition::ParameterTable<SimRefereeSettings> t = [] {
+    using S = SimRefereeSettings;
+    using composition::Range;
+    composition::ParameterTable<S> t;
+    t.number("trajectory_rate", &S::trajectory_rate, Range::above(0), "Hz",
+             "trajectory samples (trajectory.csv, the drawn path) this often");
+    t.flag("keep_history", &S::keep_history,
+           "keep the trajectory and every findlines call in memory (false: memory stays fixed "
+           "over a long run; the findlines percentiles then come from 1 % bins)");
+    t.text("output_dir", &S::output_dir,
+           "the run's files go here: trajectory.csv, summary.json, field.csv, trajectory.svg "
+           "(none: no files)");
+    // A run asked to drive fewer lanes than the field has succeeds on those lanes.
+    t.integer<int>("lanes", &S::lanes, Range::at_least(0), "lanes",
+                   "the run succeeds on this many lanes from the start lane (0: every lane of "
+                   "the field)");
+    // A lane pattern visits lanes in its own order.
+    t.custom(
+        "lanes_required",
+        [](const Parameters& p, S& s) {
+          for (const double lane : p.get<std::vector<double>>("lanes_required", {})) {
+            p.check(lane >= 0 && lane < 1000 && lane == std::floor(lane), "lanes_required",
+                    "must hold whole lane indices of the field, from 0");
+            s.lanes_required.push_back(static_cast<std::size_t>(lane));
+          }
+        },
+        {"lanes_required", "list of lane indices", "[]", "[0, 1000)", "",
+         "the run succeeds when each of these lanes of the field (0: the start lane) was driven "
+         "end to end"},
+        [](const S& s) {
+          std::string list;
+          for (const std::size_t lane : s.lanes_required)
+            list += (list.empty() ? "" : ", ") + std::to_string(lane);
+          return "[" + list + "]";
+        });
+    t.text("label", &S::label, "the run's label in summary.json and the drawing's title");
+    t.texts("end_states", &S::end_states, "navigation states that end the run");
+    t.number("linger", &S::linger, Range::at_least(0), "s",
+             "the run ends this long after an end state");
+    t.texts("timing_topics", &S::timing_topics,
+            "line set topics whose findlines timings the summary gives");
+    return t;
+  }();
+  return t;
+}
 
 class SimRefereeComponent final : public composition::Component {
  public:
@@ -78,26 +139,15 @@ class SimRefereeComponent final : public composition::Component {
 
 SimRefereeComponent::SimRefereeComponent(Context& context)
     : context_(context), record_(context.service<sim::RunRecord>()) {
-  const Parameters& p = context.parameters();
-  trajectory_rate_ = p.get<double>("trajectory_rate", trajectory_rate_);
-  p.check(trajectory_rate_ > 0 && std::isfinite(trajectory_rate_), "trajectory_rate",
-          "must be positive (Hz)");
-  keep_history_ = p.get<bool>("keep_history", true);
-  output_dir_ = p.get<std::string>("output_dir", "");
-  // A run asked to drive fewer lanes than the field has succeeds on those lanes.
-  lanes_ = p.get<int>("lanes", 0);
-  p.check(lanes_ >= 0, "lanes", "must be >= 0 (0: every lane of the field)");
-  // A lane pattern visits lanes in its own order: the run succeeds when each of these (lane
-  // indices of the field, 0 = the start lane) was driven end to end.
-  for (const double lane : p.get<std::vector<double>>("lanes_required", {})) {
-    p.check(lane >= 0 && lane < 1000 && lane == std::floor(lane), "lanes_required",
-            "must hold whole lane indices of the field, from 0");
-    lanes_required_.push_back(static_cast<std::size_t>(lane));
-  }
-  label_ = p.get<std::string>("label", "");
-  end_states_ = p.get<std::vector<std::string>>("end_states", {"End", "Lost"});
-  linger_ = p.get<double>("linger", 1.0);
-  p.check(linger_ >= 0, "linger", "must be >= 0 seconds");
+  const SimRefereeSettings settings = referee_table().read(context.parameters());
+  trajectory_rate_ = settings.trajectory_rate;
+  keep_history_ = settings.keep_history;
+  output_dir_ = settings.output_dir;
+  lanes_ = settings.lanes;
+  lanes_required_ = settings.lanes_required;
+  label_ = settings.label;
+  end_states_ = settings.end_states;
+  linger_ = settings.linger;
 
   context.subscribe<engrais_msgs::msg::SimWorld>(
       "world",
@@ -105,7 +155,7 @@ SimRefereeComponent::SimRefereeComponent(Context& context)
   context.subscribe<engrais_msgs::msg::TruePose>(
       "true_pose",
       [this](const std::shared_ptr<const engrais_msgs::msg::TruePose>& m) { on_true_pose(*m); });
-  for (const auto& topic : p.get<std::vector<std::string>>("timing_topics", {})) {
+  for (const auto& topic : settings.timing_topics) {
     context.subscribe<engrais_msgs::msg::LineSet>(
         topic,
         [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) { on_line_set(*m); });
@@ -288,3 +338,4 @@ ENGRAIS_REGISTER_COMPONENT(
     engrais::drivers::SimRefereeComponent, "engrais::SimReferee",
     "the simulation's referee: scores the simulated field's true poses, ends the run when "
     "navigation ends and writes the run's files (output_dir, label, lanes, end_states)")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::SimReferee", engrais::drivers::referee_table)

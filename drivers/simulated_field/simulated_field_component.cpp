@@ -5,8 +5,8 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/data_path.hpp"
-#include "engrais/sim/profile.hpp"
 #include "engrais/sim/run_record.hpp"
+#include "simulated_field_parameters.hpp"
 
 namespace engrais::drivers {
 
@@ -14,46 +14,6 @@ using composition::Context;
 using composition::Parameters;
 
 namespace {
-
-sim::LidarParams read_lidar(const Parameters& p, sim::LidarParams l) {
-  l.frame_id = p.get<std::string>("frame_id", l.frame_id);
-  l.mount.x = p.get<double>("x", l.mount.x);
-  l.mount.y = p.get<double>("y", l.mount.y);
-  l.mount.yaw = p.get<double>("yaw", l.mount.yaw);
-  l.angle_min = p.get<double>("angle_min", l.angle_min);
-  l.angle_max = p.get<double>("angle_max", l.angle_max);
-  l.beam_count = p.get<int>("beams", l.beam_count);
-  l.range_min = p.get<double>("range_min", l.range_min);
-  l.range_max = p.get<double>("range_max", l.range_max);
-  l.rate_hz = p.get<double>("rate", l.rate_hz);
-  l.noise_sigma = p.get<double>("noise_sigma", l.noise_sigma);
-  l.dropout_probability = p.get<double>("dropout_probability", l.dropout_probability);
-  return l;
-}
-
-sim::RobotParams read_robot(const Parameters& p, sim::RobotParams r) {
-  r.wheel_radius = p.get<double>("wheel_radius", r.wheel_radius);
-  r.wheel_width = p.get<double>("wheel_width", r.wheel_width);
-  r.track = p.get<double>("track", r.track);
-  r.body_length = p.get<double>("body_length", r.body_length);
-  r.body_width = p.get<double>("body_width", r.body_width);
-  r.max_wheel_accel = p.get<double>("max_wheel_accel", r.max_wheel_accel);
-  r.time_constant = p.get<double>("time_constant", r.time_constant);
-  r.max_wheel_speed = p.get<double>("max_wheel_speed", r.max_wheel_speed);
-  r.slip_mean = p.get<double>("slip_mean", r.slip_mean);
-  r.slip_sigma = p.get<double>("slip_sigma", r.slip_sigma);
-  r.slip_correlation_time = p.get<double>("slip_correlation_time", r.slip_correlation_time);
-  r.command_resolution = p.get<double>("command_resolution", r.command_resolution);
-  r.command_noise_sigma = p.get<double>("command_noise_sigma", r.command_noise_sigma);
-  r.odometry_resolution = p.get<double>("odometry_resolution", r.odometry_resolution);
-  return r;
-}
-
-sim::MountError read_mount_error(const Parameters& p, sim::MountError e) {
-  e.offset = p.get<double>("offset", e.offset);
-  e.yaw = p.get<double>("yaw", e.yaw);
-  return e;
-}
 
 // The fields the Ez-Wheel bridge fills, from the simulated wheel.
 engrais_msgs::msg::WheelStatus wheel_status(composition::Time now, const std::string& wheel,
@@ -85,40 +45,22 @@ std::string parameter_at_fault(const std::string& message) {
 
 SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(context) {
   const Parameters& p = context.parameters();
-  const auto field_name = p.require<std::string>("field");
-  const auto fields_dir =
-      p.get<std::string>("fields_dir", composition::data_path("launch_cfg/fields").string());
+  const SimulatedFieldSettings settings = simulated_field_table().read(p);
+  const std::string& field_name = settings.field;
+  const std::string fields_dir = settings.fields_dir.empty()
+                                     ? composition::data_path("launch_cfg/fields").string()
+                                     : settings.fields_dir;
   sim::Field field;
   try {
     field = sim::load_field(field_name, fields_dir);
   } catch (const std::exception& e) {
     p.fail("field", e.what());
   }
-  sim::SimulationParams params;
-  params.physics_rate_hz = p.get<double>("physics_rate", params.physics_rate_hz);
-  params.wheel_status_rate_hz = p.get<double>("wheel_status_rate", params.wheel_status_rate_hz);
-  params.seed = p.get<std::uint64_t>("seed", context.seed());
-  const Parameters start = p.child("start");
-  params.start = {start.get<double>("x", 0.0), start.get<double>("y", 0.0),
-                  start.get<double>("yaw", 0.0)};
-  // The profile sets the world's imperfections; the graph's own values then override them one
-  // by one.
-  const auto profile = p.get<std::string>("profile", "realistic");
-  try {
-    sim::apply_profile(profile, params);
-  } catch (const std::invalid_argument& e) {
-    p.fail("profile", e.what());
-  }
-  params.robot = read_robot(p.child("robot"), params.robot);
-  params.mount_error = read_mount_error(p.child("mount_error"), params.mount_error);
-  const Parameters lidars = p.child("lidars");
-  params.lidars = {read_lidar(lidars.child("front"), params.lidars.at(0)),
-                   read_lidar(lidars.child("back"), params.lidars.at(1))};
-  command_timeout_ = p.get<double>("command_timeout", 0.0);
-  p.check(command_timeout_ >= 0 && std::isfinite(command_timeout_), "command_timeout",
-          "must be >= 0 seconds (0: the wheels keep the last command)");
-  const double truth_rate = p.get<double>("truth_rate", 50.0);
-  p.check(truth_rate > 0, "truth_rate", "must be positive (Hz)");
+  sim::SimulationParams params = settings.simulation;
+  params.seed = settings.seed.value_or(context.seed());
+  const std::string& profile = settings.profile;
+  command_timeout_ = settings.command_timeout;
+  const double truth_rate = settings.truth_rate;
   try {
     simulation_ = std::make_unique<sim::Simulation>(std::move(field), params);
   } catch (const std::invalid_argument& e) {

@@ -4,27 +4,60 @@
 #include <array>
 #include <memory>
 
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/teleop/devices.hpp"
 #include "teleop_outputs.hpp"
 
 namespace engrais::drivers {
 
 using composition::Context;
-using composition::Parameters;
 
 namespace {
 
-teleop::KeyboardMapping read_mapping(const Parameters& p) {
-  teleop::KeyboardMapping m;
-  m.linear = p.get<double>("linear_speed", m.linear);
-  m.angular = p.get<double>("angular_speed", m.angular);
-  m.hold = std::chrono::milliseconds(static_cast<int>(1000 * p.get_seconds("hold", 0.6, 5.0)));
-  try {
-    m.validate();
-  } catch (const std::invalid_argument& e) {
-    p.fail("linear_speed", e.what());
-  }
-  return m;
+using composition::ParameterTable;
+using composition::Range;
+
+struct KeyboardTeleopSettings {
+  teleop::KeyboardMapping mapping;
+  teleop::Mode initial_mode = teleop::Mode::kManual;
+  TeleopOutputSettings outputs;
+  std::string tty;  // empty: the process's terminal
+  double poll_period = 0.01;
+  double publish_period = 0.05;
+  double heartbeat_period = 0.02;
+};
+
+const ParameterTable<KeyboardTeleopSettings>& keyboard_table() {
+  static const ParameterTable<KeyboardTeleopSettings> t = [] {
+    using S = KeyboardTeleopSettings;
+    ParameterTable<S> t;
+    t.number(
+        "linear_speed", [](S& s) -> double& { return s.mapping.linear; }, Range::above(0), "m/s",
+        "while an up/down arrow is held");
+    t.number(
+        "angular_speed", [](S& s) -> double& { return s.mapping.angular; }, Range::above(0),
+        "rad/s", "while a left/right arrow is held");
+    // Terminals send no key release: the hold outlasts the key repeat's delay.
+    t.seconds<std::chrono::milliseconds>(
+        "hold", [](S& s) -> std::chrono::milliseconds& { return s.mapping.hold; }, 5.0,
+        "motion stops when the key repeat stops for this long");
+    t.validator([](const S& s) { s.mapping.validate(); }, "linear_speed");
+    add_initial_mode(t, &S::initial_mode);
+    t.include(&S::outputs, teleop_outputs_table());
+    t.custom(
+        "tty",
+        [](const composition::Parameters& p, S& s) { s.tty = p.get<std::string>("tty", ""); },
+        {"tty", "string", "", "", "", "the terminal to read"},
+        [](const S& s) { return s.tty.empty() ? "the process's terminal" : "'" + s.tty + "'"; });
+    t.seconds_number("poll_period", &S::poll_period, 0.1, "the terminal is read this often");
+    t.seconds_number("publish_period", &S::publish_period, 0.1,
+                     "the set point is published this often");
+    // At most 0.25 s: the watchdogs stop the robot after 0.5 s of silence.
+    t.seconds_number("heartbeat_period", &S::heartbeat_period, 0.25,
+                     "its heartbeat this often (with heartbeat)");
+    return t;
+  }();
+  return t;
 }
 
 }  // namespace
@@ -32,16 +65,7 @@ teleop::KeyboardMapping read_mapping(const Parameters& p) {
 class KeyboardTeleopComponent final : public composition::Component {
  public:
   explicit KeyboardTeleopComponent(Context& context)
-      : context_(context),
-        mapper_(read_mapping(context.parameters()),
-                read_mode(context.parameters(), "initial_mode")),
-        outputs_(context) {
-    const Parameters& p = context.parameters();
-    tty_ = p.get<std::string>("tty", "");
-    poll_period_ = p.get_seconds("poll_period", 0.01, 0.1);
-    publish_period_ = p.get_seconds("publish_period", 0.05, 0.1);
-    heartbeat_period_ = p.get_seconds("heartbeat_period", 0.02, 0.25);
-  }
+      : KeyboardTeleopComponent(context, keyboard_table().read(context.parameters())) {}
 
   void start() override {
     try {
@@ -69,6 +93,15 @@ class KeyboardTeleopComponent final : public composition::Component {
   }
 
  private:
+  KeyboardTeleopComponent(Context& context, const KeyboardTeleopSettings& settings)
+      : context_(context),
+        mapper_(settings.mapping, settings.initial_mode),
+        outputs_(context, settings.outputs),
+        tty_(settings.tty),
+        poll_period_(settings.poll_period),
+        publish_period_(settings.publish_period),
+        heartbeat_period_(settings.heartbeat_period) {}
+
   void poll() {
     std::array<std::uint8_t, 64> buf;
     try {
@@ -99,3 +132,4 @@ class KeyboardTeleopComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::KeyboardTeleopComponent, "engrais::KeyboardTeleop",
                            "keyboard in a terminal -> TeleopCommand, DriveMode and a heartbeat "
                            "carrying a latched emergency")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::KeyboardTeleop", engrais::drivers::keyboard_table)

@@ -3,36 +3,72 @@
 // A controller that disappears releases the deadman at once and is reopened every second.
 #include <memory>
 
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/teleop/devices.hpp"
 #include "teleop_outputs.hpp"
 
 namespace engrais::drivers {
 
 using composition::Context;
-using composition::Parameters;
 
 namespace {
 
-teleop::JoystickMapping read_mapping(const Parameters& p) {
-  teleop::JoystickMapping m;
-  m.axis_linear = p.get<int>("axis_linear", m.axis_linear);
-  m.axis_angular = p.get<int>("axis_angular", m.axis_angular);
-  m.axis_dpad_x = p.get<int>("axis_dpad_x", m.axis_dpad_x);
-  m.axis_dpad_y = p.get<int>("axis_dpad_y", m.axis_dpad_y);
-  m.button_deadman = p.get<int>("button_deadman", m.button_deadman);
-  m.button_mode = p.get<int>("button_mode", m.button_mode);
-  m.button_emergency = p.get<int>("button_emergency", m.button_emergency);
-  m.button_release = p.get<int>("button_release", m.button_release);
-  m.max_linear = p.get<double>("max_linear", m.max_linear);
-  m.max_angular = p.get<double>("max_angular", m.max_angular);
-  m.deadzone = p.get<double>("deadzone", m.deadzone);
-  m.dpad_fraction = p.get<double>("dpad_fraction", m.dpad_fraction);
-  try {
-    m.validate();
-  } catch (const std::invalid_argument& e) {
-    p.fail("max_linear", e.what());
-  }
-  return m;
+using composition::ParameterTable;
+using composition::Range;
+
+struct Ps4TeleopSettings {
+  teleop::JoystickMapping mapping;
+  teleop::Mode initial_mode = teleop::Mode::kManual;
+  TeleopOutputSettings outputs;
+  std::string device = "/dev/input/js0";
+  double poll_period = 0.01;
+  double publish_period = 0.05;
+  double heartbeat_period = 0.02;
+};
+
+const ParameterTable<Ps4TeleopSettings>& ps4_table() {
+  static const ParameterTable<Ps4TeleopSettings> t = [] {
+    using S = Ps4TeleopSettings;
+    using M = teleop::JoystickMapping;
+    ParameterTable<S> t;
+    // The Linux joystick API numbers at most 64 axes and buttons.
+    const auto index = [&t](const char* key, int M::*member, const char* doc) {
+      t.integer<int>(
+          key, [member](S& s) -> int& { return s.mapping.*member; }, Range::closed(0, 63), "", doc);
+    };
+    index("axis_linear", &M::axis_linear, "stick axis of the linear speed (up: forward)");
+    index("axis_angular", &M::axis_angular, "stick axis of the turn (right: turn right)");
+    index("axis_dpad_x", &M::axis_dpad_x, "d-pad axis in place of axis_angular while pressed");
+    index("axis_dpad_y", &M::axis_dpad_y, "d-pad axis in place of axis_linear while pressed");
+    index("button_deadman", &M::button_deadman, "nothing moves unless it is held (L1)");
+    index("button_mode", &M::button_mode, "toggles manual / automatic (Options)");
+    index("button_emergency", &M::button_emergency, "latches an emergency (Circle)");
+    index("button_release", &M::button_release, "releases it (Share)");
+    t.number(
+        "max_linear", [](S& s) -> double& { return s.mapping.max_linear; }, Range::above(0), "m/s",
+        "at full stick");
+    t.number(
+        "max_angular", [](S& s) -> double& { return s.mapping.max_angular; }, Range::above(0),
+        "rad/s", "at full stick");
+    t.number(
+        "deadzone", [](S& s) -> double& { return s.mapping.deadzone; }, Range::closed_open(0, 1),
+        "", "share of the stick's travel that moves nothing");
+    t.number(
+        "dpad_fraction", [](S& s) -> double& { return s.mapping.dpad_fraction; },
+        Range::open_closed(0, 1), "", "the d-pad drives at this share of full speed");
+    t.validator([](const S& s) { s.mapping.validate(); }, "max_linear");
+    add_initial_mode(t, &S::initial_mode);
+    t.include(&S::outputs, teleop_outputs_table());
+    t.text("device", &S::device, "the joystick device");
+    t.seconds_number("poll_period", &S::poll_period, 0.1, "the device is read this often");
+    t.seconds_number("publish_period", &S::publish_period, 0.1,
+                     "the set point is published this often");
+    // At most 0.25 s: the watchdogs stop the robot after 0.5 s of silence.
+    t.seconds_number("heartbeat_period", &S::heartbeat_period, 0.25,
+                     "its heartbeat this often (with heartbeat)");
+    return t;
+  }();
+  return t;
 }
 
 }  // namespace
@@ -40,16 +76,7 @@ teleop::JoystickMapping read_mapping(const Parameters& p) {
 class Ps4TeleopComponent final : public composition::Component {
  public:
   explicit Ps4TeleopComponent(Context& context)
-      : context_(context),
-        mapper_(read_mapping(context.parameters()),
-                read_mode(context.parameters(), "initial_mode")),
-        outputs_(context) {
-    const Parameters& p = context.parameters();
-    device_ = p.get<std::string>("device", "/dev/input/js0");
-    poll_period_ = p.get_seconds("poll_period", 0.01, 0.1);
-    publish_period_ = p.get_seconds("publish_period", 0.05, 0.1);
-    heartbeat_period_ = p.get_seconds("heartbeat_period", 0.02, 0.25);
-  }
+      : Ps4TeleopComponent(context, ps4_table().read(context.parameters())) {}
 
   void start() override {
     try {
@@ -72,6 +99,15 @@ class Ps4TeleopComponent final : public composition::Component {
   }
 
  private:
+  Ps4TeleopComponent(Context& context, const Ps4TeleopSettings& settings)
+      : context_(context),
+        mapper_(settings.mapping, settings.initial_mode),
+        outputs_(context, settings.outputs),
+        device_(settings.device),
+        poll_period_(settings.poll_period),
+        publish_period_(settings.publish_period),
+        heartbeat_period_(settings.heartbeat_period) {}
+
   void poll() {
     const auto now = context_.now();
     if (!joystick_) {
@@ -111,3 +147,4 @@ class Ps4TeleopComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::Ps4TeleopComponent, "engrais::Ps4Teleop",
                            "PS4 controller (/dev/input/jsN) -> TeleopCommand, DriveMode and a "
                            "heartbeat carrying a latched emergency")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::Ps4Teleop", engrais::drivers::ps4_table)

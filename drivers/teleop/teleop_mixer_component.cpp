@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engrais/components/conversions.hpp"
+#include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/robot_values.hpp"
 #include "engrais/teleop/teleop_mapper.hpp"
@@ -17,16 +18,38 @@ using engrais_msgs::msg::DriveMode;
 using engrais_msgs::msg::TeleopCommand;
 using engrais_msgs::msg::WheelCommand;
 
+namespace {
+
+struct TeleopMixerSettings {
+  double track = 0.55;
+  double max_wheel_speed = 0.7;
+  teleop::Mode initial_mode = teleop::Mode::kManual;
+};
+
+const composition::ParameterTable<TeleopMixerSettings>& mixer_table() {
+  static const composition::ParameterTable<TeleopMixerSettings> t = [] {
+    using S = TeleopMixerSettings;
+    using composition::Range;
+    composition::ParameterTable<S> t;
+    t.number("track", &S::track, Range::above(0), "m",
+             "wheel centre to wheel centre, for mixing the manual set point");
+    t.number("max_wheel_speed", &S::max_wheel_speed, Range::above(0), "m/s",
+             "manual rim speeds are scaled down together to at most this");
+    add_initial_mode(t, &S::initial_mode);
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
+
 class TeleopMixerComponent final : public composition::Component {
  public:
   explicit TeleopMixerComponent(Context& context) : context_(context) {
-    const auto& p = context.parameters();
-    track_ = p.get<double>("track", 0.55);
-    p.check(track_ > 0.0 && std::isfinite(track_), "track", "must be positive (metres)");
-    max_wheel_speed_ = p.get<double>("max_wheel_speed", 0.7);
-    p.check(max_wheel_speed_ > 0.0 && std::isfinite(max_wheel_speed_), "max_wheel_speed",
-            "must be positive (m/s)");
-    mode_ = read_mode(p, "initial_mode");
+    const TeleopMixerSettings settings = mixer_table().read(context.parameters());
+    track_ = settings.track;
+    max_wheel_speed_ = settings.max_wheel_speed;
+    mode_ = settings.initial_mode;
     out_ = context.publisher<WheelCommand>("command");
     context.subscribe<TeleopCommand>(
         "teleop", [this](const std::shared_ptr<const TeleopCommand>& m) {
@@ -74,6 +97,7 @@ class TeleopMixerComponent final : public composition::Component {
 ENGRAIS_REGISTER_COMPONENT(engrais::drivers::TeleopMixerComponent, "engrais::TeleopMixer",
                            "manual: TeleopCommand -> WheelCommand (track 0.55 m); automatic: "
                            "navigation WheelCommand passed through")
+ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::TeleopMixer", engrais::drivers::mixer_table)
 // Manual set points are mixed for the robot's track.
 ENGRAIS_REGISTER_ROBOT_VALUES("engrais::TeleopMixer",
                               std::vector<engrais::composition::RobotValue>{{"track", "track"}})

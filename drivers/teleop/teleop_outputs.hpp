@@ -6,16 +6,44 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/component.hpp"
+#include "engrais/composition/parameter_table.hpp"
 #include "engrais/teleop/teleop_mapper.hpp"
 
 namespace engrais::drivers {
 
+struct TeleopOutputSettings {
+  // Not an aggregate: GCC 12 at -O3 warns, wrongly, that the sender of a Ps4TeleopSettings{}
+  // may be used uninitialised.
+  TeleopOutputSettings() = default;
+  std::string sender;  // empty: the component's name
+  bool heartbeat = true;
+};
+
+// The keys of both teleop components' outputs, included in their tables.
+inline composition::ParameterTable<TeleopOutputSettings> teleop_outputs_table() {
+  using S = TeleopOutputSettings;
+  composition::ParameterTable<S> t;
+  t.text("sender", &S::sender, "the sender of its heartbeat (none: the component's name)");
+  t.flag("heartbeat", &S::heartbeat,
+         "publish its own heartbeat (carrying a latched emergency) on the heartbeat port");
+  return t;
+}
+
+// The mode a teleop node or the mixer starts in, as a table entry.
+template <class S>
+void add_initial_mode(composition::ParameterTable<S>& t, teleop::Mode S::*member) {
+  t.template choice<teleop::Mode>(
+      "initial_mode", member,
+      {{"manual", teleop::Mode::kManual}, {"automatic", teleop::Mode::kAutomatic}},
+      "the mode before the first change");
+}
+
 class TeleopOutputs {
  public:
-  explicit TeleopOutputs(composition::Context& context) : context_(context) {
-    const auto& p = context.parameters();
-    sender_ = p.get<std::string>("sender", context.name());
-    heartbeat_enabled_ = p.get<bool>("heartbeat", true);
+  TeleopOutputs(composition::Context& context, const TeleopOutputSettings& settings)
+      : context_(context) {
+    sender_ = settings.sender.empty() ? context.name() : settings.sender;
+    heartbeat_enabled_ = settings.heartbeat;
     command_ = context.publisher<engrais_msgs::msg::TeleopCommand>("command");
     mode_ = context.publisher<engrais_msgs::msg::DriveMode>("mode");
     if (heartbeat_enabled_)
@@ -74,12 +102,5 @@ class TeleopOutputs {
   bool emergency_ = false;
   std::uint32_t sequence_ = 0;
 };
-
-inline teleop::Mode read_mode(const composition::Parameters& p, const char* key) {
-  const auto m = p.get<std::string>(key, "manual");
-  if (m == "manual") return teleop::Mode::kManual;
-  if (m == "automatic") return teleop::Mode::kAutomatic;
-  p.fail(key, "must be 'manual' or 'automatic', got '" + m + "'");
-}
 
 }  // namespace engrais::drivers

@@ -15,3 +15,9 @@ add_test(NAME describe_unknown_type_exits_2
 add_test(NAME parameter_reference_is_current
          COMMAND sh ${PROJECT_SOURCE_DIR}/scripts/gen-parameters.sh --check
                  $<TARGET_FILE:engrais-host>)
+# Every component type engrais-host registers has a parameter table: --describe-all names none
+# as not described.
+add_test(NAME every_component_type_is_described
+         COMMAND $<TARGET_FILE:engrais-host> --describe-all)
+set_tests_properties(every_component_type_is_described PROPERTIES
+                     FAIL_REGULAR_EXPRESSION "not described")

@@ -205,6 +205,130 @@ TEST(MotorBridgeParameters, EachWheelLinkFieldIsReportedAtItsOwnKey) {
   EXPECT_EQ(v.at("frame_id"), "WHEEL_wheel (left_wheel, right_wheel)");
 }
 
+TEST(SimulatedFieldParameters, ABadValueIsReportedAtItsOwnKeyAndLine) {
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField", "{field: engrais1, robot: {track: 0}}"),
+                  "test.yaml:1:34: component 'c' > robot: parameter 'track': must be positive");
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField",
+                                 "{field: engrais1, lidars: {back: {range_min: 2, range_max: 1}}}"),
+                  "component 'c' > lidars > back: parameter 'range_max': must exceed range_min");
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField",
+                                 "{field: engrais1, lidars: {front: {dropout_probability: 2}}}"),
+                  "parameter 'dropout_probability': must be in [0, 1] (got 2)");
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField", "{field: engrais1, physics_rate: 100}"),
+                  "parameter 'physics_rate': must be >= 200 (got 100)");
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField", "{field: engrais1, profile: rough}"),
+                  "parameter 'profile': unknown simulation profile 'rough'");
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField", "{profile: perfect}"),
+                  "missing required parameter 'field'");
+  EXPECT_CONTAINS(error_building("engrais::SimulatedField", "{field: engrais1, robot: {trak: 1}}"),
+                  "component 'c' > robot: unknown parameter 'trak'");
+}
+
+TEST(SimulatedFieldParameters, EveryFieldIsSettableAndOverridesTheProfile) {
+  const auto v =
+      effective("engrais::SimulatedField",
+                "{field: f, profile: perfect, seed: 9, fields_dir: /tmp, physics_rate: 400, "
+                "wheel_status_rate: 8, command_timeout: 0.5, truth_rate: 25, start: {yaw: 0.3}, "
+                "robot: {slip_mean: 0.05, max_wheel_accel: 3, odometry_resolution: 0.01}, "
+                "mount_error: {yaw: 0.02}, lidars: {back: {beams: 180, dropout_probability: 0.1, "
+                "frame_id: rear}}}");
+  EXPECT_EQ(v.at("seed"), "9");
+  EXPECT_EQ(v.at("fields_dir"), "'/tmp'");
+  EXPECT_EQ(v.at("physics_rate"), "400");
+  EXPECT_EQ(v.at("wheel_status_rate"), "8");
+  EXPECT_EQ(v.at("command_timeout"), "0.5");
+  EXPECT_EQ(v.at("truth_rate"), "25");
+  EXPECT_EQ(v.at("start.yaw"), "0.3");
+  EXPECT_EQ(v.at("robot.slip_mean"), "0.05");
+  EXPECT_EQ(v.at("robot.slip_sigma"), "0");  // the perfect profile's
+  EXPECT_EQ(v.at("robot.max_wheel_accel"), "3");
+  EXPECT_EQ(v.at("robot.odometry_resolution"), "0.01");
+  EXPECT_EQ(v.at("mount_error.yaw"), "0.02");
+  EXPECT_EQ(v.at("lidars.back.beams"), "180");
+  EXPECT_EQ(v.at("lidars.back.dropout_probability"), "0.1");
+  EXPECT_EQ(v.at("lidars.back.frame_id"), "'rear'");
+  EXPECT_EQ(v.at("lidars.front.noise_sigma"), "0.01");  // the perfect profile's
+  // Without a profile, the realistic one's values are the defaults.
+  const auto w = effective("engrais::SimulatedField", "{field: f}");
+  EXPECT_EQ(w.at("profile"), "realistic");
+  EXPECT_EQ(w.at("lidars.front.noise_sigma"), "0.02");
+  EXPECT_EQ(w.at("robot.slip_mean"), "0.03");
+  EXPECT_EQ(w.at("seed"), "the graph's seed");
+  EXPECT_EQ(w.at("lidars.back.x"), "-0.5");
+}
+
+TEST(SimRefereeParameters, ChecksAreReportedAtTheirKeyAndEveryFieldIsSettable) {
+  EXPECT_CONTAINS(error_building("engrais::SimReferee", "{lanes_required: [0, 1.5]}"),
+                  "parameter 'lanes_required': must hold whole lane indices of the field");
+  EXPECT_CONTAINS(error_building("engrais::SimReferee", "{lanes: -1}"),
+                  "parameter 'lanes': must be >= 0 (got -1)");
+  EXPECT_CONTAINS(error_building("engrais::SimReferee", "{linger: -1}"),
+                  "parameter 'linger': must be >= 0 (got -1)");
+  const auto v = effective("engrais::SimReferee",
+                           "{lanes_required: [2, 0], end_states: [End], keep_history: false, "
+                           "timing_topics: [/a], linger: 2, label: x}");
+  EXPECT_EQ(v.at("lanes_required"), "[2, 0]");
+  EXPECT_EQ(v.at("end_states"), "[End]");
+  EXPECT_EQ(v.at("keep_history"), "false");
+  EXPECT_EQ(v.at("timing_topics"), "[/a]");
+  EXPECT_EQ(v.at("linger"), "2");
+  EXPECT_EQ(v.at("label"), "'x'");
+  EXPECT_EQ(effective("engrais::SimReferee", "{}").at("end_states"), "[End, Lost]");
+}
+
+TEST(TeleopParameters, ChecksAreReportedAtTheirKey) {
+  EXPECT_CONTAINS(error_building("engrais::Ps4Teleop", "{axis_dpad_x: 64}"),
+                  "test.yaml:1:15: component 'c': parameter 'axis_dpad_x': must be in [0, 63] "
+                  "(got 64)");
+  EXPECT_CONTAINS(error_building("engrais::Ps4Teleop", "{deadzone: 1}"),
+                  "parameter 'deadzone': must be in [0, 1) (got 1)");
+  EXPECT_CONTAINS(error_building("engrais::KeyboardTeleop", "{hold: 6}"),
+                  "parameter 'hold': must be positive and at most 5 seconds (got 6)");
+  EXPECT_CONTAINS(error_building("engrais::KeyboardTeleop", "{initial_mode: auto}"),
+                  "parameter 'initial_mode': must be one of manual, automatic, got 'auto'");
+  EXPECT_CONTAINS(error_building("engrais::TeleopMixer", "{track: 0}"),
+                  "parameter 'track': must be positive (got 0)");
+  EXPECT_CONTAINS(error_building("engrais::Ps4Teleop", "{heartbeat_period: 0.3}"),
+                  "parameter 'heartbeat_period': must be positive and at most 0.25 seconds");
+  const auto v = effective("engrais::Ps4Teleop",
+                           "{button_release: 10, dpad_fraction: 0.25, sender: pad, heartbeat: "
+                           "false, initial_mode: automatic}");
+  EXPECT_EQ(v.at("button_release"), "10");
+  EXPECT_EQ(v.at("dpad_fraction"), "0.25");
+  EXPECT_EQ(v.at("sender"), "'pad'");
+  EXPECT_EQ(v.at("heartbeat"), "false");
+  EXPECT_EQ(v.at("initial_mode"), "automatic");
+  EXPECT_EQ(effective("engrais::KeyboardTeleop", "{hold: 0.8}").at("hold"), "0.8");
+}
+
+TEST(OtherParameters, ChecksAreReportedAtTheirKeyAndEveryFieldIsSettable) {
+  EXPECT_CONTAINS(error_building("engrais::FoxgloveBridge", "{port: 70000}"),
+                  "parameter 'port': must be in [0, 65535] (got 70000)");
+  EXPECT_CONTAINS(error_building("engrais::StatusMonitor", "{output: file}"),
+                  "parameter 'output': must be one of stdout, log, got 'file'");
+  EXPECT_CONTAINS(error_building("engrais::StatusMonitor", "{period: 3600}"),
+                  "parameter 'period': must be in (0, 3600) (got 3600)");
+  EXPECT_CONTAINS(error_building("engrais::DemoChecker", "{expected: 0}"),
+                  "parameter 'expected': must be >= 1 (got 0)");
+  EXPECT_CONTAINS(error_building("engrais::ScriptedDrive", "{rate: 0}"),
+                  "parameter 'rate': must be positive (got 0)");
+  EXPECT_CONTAINS(error_building("engrais::DemoCounter", "{cuont: 3}"),
+                  "unknown parameter 'cuont'");
+  const auto v = effective("engrais::FoxgloveBridge",
+                           "{name: field-pc, max_client_frame: 4096, topics: [/a, /b], "
+                           "robot: {wheel_width: 0.15}}");
+  EXPECT_EQ(v.at("name"), "'field-pc'");
+  EXPECT_EQ(v.at("max_client_frame"), "4096");
+  EXPECT_EQ(v.at("topics"), "[/a, /b]");
+  EXPECT_EQ(v.at("robot.wheel_width"), "0.15");
+  EXPECT_EQ(effective("engrais::StatusMonitor", "{output: log}").at("output"), "log");
+}
+
+TEST(Describe, EveryRegisteredComponentTypeIsDescribed) {
+  for (const auto& [type, summary] : composition::Registry::global().list())
+    EXPECT_TRUE(SchemaRegistry::global().contains(type)) << type << " has no parameter table";
+}
+
 TEST(Describe, ShowsDefaultsRangesAndUnits) {
   const auto text = [](const std::string& type) {
     return composition::render_text(SchemaRegistry::global().describe(type));
@@ -220,13 +344,20 @@ TEST(Describe, ShowsDefaultsRangesAndUnits) {
   EXPECT_CONTAINS(text("engrais::FuzzyController"), "number = 0.22 m/s, > 0");
   EXPECT_CONTAINS(text("engrais::LidarFilter"), "box.x_min");
   EXPECT_CONTAINS(text("engrais::ObstacleDetector"), "corridor.half_width");
+  EXPECT_CONTAINS(text("engrais::SimulatedField"), "lidars.front.noise_sigma");
+  EXPECT_CONTAINS(text("engrais::SimulatedField"), "number = 0.02 m, >= 0");
+  EXPECT_CONTAINS(text("engrais::SimulatedField"), "rule: lidars.back.range_max: must exceed");
+  EXPECT_CONTAINS(text("engrais::Ps4Teleop"), "integer = 1, [0, 63]");
 }
 
 TEST(Describe, EveryDescribedKeyIsOneTheComponentReads) {
   // A key in the schema that the component does not read would be refused by the graph: build
   // each described component with the schema's own defaults written out.
   for (const std::string type :
-       {"engrais::FuzzyController", "engrais::LidarFilter", "engrais::ObstacleDetector"}) {
+       {"engrais::FuzzyController", "engrais::LidarFilter", "engrais::ObstacleDetector",
+        "engrais::DemoChecker", "engrais::DemoCounter", "engrais::FoxgloveBridge",
+        "engrais::KeyboardTeleop", "engrais::Ps4Teleop", "engrais::ScriptedDrive",
+        "engrais::SimReferee", "engrais::StatusMonitor", "engrais::TeleopMixer"}) {
     YAML::Node block(YAML::NodeType::Map);
     for (const auto& row : SchemaRegistry::global().describe(type).rows) {
       if (row.type == "block" || row.type == "string" || row.key.find('.') != std::string::npos)

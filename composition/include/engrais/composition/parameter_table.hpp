@@ -203,6 +203,26 @@ class ParameterTable {
     return *this;
   }
 
+  // A list of strings ("[a, b]"): topics, state names.
+  template <class M>
+  ParameterTable& texts(std::string key, M member, std::string doc) {
+    auto at = accessor<std::vector<std::string>>(member);
+    Entry e;
+    e.key = key;
+    e.read = [key, at](const Parameters& p, S& s) {
+      std::vector<std::string>& v = at(s);
+      v = p.get<std::vector<std::string>>(key, v);
+    };
+    e.document = [key, at, doc](const S& d, const std::string& prefix,
+                                std::vector<ParameterDoc>& out) {
+      std::string list;
+      for (const auto& item : at(const_cast<S&>(d))) list += (list.empty() ? "" : ", ") + item;
+      out.push_back({prefix + key, "list of strings", "[" + list + "]", "", "", doc});
+    };
+    entries_.push_back(std::move(e));
+    return *this;
+  }
+
   // A value from a closed list of names: an enum, or a string member.
   template <class E, class M>
   ParameterTable& choice(std::string key, M member, std::vector<std::pair<std::string, E>> names,
