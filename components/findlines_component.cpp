@@ -10,6 +10,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/diagnostics.hpp"
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/findlines/line_extractor.hpp"
@@ -414,7 +415,8 @@ class FindlinesComponent final : public composition::Component {
 }  // namespace engrais::components
 
 ENGRAIS_REGISTER_COMPONENT(
-    engrais::components::FindlinesComponent, "engrais::Findlines",
+    engrais::components::FindlinesComponent, engrais::components::type_names::kFindlines,
     "points -> crop rows with one of six algorithms (algorithm, seed, tuning, repeat)")
-ENGRAIS_REGISTER_PARAMETERS("engrais::Findlines", engrais::components::describe_findlines,
+ENGRAIS_REGISTER_PARAMETERS(engrais::components::type_names::kFindlines,
+                            engrais::components::describe_findlines,
                             engrais::components::effective_findlines)

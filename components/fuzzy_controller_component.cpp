@@ -6,6 +6,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/parameter_schema.hpp"
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/composition/parameter_table.hpp"
@@ -81,7 +82,8 @@ class FuzzyControllerComponent final : public composition::Component {
 }  // namespace engrais::components
 
 ENGRAIS_REGISTER_COMPONENT(engrais::components::FuzzyControllerComponent,
-                           "engrais::FuzzyController",
+                           engrais::components::type_names::kFuzzyController,
                            "control inputs (ratio, angle) -> lane-following wheel command: the "
                            "fuzzylite engine of an FLL file")
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::FuzzyController", engrais::components::table)
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::components::type_names::kFuzzyController,
+                                 engrais::components::table)

@@ -18,6 +18,7 @@
 #include "engrais/components/diagnostics.hpp"
 #include "engrais/components/navigation_conversions.hpp"
 #include "engrais/components/parameter_schema.hpp"
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/robot_values.hpp"
@@ -623,11 +624,14 @@ class RowFsmComponent final : public composition::Component {
 
 }  // namespace engrais::components
 
-ENGRAIS_REGISTER_COMPONENT(engrais::components::RowFsmComponent, "engrais::RowFsm",
+ENGRAIS_REGISTER_COMPONENT(engrais::components::RowFsmComponent,
+                           engrais::components::type_names::kRowFsm,
                            "row selection + lane controller answer -> wheel command, nav state: "
                            "lane guidance and the row-end state machine")
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowFsm", engrais::components::table,
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::components::type_names::kRowFsm,
+                                 engrais::components::table,
                                  engrais::components::diagnostics_docs())
 // The row-end test's body length is the robot's.
-ENGRAIS_REGISTER_ROBOT_VALUES("engrais::RowFsm", std::vector<engrais::composition::RobotValue>{
-                                                     {"body.length", "fsm.body_length"}})
+ENGRAIS_REGISTER_ROBOT_VALUES(engrais::components::type_names::kRowFsm,
+                              std::vector<engrais::composition::RobotValue>{
+                                  {"body.length", "fsm.body_length"}})

@@ -9,6 +9,7 @@
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/navigation_conversions.hpp"
 #include "engrais/components/parameter_schema.hpp"
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/composition/repeat_limited_log.hpp"
@@ -404,10 +405,12 @@ class RowSelectorComponent final : public composition::Component {
 
 }  // namespace engrais::components
 
-ENGRAIS_REGISTER_COMPONENT(engrais::components::RowSelectorComponent, "engrais::RowSelector",
+ENGRAIS_REGISTER_COMPONENT(engrais::components::RowSelectorComponent,
+                           engrais::components::type_names::kRowSelector,
                            "front/back line sets (and points) -> row selection every period: "
                            "fusion in the robot frame, row selection and prediction")
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowSelector", engrais::components::table)
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::components::type_names::kRowSelector,
+                                 engrais::components::table)
 // The lidars' mounts from the graph's robot section, unless this block gives them.
-ENGRAIS_REGISTER_ROBOT_VALUES("engrais::RowSelector",
+ENGRAIS_REGISTER_ROBOT_VALUES(engrais::components::type_names::kRowSelector,
                               engrais::composition::lidar_mounts({"front", "back"}))

@@ -4,6 +4,7 @@
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
+#include "engrais/drivers/simulation_type_names.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::drivers {
@@ -79,6 +80,7 @@ class ScriptedDriveComponent final : public composition::Component {
 }  // namespace engrais::drivers
 
 ENGRAIS_REGISTER_COMPONENT(
-    engrais::drivers::ScriptedDriveComponent, "engrais::ScriptedDrive",
+    engrais::drivers::ScriptedDriveComponent, engrais::drivers::type_names::kScriptedDrive,
     "open-loop wheel commands from a CSV t,left,right (script) or constants (left, right)")
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::ScriptedDrive", engrais::drivers::scripted_drive_table)
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::drivers::type_names::kScriptedDrive,
+                                 engrais::drivers::scripted_drive_table)

@@ -21,6 +21,7 @@
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
 #include "engrais/composition/parameter_table.hpp"
+#include "engrais/drivers/simulation_type_names.hpp"
 #include "engrais/sim/field.hpp"
 #include "engrais/sim/referee.hpp"
 #include "engrais/sim/run_outputs.hpp"
@@ -335,7 +336,8 @@ void SimRefereeComponent::stop() {
 }  // namespace engrais::drivers
 
 ENGRAIS_REGISTER_COMPONENT(
-    engrais::drivers::SimRefereeComponent, "engrais::SimReferee",
+    engrais::drivers::SimRefereeComponent, engrais::drivers::type_names::kSimReferee,
     "the simulation's referee: scores the simulated field's true poses, ends the run when "
     "navigation ends and writes the run's files (output_dir, label, lanes, end_states)")
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::SimReferee", engrais::drivers::referee_table)
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::drivers::type_names::kSimReferee,
+                                 engrais::drivers::referee_table)

@@ -5,6 +5,7 @@
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/composition/data_path.hpp"
+#include "engrais/drivers/simulation_type_names.hpp"
 #include "engrais/sim/run_record.hpp"
 #include "simulated_field_parameters.hpp"
 
@@ -177,7 +178,7 @@ void SimulatedFieldComponent::publish_scan(std::size_t i, composition::Time now)
 }  // namespace engrais::drivers
 
 ENGRAIS_REGISTER_COMPONENT(
-    engrais::drivers::SimulatedFieldComponent, "engrais::SimulatedField",
+    engrais::drivers::SimulatedFieldComponent, engrais::drivers::type_names::kSimulatedField,
     "simulated field: both lidars, both wheels (commands in, wheel status out), the ground truth "
     "and, for its referee, the world and every physics step's true pose (field, profile, lidars, "
     "robot)")

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "engrais/components/parameter_schema.hpp"
+#include "engrais/drivers/simulation_type_names.hpp"
 #include "engrais/sim/profile.hpp"
 
 namespace engrais::drivers {
@@ -197,4 +198,5 @@ const ParameterTable<SimulatedFieldSettings>& simulated_field_table() {
 
 }  // namespace engrais::drivers
 
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::SimulatedField", engrais::drivers::simulated_field_table)
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::drivers::type_names::kSimulatedField,
+                                 engrais::drivers::simulated_field_table)

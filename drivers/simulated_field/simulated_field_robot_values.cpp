@@ -2,6 +2,7 @@
 // and frame ids, the wheels and the body, unless the field's own block gives them (the true mounts
 // of a lidar that the navigation believes elsewhere). The profile's defaults are the same robot.
 #include "engrais/composition/robot_values.hpp"
+#include "engrais/drivers/simulation_type_names.hpp"
 
 namespace {
 
@@ -22,4 +23,4 @@ std::vector<engrais::composition::RobotValue> simulated_robot() {
 
 }  // namespace
 
-ENGRAIS_REGISTER_ROBOT_VALUES("engrais::SimulatedField", simulated_robot())
+ENGRAIS_REGISTER_ROBOT_VALUES(engrais::drivers::type_names::kSimulatedField, simulated_robot())

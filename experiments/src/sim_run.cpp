@@ -4,15 +4,25 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/data_path.hpp"
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/host.hpp"
+#include "engrais/drivers/simulation_type_names.hpp"
 #include "engrais/experiments/graph_overlay.hpp"
 #include "engrais/navigation/fsm.hpp"
 #include "engrais/sim/run_record.hpp"
 #include "engrais/sim/scripted_driver.hpp"
 
 namespace engrais::experiments {
+
+// The components this front end edits are found by type, through the names their libraries
+// declare (type_names.hpp, simulation_type_names.hpp) and register under: a renamed type fails to
+// compile here instead of silently leaving a graph unedited. The graph format stays as it is and
+// composition knows no component: roles in the graph files would teach it what a simulation or a
+// line finder is, and finding components by the ports they declare would guess from wiring.
+namespace navigation_types = components::type_names;
+namespace simulation_types = drivers::type_names;
 
 std::filesystem::path default_sim_graph() {
   return composition::data_path("launch_cfg/sim.yaml");
@@ -66,7 +76,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
   if (std::filesystem::exists(field)) field = std::filesystem::absolute(field).string();
   bool has_field = false, has_referee = false;
   for (auto& c : graph.components) {
-    if (c.type == "engrais::SimulatedField") {
+    if (c.type == simulation_types::kSimulatedField) {
       has_field = true;
       c.parameters["field"] = field;
       if (!r.profile.empty()) c.parameters["profile"] = r.profile;
@@ -75,7 +85,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
         c.parameters["start"]["y"] = r.start->y;
         c.parameters["start"]["yaw"] = r.start->yaw;
       }
-    } else if (c.type == "engrais::SimReferee") {
+    } else if (c.type == simulation_types::kSimReferee) {
       has_referee = true;
       if (r.lanes) c.parameters["lanes"] = *r.lanes;
       if (!pattern_lanes.empty()) c.parameters["lanes_required"] = pattern_lanes;
@@ -84,11 +94,11 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
       if (!r.out_dir.empty())
         c.parameters["output_dir"] = std::filesystem::absolute(r.out_dir).string();
       if (!r.keep_history) c.parameters["keep_history"] = false;
-    } else if (c.type == "engrais::Findlines") {
+    } else if (c.type == navigation_types::kFindlines) {
       c.parameters["algorithm"] = r.algorithm;
-    } else if (c.type == "engrais::RowFsm" && r.lanes) {
+    } else if (c.type == navigation_types::kRowFsm && r.lanes) {
       c.parameters["fsm"]["lanes"] = *r.lanes;
-    } else if (c.type == "engrais::RowFsm" && !r.pattern.empty()) {
+    } else if (c.type == navigation_types::kRowFsm && !r.pattern.empty()) {
       c.parameters["fsm"]["pattern"] = r.pattern;
     }
   }
@@ -96,15 +106,16 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     // The script drives instead of the navigation: it takes the FSM's command topic, and the
     // selector and the fuzzy controller, which only serve the FSM, leave the graph.
     std::erase_if(graph.components, [](const composition::ComponentSpec& c) {
-      return c.type == "engrais::RowSelector" || c.type == "engrais::FuzzyController";
+      return c.type == navigation_types::kRowSelector ||
+             c.type == navigation_types::kFuzzyController;
     });
     for (auto& c : graph.components) {
-      if (c.type != "engrais::RowFsm") continue;
+      if (c.type != navigation_types::kRowFsm) continue;
       const auto topic = c.remaps.count("wheel_command") ? c.remaps.at("wheel_command")
                                                          : std::string("/wheel_command");
       const auto sim_driver =
           sim::ScriptedDriver::from_csv_file(r.script);  // validates before the run
-      c.type = "engrais::ScriptedDrive";
+      c.type = simulation_types::kScriptedDrive;
       c.parameters = YAML::Node(YAML::NodeType::Map);
       c.parameters["script"] = std::filesystem::absolute(r.script).string();
       c.parameters["end_after"] =
@@ -113,11 +124,11 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     }
   }
   if (!has_field)
-    throw composition::GraphError(graph.file +
-                                  ": the graph has no engrais::SimulatedField component");
+    throw composition::GraphError(graph.file + ": the graph has no " +
+                                  simulation_types::kSimulatedField + " component");
   if (!has_referee)
-    throw composition::GraphError(graph.file +
-                                  ": the graph has no engrais::SimReferee component to score it");
+    throw composition::GraphError(graph.file + ": the graph has no " +
+                                  simulation_types::kSimReferee + " component to score it");
   return graph;
 }
 
