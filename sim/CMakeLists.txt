@@ -1,6 +1,7 @@
 # engrais::sim: the simulated field (plants, robot, lidars, scoring, run outputs) as a plain library.
 add_library(engrais_sim
   src/field.cpp
+  src/shared_field.cpp
   src/field_generator.cpp
   src/field_spec.cpp
   src/field_lines.cpp

@@ -26,6 +26,7 @@
 #include "engrais/sim/referee.hpp"
 #include "engrais/sim/run_outputs.hpp"
 #include "engrais/sim/run_record.hpp"
+#include "engrais/sim/shared_field.hpp"
 #include "engrais/statistics/log_histogram.hpp"
 #include "engrais/statistics/percentile.hpp"
 
@@ -186,9 +187,10 @@ void SimRefereeComponent::on_world(const engrais_msgs::msg::SimWorld& world) {
   params.keep_trajectory = keep_history_;
   profile_ = world.profile();
   try {
-    // The field loaded this world already; the same name gives the same plants.
-    referee_ =
-        std::make_unique<sim::Referee>(sim::load_field(world.field(), world.fields_dir()), params);
+    // The simulated field loaded this world already: in its process the referee gets the same
+    // plants, and elsewhere the same name gives the same plants.
+    referee_ = std::make_unique<sim::Referee>(
+        sim::load_shared_field(world.field(), world.fields_dir()), params);
   } catch (const std::exception& e) {
     context_.logger().error() << "cannot judge the run in field '" << world.field()
                               << "': " << e.what();

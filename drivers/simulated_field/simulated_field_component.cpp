@@ -7,6 +7,7 @@
 #include "engrais/composition/data_path.hpp"
 #include "engrais/drivers/simulation_type_names.hpp"
 #include "engrais/sim/run_record.hpp"
+#include "engrais/sim/shared_field.hpp"
 #include "simulated_field_parameters.hpp"
 
 namespace engrais::drivers {
@@ -51,9 +52,10 @@ SimulatedFieldComponent::SimulatedFieldComponent(Context& context) : context_(co
   const std::string fields_dir = settings.fields_dir.empty()
                                      ? composition::data_path("launch_cfg/fields").string()
                                      : settings.fields_dir;
-  sim::Field field;
+  // Shared with the referee of this process, which judges the same plants.
+  std::shared_ptr<const sim::Field> field;
   try {
-    field = sim::load_field(field_name, fields_dir);
+    field = sim::load_shared_field(field_name, fields_dir);
   } catch (const std::exception& e) {
     p.fail("field", e.what());
   }

@@ -7,17 +7,20 @@
 namespace engrais::sim {
 
 Referee::Referee(Field field, RefereeParams params)
+    : Referee(std::make_shared<const Field>(std::move(field)), std::move(params)) {}
+
+Referee::Referee(std::shared_ptr<const Field> field, RefereeParams params)
     : field_(std::move(field)),
       params_(std::move(params)),
-      index_(field_),
-      scorer_(field_, index_, params_.robot, params_.scoring) {
+      index_(*field_),
+      scorer_(*field_, index_, params_.robot, params_.scoring) {
   if (!(params_.trajectory_rate_hz > 0.0)) {
     throw std::invalid_argument("RefereeParams.trajectory_rate_hz must be positive");
   }
   const RobotParams& r = params_.robot;
   footprint_ = {0.5 * r.body_length, 0.5 * r.body_width, r.wheel_radius, 0.5 * r.wheel_width,
                 0.5 * r.track};
-  touched_.assign(field_.obstacles.size(), false);
+  touched_.assign(field_->obstacles.size(), false);
 }
 
 void Referee::observe(double t, const geometry::Pose2& pose) {
@@ -31,9 +34,9 @@ void Referee::observe(double t, const geometry::Pose2& pose) {
     sample_fired_ = true;
     return;
   }
-  if (!field_.obstacles.empty()) {
+  if (!field_->obstacles.empty()) {
     // The body moves a millimetre per step at the robot's speeds: no subdivision needed.
-    const long hit = touched_obstacle(obstacle_shapes(field_.obstacles, t), pose, footprint_);
+    const long hit = touched_obstacle(obstacle_shapes(field_->obstacles, t), pose, footprint_);
     if (hit >= 0 && !touched_[static_cast<std::size_t>(hit)]) {
       touched_[static_cast<std::size_t>(hit)] = true;
       contacts_.push_back({static_cast<std::size_t>(hit), t, pose.x, pose.y});

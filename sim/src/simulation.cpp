@@ -6,9 +6,12 @@
 namespace engrais::sim {
 
 Simulation::Simulation(Field field, SimulationParams params)
+    : Simulation(std::make_shared<const Field>(std::move(field)), std::move(params)) {}
+
+Simulation::Simulation(std::shared_ptr<const Field> field, SimulationParams params)
     : field_(std::move(field)),
       params_(std::move(params)),
-      index_(field_),
+      index_(*field_),
       robot_(params_.robot, params_.start) {
   if (!(params_.physics_rate_hz >= 200.0)) {
     throw std::invalid_argument("SimulationParams.physics_rate_hz must be >= 200");
@@ -38,7 +41,7 @@ Simulation::Simulation(Field field, SimulationParams params)
     }
     lidars_.emplace_back(p);
   }
-  shapes_ = sim::obstacle_shapes(field_.obstacles, 0.0);
+  shapes_ = sim::obstacle_shapes(field_->obstacles, 0.0);
   scans_.resize(lidars_.size());
   scans_done_.assign(lidars_.size(), 0);
 }
@@ -52,7 +55,7 @@ void Simulation::step() {
   ++tick_;
   const double t = time();
   const geometry::Pose2& pose = robot_.pose();
-  if (!field_.obstacles.empty()) shapes_ = sim::obstacle_shapes(field_.obstacles, t);
+  if (!field_->obstacles.empty()) shapes_ = sim::obstacle_shapes(field_->obstacles, t);
   // Events are due at k / rate; comparing against the tick time avoids accumulating drift.
   constexpr double kSlack = 1e-9;
   fired_.clear();

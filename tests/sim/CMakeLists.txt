@@ -10,6 +10,7 @@ add_executable(engrais_sim_tests
   family_test.cpp
   realism_test.cpp
   obstacles_test.cpp
+  shared_field_test.cpp
 )
 target_link_libraries(engrais_sim_tests PRIVATE engrais::sim engrais_warnings GTest::gtest_main)
 target_compile_definitions(engrais_sim_tests PRIVATE

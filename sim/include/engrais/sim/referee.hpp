@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "engrais/geometry/types.hpp"
@@ -35,6 +36,8 @@ class Referee {
  public:
   // Throws std::invalid_argument naming RefereeParams' field for a non-positive trajectory rate.
   Referee(Field field, RefereeParams params);
+  // On a field shared with others (load_shared_field), which it keeps alive.
+  Referee(std::shared_ptr<const Field> field, RefereeParams params);
   // The scorer points into the plant index, so a Referee stays where it was built.
   Referee(const Referee&) = delete;
   Referee& operator=(const Referee&) = delete;
@@ -52,10 +55,10 @@ class Referee {
   // Whether the last observe() took a trajectory sample; the latest one.
   bool trajectory_fired() const { return sample_fired_; }
   const TrajectorySample& last_trajectory_sample() const { return last_sample_; }
-  const Field& field() const { return field_; }
+  const Field& field() const { return *field_; }
 
  private:
-  Field field_;
+  std::shared_ptr<const Field> field_;
   RefereeParams params_;
   PlantIndex index_;
   Scorer scorer_;

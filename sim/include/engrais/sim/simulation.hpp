@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -41,6 +42,8 @@ class Simulation {
  public:
   // Throws std::invalid_argument for a rate below 200 Hz or bad lidar/robot parameters.
   Simulation(Field field, SimulationParams params);
+  // On a field shared with others (load_shared_field), which it keeps alive.
+  Simulation(std::shared_ptr<const Field> field, SimulationParams params);
   // The lidars read the plant index it holds, so a Simulation stays where it was built.
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -66,11 +69,11 @@ class Simulation {
   std::size_t lidar_count() const { return lidars_.size(); }
   // What the obstacles occupy now (empty without obstacles).
   const ObstacleShapes& obstacle_shapes() const { return shapes_; }
-  const Field& field() const { return field_; }
+  const Field& field() const { return *field_; }
   const DiffDriveRobot& robot() const { return robot_; }
 
  private:
-  Field field_;
+  std::shared_ptr<const Field> field_;
   SimulationParams params_;
   PlantIndex index_;
   DiffDriveRobot robot_;
