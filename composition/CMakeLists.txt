@@ -7,6 +7,7 @@ add_library(engrais_composition STATIC
   src/executor.cpp
   src/graph_include.cpp
   src/graph_loader.cpp
+  src/graph_names.cpp
   src/graph_robot.cpp
   src/graph_yaml.cpp
   src/graph_writer.cpp

@@ -23,11 +23,15 @@ Context::Context(Config config, Bus& bus)
 
 std::string Context::resolve(std::string_view port) const {
   used_ports_.insert(std::string(port));
+  return topic_of(port);
+}
+
+std::string Context::topic_of(std::string_view port) const {
   if (auto it = config_.remaps.find(std::string(port)); it != config_.remaps.end()) {
     return it->second;
   }
   if (!port.empty() && port.front() == '/') return std::string(port);
-  return "/" + std::string(port);
+  return config_.topic_namespace + "/" + std::string(port);
 }
 
 void Context::check_all_remaps_used() const {
@@ -40,6 +44,12 @@ void Context::check_all_remaps_used() const {
                      ": component '" + config_.name + "': remap of unknown port '" + port +
                      "' (ports: " + (ports.empty() ? std::string("none") : ports) + ")");
   }
+}
+
+std::map<std::string, std::string> Context::port_topics() const {
+  std::map<std::string, std::string> out;
+  for (const auto& port : used_ports_) out[port] = topic_of(port);
+  return out;
 }
 
 TimerQueue::Id Context::timer(Duration period, std::function<void()> callback) {

@@ -3,6 +3,7 @@
 // written once and shared by the graphs that run it (the robot's, the simulation's).
 #include <set>
 
+#include "graph_names.hpp"
 #include "graph_parts.hpp"
 #include "graph_yaml.hpp"
 
@@ -13,11 +14,13 @@ using namespace graph_yaml;
 namespace {
 
 // The included file, read as a graph file that holds only components and topics: its graph
-// settings, hosts and security are those of the graph that includes it.
-GraphSpec read_included(const ReferencedFile& ref, Chain& chain) {
+// settings, hosts and security are those of the graph that includes it. Its components are in
+// `topic_namespace` (the include's), or in the file's own namespace inside that.
+GraphSpec read_included(const ReferencedFile& ref, Chain& chain,
+                        const std::string& topic_namespace) {
   const YAML::Node root = load_yaml(ref.text, ref.label);
   if (!root || !root.IsMap()) throw GraphError(ref.label + ": an included file must be a YAML map");
-  only_keys(ref.label, root, {"topics", "components"},
+  only_keys(ref.label, root, {"topics", "namespace", "components"},
             "an included file (graph settings, hosts and security are the including graph's)");
   GraphSpec part;
   part.file = ref.label;
@@ -27,8 +30,13 @@ GraphSpec read_included(const ReferencedFile& ref, Chain& chain) {
     for (const auto& [name, topic] : part.topics) own_topics.insert(name);
   }
   if (!root["components"]) throw GraphError(ref.label + ": the included file has no 'components'");
+  const std::string own_namespace =
+      root["namespace"]
+          ? graph_names::nested_namespace(ref.label, root["namespace"], topic_namespace)
+          : topic_namespace;
   chain.push_back(ref.key);
-  append_components(ref.label, root["components"], part, ListContext{own_topics, chain, true});
+  append_components(ref.label, root["components"], part,
+                    ListContext{own_topics, chain, true, own_namespace});
   chain.pop_back();
   for (auto& c : part.components) {
     if (c.parameters_file.empty()) c.parameters_file = part.file;
@@ -48,7 +56,7 @@ void place_on_host(const std::string& file, const YAML::Node& node, GraphSpec& p
 }
 
 void override_remaps(const std::string& file, const YAML::Node& remap, GraphSpec& part) {
-  if (!remap.IsMap()) fail(file, remap, "remap must be a map component: {port: /topic}");
+  if (!remap.IsMap()) fail(file, remap, "remap must be a map component: {port: topic}");
   std::set<std::string> seen;
   for (const auto& kv : remap) {
     const auto name = key_text(file, kv.first);
@@ -83,9 +91,13 @@ void merge_topics(const std::string& file, const YAML::Node& item, const GraphSp
 
 void append_include(const std::string& file, const YAML::Node& item, GraphSpec& g,
                     ListContext context) {
-  only_keys(file, item, {"include", "host", "parameters", "remap"}, "an include");
+  only_keys(file, item, {"include", "host", "namespace", "parameters", "remap"}, "an include");
   const ReferencedFile ref = read_referenced(file, item["include"], "include", context.chain);
-  GraphSpec part = read_included(ref, context.chain);
+  const std::string topic_namespace =
+      item["namespace"]
+          ? graph_names::nested_namespace(file, item["namespace"], context.topic_namespace)
+          : context.topic_namespace;
+  GraphSpec part = read_included(ref, context.chain, topic_namespace);
   if (const auto host = item["host"]) place_on_host(file, host, part, g, context.included);
   if (const auto parameters = item["parameters"])
     override_parameters(file, parameters, part, part.file);

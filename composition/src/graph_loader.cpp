@@ -10,6 +10,7 @@
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
+#include "graph_names.hpp"
 #include "graph_parts.hpp"
 #include "graph_yaml.hpp"
 
@@ -69,6 +70,8 @@ TopicSpec parse_topic(const std::string& file, const std::string& name, const YA
   t.origin = at(file, node);
   if (name.empty() || name.front() != '/')
     fail(file, node, "topic '" + name + "' must start with '/'");
+  if (const std::string problem = graph_names::topic_name_problem(name); !problem.empty())
+    fail(file, node, "topic '" + name + "' " + problem);
   if (node.IsNull()) return t;
   only_keys(file, node, {"type", "reliability", "durability", "depth", "observe", "external"},
             "topic '" + name + "'");
@@ -174,8 +177,11 @@ std::vector<std::string> parse_hosts(const std::string& file, const YAML::Node& 
 }
 
 ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
-                              const std::set<std::string>& hosts, bool included) {
-  only_keys(file, node, {"name", "type", "host", "parameters", "remap"}, "a component");
+                              const std::set<std::string>& hosts,
+                              const graph_parts::ListContext& context) {
+  const bool included = context.included;
+  only_keys(file, node, {"name", "type", "host", "namespace", "parameters", "remap"},
+            "a component");
   ComponentSpec c;
   c.origin = at(file, node);
   if (!node["name"]) fail(file, node, "component without 'name'");
@@ -195,6 +201,9 @@ ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
            "component '" + c.name + "' is on unknown host '" + c.host +
                "' (hosts: " + joined(hosts) + ")");
   }
+  c.topic_namespace = node["namespace"] ? graph_names::nested_namespace(file, node["namespace"],
+                                                                        context.topic_namespace)
+                                        : context.topic_namespace;
   c.parameters = node["parameters"] ? node["parameters"] : YAML::Node(YAML::NodeType::Map);
   if (!c.parameters.IsMap() && !c.parameters.IsNull()) {
     fail(file, node["parameters"], "parameters of '" + c.name + "' must be a map");
@@ -204,6 +213,11 @@ ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
 }
 
 }  // namespace
+
+std::string ComponentSpec::topic_of(const std::string& port) const {
+  const auto it = remaps.find(port);
+  return it != remaps.end() ? it->second : topic_namespace + "/" + port;
+}
 
 ComponentSpec* GraphSpec::find_component(std::string_view name) {
   for (auto& c : components) {
@@ -280,7 +294,7 @@ void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& 
 
 void parse_remaps(const std::string& file, const YAML::Node& remap, ComponentSpec& c,
                   bool may_replace) {
-  if (!remap.IsMap()) fail(file, remap, "remap of '" + c.name + "' must be a map port: /topic");
+  if (!remap.IsMap()) fail(file, remap, "remap of '" + c.name + "' must be a map port: topic");
   std::set<std::string> here;
   for (const auto& kv : remap) {
     const auto port = scalar<std::string>(file, kv.first, "remap port");
@@ -288,11 +302,8 @@ void parse_remaps(const std::string& file, const YAML::Node& remap, ComponentSpe
     if (here.count(port) || (!may_replace && c.remaps.count(port)))
       fail(file, kv.first, "remap port '" + port + "' of '" + c.name + "' given twice");
     here.insert(port);
-    const auto topic = scalar<std::string>(file, kv.second, "remap target");
-    if (topic.empty() || topic.front() != '/') {
-      fail(file, kv.second,
-           "remap target '" + topic + "' must be an absolute topic (start with '/')");
-    }
+    const auto topic =
+        graph_names::resolved_topic(file, kv.second, "remap target", c.topic_namespace);
     c.remap_origins[port] = at(file, kv.first);
     c.remaps[port] = topic;
   }
@@ -307,7 +318,7 @@ void append_components(const std::string& file, const YAML::Node& components, Gr
       append_include(file, node, g, context);
       continue;
     }
-    ComponentSpec c = parse_component(file, node, host_set, context.included);
+    ComponentSpec c = parse_component(file, node, host_set, context);
     if (const ComponentSpec* first = g.find_component(c.name))
       fail(file, node["name"],
            "component name '" + c.name + "' used twice (first at " + first->origin + ")");
@@ -391,7 +402,7 @@ GraphSpec parse_overlay(const std::string& file, const YAML::Node& root,
   }
   if (root["parameters"]) override_parameters(file, root["parameters"], g, "the base graph");
   if (root["components"])
-    append_components(file, root["components"], g, ListContext{own_topics, chain});
+    append_components(file, root["components"], g, ListContext{own_topics, chain, false, ""});
   return g;
 }
 
@@ -401,7 +412,8 @@ GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chai
   if (!root || !root.IsMap()) throw GraphError(file + ": a graph file must be a YAML map");
   const auto text = std::make_shared<const std::string>(yaml_text);
   if (root["extends"]) return parse_overlay(file, root, text, chain, robot);
-  only_keys(file, root, {"graph", "hosts", "topics", "components", "security", "robot"},
+  only_keys(file, root,
+            {"graph", "hosts", "topics", "namespace", "components", "security", "robot"},
             "the graph file");
 
   GraphSpec g;
@@ -417,7 +429,9 @@ GraphSpec parse_text(const std::string& yaml_text, const std::string& file, Chai
   }
   const auto components = root["components"];
   if (!components) throw GraphError(file + ": the graph has no 'components' list");
-  append_components(file, components, g, ListContext{own_topics, chain});
+  const std::string topic_namespace =
+      root["namespace"] ? graph_names::nested_namespace(file, root["namespace"], "") : "";
+  append_components(file, components, g, ListContext{own_topics, chain, false, topic_namespace});
   return g;
 }
 

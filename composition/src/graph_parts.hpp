@@ -39,19 +39,21 @@ void parse_topics(const std::string& file, const YAML::Node& topics, GraphSpec& 
 
 // What a `components` list is read in: the topics that the file declares itself (which an
 // included file's declaration of the same topic does not replace), the files being loaded, and
-// whether the file is included (its components take their host from the include).
+// whether the file is included (its components take their host from the include), and the
+// namespace its components are in ("" for the root, or "/a/b").
 struct ListContext {
   const std::set<std::string>& own_topics;
   Chain& chain;
   bool included = false;
+  std::string topic_namespace;
 };
 
 // Appends a `components` list's components and included files to `g`.
 void append_components(const std::string& file, const YAML::Node& components, GraphSpec& g,
                        ListContext context);
 
-// Reads a component's `remap` map (port: /topic) into `c`; `may_replace`: a port already
-// remapped takes the new topic (an include's override).
+// Reads a component's `remap` map (port: topic) into `c`, each topic resolved in the component's
+// namespace; `may_replace`: a port already remapped takes the new topic (an include's override).
 void parse_remaps(const std::string& file, const YAML::Node& remap, ComponentSpec& c,
                   bool may_replace);
 

@@ -63,6 +63,9 @@ std::string write_graph(const GraphSpec& g) {
     out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << c.name;
     out << YAML::Key << "type" << YAML::Value << YAML::DoubleQuoted << c.type;
     if (!c.host.empty()) out << YAML::Key << "host" << YAML::Value << YAML::DoubleQuoted << c.host;
+    // Absolute, and the remaps resolved: the written graph needs no include or outer namespace.
+    if (!c.topic_namespace.empty())
+      out << YAML::Key << "namespace" << YAML::Value << YAML::DoubleQuoted << c.topic_namespace;
     out << YAML::Key << "parameters" << YAML::Value << c.parameters;
     out << YAML::Key << "remap" << YAML::Value << YAML::BeginMap;
     for (const auto& [port, topic] : c.remaps)
@@ -107,7 +110,8 @@ bool same_graph(const GraphSpec& a, const GraphSpec& b, std::string* why) {
   for (std::size_t i = 0; i < a.components.size(); ++i) {
     const ComponentSpec& c = a.components[i];
     const ComponentSpec& d = b.components[i];
-    if (c.name != d.name || c.type != d.type || c.host != d.host || c.remaps != d.remaps)
+    if (c.name != d.name || c.type != d.type || c.host != d.host ||
+        c.topic_namespace != d.topic_namespace || c.remaps != d.remaps)
       return differ("component " + c.name);
     if (YAML::Dump(c.parameters) != YAML::Dump(d.parameters))
       return differ("parameters of " + c.name);

@@ -23,6 +23,7 @@ std::unique_ptr<Context> make_context(const GraphSpec& graph, const ComponentSpe
   const std::string& file = spec.parameters_file.empty() ? graph.file : spec.parameters_file;
   config.parameters = Parameters(spec.parameters, placed ? file : spec.origin,
                                  "component '" + spec.name + "'", spec.parameter_files);
+  config.topic_namespace = spec.topic_namespace;
   config.remaps = spec.remaps;
   config.remap_origins = spec.remap_origins;
   config.graph_seed = graph.seed;
@@ -124,6 +125,7 @@ GraphCheck check_graph(const GraphSpec& graph, bool require_hosts) {
   Bus scratch(scratch_executor);
   expect_declared_types(graph, scratch);
   std::map<std::string, std::string> host_of;
+  GraphCheck check;
   auto quiet = std::make_shared<MemorySink>();
   for (const auto& spec : graph.components) {
     if (require_hosts && spec.host.empty()) {
@@ -133,8 +135,8 @@ GraphCheck check_graph(const GraphSpec& graph, bool require_hosts) {
     host_of[spec.name] = spec.host;
     auto context = make_context(graph, spec, scratch, quiet);
     auto component = create_checked(spec, *context);
+    check.port_topics[spec.name] = context->port_topics();
   }
-  GraphCheck check;
   for (Topic* t : scratch.topics()) {
     auto& u = check.usage[t->name()];
     for (const auto& use : t->uses()) {

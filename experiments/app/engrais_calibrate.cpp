@@ -44,12 +44,6 @@ struct Options {
   bool verbose = false;
 };
 
-std::string remap_or(const composition::ComponentSpec& c, const std::string& port,
-                     const std::string& fallback) {
-  const auto it = c.remaps.find(port);
-  return it == c.remaps.end() ? fallback : it->second;
-}
-
 // The calibration component, reading what the selector reads, with the selector's mounts.
 composition::ComponentSpec calibration_component(const composition::ComponentSpec& selector,
                                                  const Options& o) {
@@ -67,10 +61,8 @@ composition::ComponentSpec calibration_component(const composition::ComponentSpe
   c.parameters["anchor_offset"] = o.anchor_offset;
   c.parameters["min_distance"] = o.min_distance;
   c.parameters["overlay_component"] = selector.name;
-  c.remaps = {{"front_lines", remap_or(selector, "front_lines", "/front/lines")},
-              {"back_lines", remap_or(selector, "back_lines", "/back/lines")},
-              {"left_status", remap_or(selector, "left_status", "/wheels/left/status")},
-              {"right_status", remap_or(selector, "right_status", "/wheels/right/status")}};
+  for (const char* port : {"front_lines", "back_lines", "left_status", "right_status"})
+    c.remaps[port] = selector.topic_of(port);
   return c;
 }
 
@@ -128,15 +120,12 @@ int check_mounts(const Options& o, const composition::GraphSpec& graph,
   c.host.clear();
   recording::RecordReplayOptions replay;
   replay.replay = o.recording;
-  for (const auto& [port, fallback] :
-       {std::pair{"front_lines", "/front/lines"}, std::pair{"back_lines", "/back/lines"},
-        std::pair{"left_status", "/wheels/left/status"},
-        std::pair{"right_status", "/wheels/right/status"}}) {
-    const std::string topic = remap_or(selector, port, fallback);
+  for (const char* port : {"front_lines", "back_lines", "left_status", "right_status"}) {
+    const std::string topic = selector.topic_of(port);
     replay.topics.push_back(topic);
     if (graph.topics.count(topic)) to_run.topics[topic] = graph.topics.at(topic);
   }
-  const std::string check_topic = remap_or(selector, "mount_check", "/nav/mount_check");
+  const std::string check_topic = selector.topic_of("mount_check");
   if (graph.topics.count(check_topic)) to_run.topics[check_topic] = graph.topics.at(check_topic);
   to_run.components.push_back(c);
   composition::HostOptions options;

@@ -100,8 +100,7 @@ composition::GraphSpec compose_sim_graph(const SimRunRequest& r) {
     });
     for (auto& c : graph.components) {
       if (c.type != "engrais::RowFsm") continue;
-      const auto topic = c.remaps.count("wheel_command") ? c.remaps.at("wheel_command")
-                                                         : std::string("/wheel_command");
+      const auto topic = c.topic_of("wheel_command");
       const auto sim_driver =
           sim::ScriptedDriver::from_csv_file(r.script);  // validates before the run
       c.type = "engrais::ScriptedDrive";

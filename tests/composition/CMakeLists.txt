@@ -9,6 +9,7 @@ add_executable(engrais_composition_tests
   graph_test.cpp
   graph_overlay_test.cpp
   graph_include_test.cpp
+  graph_namespace_test.cpp
   graph_robot_test.cpp
   clock_offset_test.cpp
   data_path_test.cpp

@@ -121,7 +121,7 @@ TEST_F(GraphInclude, ParameterErrorsPointIntoTheFileThatSetTheValue) {
 TEST_F(GraphInclude, MistakesAreLocated) {
   EXPECT_CONTAINS(graph_error({"components:", "  - include: blocks/pair.yaml", "    hots: a"}),
                   "graph.yaml:3:5: unknown key 'hots' in an include (allowed: host, include, "
-                  "parameters, remap)");
+                  "namespace, parameters, remap)");
   EXPECT_CONTAINS(graph_error({"components:", "  - include: blocks/nowhere.yaml"}),
                   "graph.yaml:2:14: cannot open included file '");
   EXPECT_CONTAINS(
@@ -135,8 +135,8 @@ TEST_F(GraphInclude, MistakesAreLocated) {
                                "    remap: {lidr: {scan: /s}}"}),
                   "graph.yaml:3:13: remap: " + pair() + " has no component 'lidr'");
   EXPECT_CONTAINS(graph_error({"components:", "  - include: blocks/pair.yaml",
-                               "    remap: {lidar: {scan: s}}"}),
-                  "graph.yaml:3:27: remap target 's' must be an absolute topic");
+                               "    remap: {lidar: {scan: 's#'}}"}),
+                  "graph.yaml:3:27: remap target 's#' holds '#'");
   EXPECT_CONTAINS(graph_error({"components:", "  - {name: amp, type: test::NeedsGain}",
                                "  - include: blocks/pair.yaml"}),
                   "graph.yaml:3:14: component 'amp' of " + pair() + " (" + pair() +

@@ -77,7 +77,7 @@ TEST(GraphFile, YamlSyntaxErrorHasLine) {
 TEST(GraphFile, UnknownTopLevelKey) {
   const std::string what = parse_error(lines({"graph: {name: t}", "compnents: []"}));
   EXPECT_CONTAINS(what, "g.yaml:2:1: unknown key 'compnents' in the graph file");
-  EXPECT_CONTAINS(what, "allowed: components, graph, hosts, robot, security, topics");
+  EXPECT_CONTAINS(what, "allowed: components, graph, hosts, namespace, robot, security, topics");
 }
 
 TEST(GraphFile, UnknownKeyInGraphSection) {
@@ -91,7 +91,7 @@ TEST(GraphFile, UnknownKeyInAComponent) {
       parse_error(with_components({"  - name: c", "    type: engrais::DemoCounter", "    host: a",
                                    "    parameter: {count: 1}"}));
   EXPECT_CONTAINS(what, "g.yaml:7:5: unknown key 'parameter' in a component");
-  EXPECT_CONTAINS(what, "allowed: host, name, parameters, remap, type");
+  EXPECT_CONTAINS(what, "allowed: host, name, namespace, parameters, remap, type");
 }
 
 TEST(GraphFile, UnknownComponentType) {

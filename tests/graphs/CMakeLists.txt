@@ -25,12 +25,13 @@ add_test(NAME installed_layout
 # The script stops at the first failing step (set -e): its exit code decides.
 set_tests_properties(installed_layout PROPERTIES LABELS graphs TIMEOUT 120)
 
-add_executable(engrais_graph_tests shared_navigation_test.cpp)
+add_executable(engrais_graph_tests shared_navigation_test.cpp resolved_topics_test.cpp)
 # The component types (their registrations) fill the graphs' robot values.
 target_link_libraries(engrais_graph_tests PRIVATE engrais::composition engrais_components
                       engrais_drivers GTest::gtest_main engrais_warnings)
 target_compile_definitions(engrais_graph_tests PRIVATE
-  ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg")
+  ENGRAIS_LAUNCH_CFG_DIR="${PROJECT_SOURCE_DIR}/launch_cfg"
+  ENGRAIS_RESOLVED_TOPICS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/resolved_topics")
 gtest_discover_tests(engrais_graph_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS graphs)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input_exit_codes.cmake)
 

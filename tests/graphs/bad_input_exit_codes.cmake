@@ -24,6 +24,7 @@ engrais_expect_2(host_graph_duration_huge "bad_duration_huge.yaml:1:30: duration
 engrais_expect_2(host_period_inf "bad_period_inf.yaml:5:26: component 'counter': parameter 'period': must be positive and at most 1e\\+09 seconds" ${host} --graph ${here}/bad_period_inf.yaml)
 engrais_expect_2(host_remap_unknown_port "bad_remap_port.yaml:5:13: component 'counter': remap of unknown port 'cuont'" ${host} --graph ${here}/bad_remap_port.yaml --check)
 engrais_expect_2(host_remap_twice "bad_remap_twice.yaml:5:24: remap port 'count' of 'counter' given twice" ${host} --graph ${here}/bad_remap_twice.yaml --check)
+engrais_expect_2(host_bad_namespace "bad_namespace.yaml:5:16: namespace 'front/2nd' has a segment starting with a digit" ${host} --graph ${here}/bad_namespace.yaml --check)
 
 # engrais-sim
 engrais_expect_2(sim_negative_seed "--seed: '-1' is negative" ${sim} --seed -1 --out ${out})

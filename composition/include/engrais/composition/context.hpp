@@ -43,7 +43,9 @@ class Context {
     std::string type;
     std::string origin;  // "graph.yaml:12" for error messages
     Parameters parameters;
-    std::map<std::string, std::string> remaps;
+    // Where a port that is not remapped resolves ("/a/b" or empty for the root).
+    std::string topic_namespace;
+    std::map<std::string, std::string> remaps;         // port -> absolute topic
     std::map<std::string, std::string> remap_origins;  // port -> "file:line:col"
     std::uint64_t graph_seed = 0;
     std::shared_ptr<LogSink> log_sink;
@@ -56,11 +58,14 @@ class Context {
   const std::string& origin() const { return config_.origin; }
   const Parameters& parameters() const { return config_.parameters; }
 
-  // A port name is remapped by the graph file; unmapped relative names become "/name".
+  // A port name is remapped by the graph file; unmapped relative names become "NAMESPACE/name"
+  // (the root's: "/name").
   std::string resolve(std::string_view port) const;
   // After construction: a remapped port the component never used is a misspelt port, which
   // would otherwise leave the real port on its default topic in silence. Throws a GraphError.
   void check_all_remaps_used() const;
+  // Each port the component has used so far, with its topic.
+  std::map<std::string, std::string> port_topics() const;
 
   template <class T>
   Publisher<T> publisher(std::string_view port) {
@@ -106,6 +111,8 @@ class Context {
   void shutdown(int exit_code) { bus_->executor().request_stop(exit_code); }
 
  private:
+  std::string topic_of(std::string_view port) const;
+
   Config config_;
   mutable std::set<std::string> used_ports_;
   Bus* bus_;

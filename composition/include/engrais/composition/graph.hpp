@@ -38,15 +38,21 @@ struct ComponentSpec {
   std::string name;
   std::string type;
   std::string host;  // empty: every host (only allowed in single-process graphs)
+  // Where its relative topic names resolve (a port that is not remapped is NAMESPACE/PORT):
+  // "/a/b", or empty for the root.
+  std::string topic_namespace;
   YAML::Node parameters;
   // The file that the parameter block's positions refer to when it is not the graph's own (a
   // component of an overlay's base graph); empty: GraphSpec::file.
   std::string parameters_file;
   // Parameter values that an overlay set, by dotted path ("fsm.lanes"), with the overlay's file.
   std::map<std::string, std::string> parameter_files;
-  std::map<std::string, std::string> remaps;
+  std::map<std::string, std::string> remaps;  // port -> absolute topic (resolved when loaded)
   std::map<std::string, std::string> remap_origins;  // port -> "file:line:col" of its key
   std::string origin;
+
+  // The topic of a port: its remap, or NAMESPACE/PORT.
+  std::string topic_of(const std::string& port) const;
 };
 
 struct GraphSpec {

@@ -25,6 +25,8 @@ struct TopicHosts {
 
 struct GraphCheck {
   std::map<std::string, TopicHosts> usage;
+  // component -> port -> topic, every port that the component uses.
+  std::map<std::string, std::map<std::string, std::string>> port_topics;
   std::vector<std::string> warnings;
 };
 

@@ -1,0 +1,5 @@
+graph: {name: bad}
+components:
+  - name: counter
+    type: engrais::DemoCounter
+    namespace: front/2nd
