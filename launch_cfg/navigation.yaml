@@ -9,6 +9,11 @@
 #     -> RowSelector -> /nav/selection -> RowFsm -> /nav/control_inputs -> FuzzyController
 #     -> /nav/lane_command -> RowFsm -> /wheels/command, /nav/state
 #   /front/scan, /back/scan, /nav/selection -> ObstacleDetector -> /nav/corridor -> RowFsm
+#
+# Its components are in the namespace nav: a port that is not remapped is /nav/PORT (the stages'
+# topics above), and the remaps left are the navigation's topics outside it.
+namespace: nav
+
 topics:
   # Between the navigation stages: reliable, a lost lane shift would misplace every row slot.
   /nav/selection: {type: engrais_msgs/msg/RowSelection, depth: 10}
@@ -28,8 +33,7 @@ components:
     parameters:
       corridor: {half_width: 0.40, body_end: 0.55, range: 1.5, stem_width: 0.09}
       diagnostics_period: 1.0  # each lidar's scan rate and corridor
-    remap: {front_scan: /front/scan, back_scan: /back/scan, corridor: /nav/corridor,
-            selection: /nav/selection}
+    remap: {front_scan: /front/scan, back_scan: /back/scan, diagnostics: /diagnostics}
 
   # One period every 250 ms: the selector closes the period and publishes the rows, the FSM asks
   # the fuzzy controller for the wheels while it follows a lane and commands them. The TiM's
@@ -53,13 +57,13 @@ components:
       estimator: {offset_noise: 0.01, angle_noise: 0.02, spin_noise: 0.03, row_scatter: 0.05,
                   min_offset_sigma: 0.01, min_angle_sigma: 0.01, gate: 13.8, max_rejects: 4}
     remap: {front_lines: /front/lines, back_lines: /back/lines, front_points: /front/points,
-            back_points: /back/points, selection: /nav/selection, mount_check: /nav/mount_check,
-            left_status: /wheels/left/status, right_status: /wheels/right/status}
+            back_points: /back/points, left_status: /wheels/left/status,
+            right_status: /wheels/right/status}
 
   - name: fuzzy
     type: engrais::FuzzyController
     parameters: {max_speed: 0.22}
-    remap: {inputs: /nav/control_inputs, command: /nav/lane_command}
+    remap: {inputs: control_inputs, command: lane_command}  # /nav/control_inputs, ...
 
   # The FSM commands the wheels directly (/wheels/command); a graph with a teleoperation mixer
   # remaps wheel_command to the mixer's input.
@@ -83,8 +87,6 @@ components:
       lidar_loss: {timeout: 0.5, speed: 0.5}
       battery_min_percent: 15.0
       diagnostics_period: 1.0  # navigation, lidars, battery (and on the robot heartbeat)
-    remap: {selection: /nav/selection, control_inputs: /nav/control_inputs,
-            lane_command: /nav/lane_command, resume: /teleop/mode,
-            left_status: /wheels/left/status, right_status: /wheels/right/status,
-            wheel_command: /wheels/command, state: /nav/state, corridor: /nav/corridor,
-            front_lines: /front/lines, back_lines: /back/lines}
+    remap: {resume: /teleop/mode, left_status: /wheels/left/status,
+            right_status: /wheels/right/status, wheel_command: /wheels/command,
+            front_lines: /front/lines, back_lines: /back/lines, diagnostics: /diagnostics}

@@ -91,56 +91,59 @@ components:
     remap: {command: /wheels/command, heartbeat: /safety/heartbeat, status: /wheels/left/status}
 
   # --- rasp3: back lidar -----------------------------------------------------------------------
+  # In the namespace back: scan -> /back/scan -> filter -> /back/points -> findlines -> /back/lines.
   - name: lidar_back
     type: engrais::SickTim
     host: rasp3
+    namespace: back
     parameters: {host: 192.168.10.111, port: 2112, frame_id: sick_back_link, range_min: 0.05,
                  range_max: 25.0}
-    remap: {scan: /back/scan}
   - name: filter_back
     type: engrais::LidarFilter
     host: rasp3
+    namespace: back
     parameters:
       # The 270 degree field of view sees the robot's own plank behind the sensor: keep only what
       # is ahead of the lidar and within the crop rows' reach. Tune on the robot.
       box: {x_min: 0.05, x_max: 4.0, y_min: -2.0, y_max: 2.0}
       annulus: {r_min: 0.15, r_max: 4.0}
       combination: intersection
-    remap: {scan: /back/scan, points: /back/points}
   - name: findlines_back
     type: engrais::Findlines
     host: rasp3
+    namespace: back
     parameters:
       algorithm: rgop
       diagnostics_period: 1.0  # findlines time against its budget, on /diagnostics
       # Loop on each scan until 70 % of the period has elapsed (docs/design/findlines.md, section
       # 8); TiM at 15 Hz.
       repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
-    remap: {points: /back/points, lines: /back/lines}
+    remap: {diagnostics: /diagnostics}  # every component's, outside the namespace
 
   # --- rasp4: front lidar ----------------------------------------------------------------------
   - name: lidar_front
     type: engrais::SickTim
     host: rasp4
+    namespace: front
     parameters: {host: 192.168.10.112, port: 2112, frame_id: sick_front_link, range_min: 0.05,
                  range_max: 25.0}
-    remap: {scan: /front/scan}
   - name: filter_front
     type: engrais::LidarFilter
     host: rasp4
+    namespace: front
     parameters:
       box: {x_min: 0.05, x_max: 4.0, y_min: -2.0, y_max: 2.0}
       annulus: {r_min: 0.15, r_max: 4.0}
       combination: intersection
-    remap: {scan: /front/scan, points: /front/points}
   - name: findlines_front
     type: engrais::Findlines
     host: rasp4
+    namespace: front
     parameters:
       algorithm: rgop
       diagnostics_period: 1.0  # findlines time against its budget, on /diagnostics
       repeat: {enabled: true, budget_fraction: 0.7, scan_period: 0.0667}
-    remap: {points: /front/points, lines: /front/lines}
+    remap: {diagnostics: /diagnostics}
 
   # --- central: navigation, heartbeat, mode mixer ------------------------------------------------
   # The navigation validated in simulation: launch_cfg/navigation.yaml, which sim.yaml includes

@@ -29,9 +29,13 @@ topics:
   /sim/true_pose: {type: engrais_msgs/msg/TruePose, depth: 10}
   /diagnostics: {type: diagnostic_msgs/msg/DiagnosticArray, depth: 20}
 
+# Each component's ports that are not remapped are topics in its namespace (docs/graph-files.md,
+# "Namespaces"): the field's and the referee's truth, world and true_pose are /sim/...; a lidar's
+# filter and findlines read and write /front/... or /back/....
 components:
   - name: field
     type: engrais::SimulatedField
+    namespace: sim
     parameters:
       field: engrais1
       # realistic: wheel slip, command noise and rounding, odometry rounding, the TiM's 2 cm
@@ -52,42 +56,42 @@ components:
         front: {beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
         back: {beams: 360, range_min: 0.1, range_max: 4.0, rate: 40.0}
     remap: {front_scan: /front/scan, back_scan: /back/scan, wheel_command: /wheels/command,
-            left_status: /wheels/left/status, right_status: /wheels/right/status,
-            truth: /sim/truth, world: /sim/world, true_pose: /sim/true_pose}
+            left_status: /wheels/left/status, right_status: /wheels/right/status}
 
   # The referee, apart from the field it judges: scores every physics step's true pose (crushed
   # crops, lanes driven, in-lane MSE, obstacles touched), ends the run once navigation reaches an
   # end state and writes the run's files (engrais-sim sets output_dir, label and lanes).
   - name: referee
     type: engrais::SimReferee
+    namespace: sim
     parameters:
       trajectory_rate: 20.0
       timing_topics: [/front/lines, /back/lines]
       end_states: [End, Lost]
-    remap: {world: /sim/world, true_pose: /sim/true_pose, nav_state: /nav/state}
+    remap: {nav_state: /nav/state}
 
   - name: filter_front
     type: engrais::LidarFilter
+    namespace: front
     parameters:
       # The simulated lidars see only plants; the annulus drops returns from the robot itself.
       annulus: {r_min: 0.15, r_max: 4.0}
       combination: intersection
-    remap: {scan: /front/scan, points: /front/points}
   - name: filter_back
     type: engrais::LidarFilter
+    namespace: back
     parameters:
       annulus: {r_min: 0.15, r_max: 4.0}
       combination: intersection
-    remap: {scan: /back/scan, points: /back/points}
 
   - name: findlines_front
     type: engrais::Findlines
+    namespace: front
     parameters: {algorithm: rgop}
-    remap: {points: /front/points, lines: /front/lines}
   - name: findlines_back
     type: engrais::Findlines
+    namespace: back
     parameters: {algorithm: rgop}
-    remap: {points: /back/points, lines: /back/lines}
 
   # The navigation (obstacles, selector, fuzzy, fsm) and its /nav topics, shared with
   # launch_cfg/robot.yaml.
