@@ -9,6 +9,7 @@ add_library(engrais_components OBJECT
   demo_counter.cpp
   demo_checker.cpp
   lidar_filter_component.cpp
+  lidar_frames.cpp
   findlines_component.cpp
   row_selector_component.cpp
   fuzzy_controller_component.cpp

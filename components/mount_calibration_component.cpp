@@ -26,19 +26,25 @@ double stamp_of(const std_msgs::msg::Header& header) {
 using composition::ParameterTable;
 using composition::Range;
 
-ParameterTable<calibration::CalibrationParams> mounts_table() {
-  using C = calibration::CalibrationParams;
-  ParameterTable<C> t;
-  t.block<geometry::Pose2>("front", &C::front_nominal, mount_table(), "the front lidar");
-  t.block<geometry::Pose2>("back", &C::back_nominal, mount_table(), "the back lidar");
-  return t;
-}
-
 struct CalibrationSettings {
   calibration::CalibrationParams params;
   std::string overlay;
   std::string overlay_component = "selector";
+  // The mounts go into params once read.
+  LidarMount front{calibration::CalibrationParams{}.front_nominal, "sick_front_link"};
+  LidarMount back{calibration::CalibrationParams{}.back_nominal, "sick_back_link"};
 };
+
+ParameterTable<CalibrationSettings> mounts_table() {
+  using S = CalibrationSettings;
+  ParameterTable<S> t;
+  t.block<LidarMount>("front", &S::front, lidar_mount_table(), "the front lidar");
+  t.block<LidarMount>("back", &S::back, lidar_mount_table(), "the back lidar");
+  t.rule(
+      "back", [](const S& s) { return s.back.frame_id != s.front.frame_id; },
+      "frame_id must differ from the front lidar's");
+  return t;
+}
 
 const ParameterTable<CalibrationSettings>& table() {
   static const ParameterTable<CalibrationSettings> t = [] {
@@ -46,7 +52,9 @@ const ParameterTable<CalibrationSettings>& table() {
     using C = calibration::CalibrationParams;
     ParameterTable<S> t;
     // The same block as the row selector's: the mounts the navigation believes.
-    t.block<C>("lidars", &S::params, mounts_table(), "the lidars' mounts the graph gives");
+    t.block<S>(
+        "lidars", [](S& s) -> S& { return s; }, mounts_table(),
+        "the lidars' mounts the graph gives and their frame ids");
     const auto param = [&t](const char* key, double C::*member, Range range, const char* unit,
                             const char* doc) {
       t.number(
@@ -114,6 +122,13 @@ const ParameterTable<CalibrationSettings>& table() {
   return t;
 }
 
+CalibrationSettings read_settings(const Parameters& p) {
+  CalibrationSettings s = table().read(p);
+  s.params.front_nominal = s.front.pose;
+  s.params.back_nominal = s.back.pose;
+  return s;
+}
+
 std::string number(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6f", v);
@@ -149,17 +164,27 @@ std::string mount_overlay_text(const calibration::CalibrationResult& r,
 }
 
 MountCalibrationComponent::MountCalibrationComponent(Context& context)
-    : context_(context), calibrator_(table().read(context.parameters()).params) {
-  const CalibrationSettings settings = table().read(context.parameters());
+    : context_(context), calibrator_(read_settings(context.parameters()).params) {
+  const CalibrationSettings settings = read_settings(context.parameters());
   overlay_ = settings.overlay;
   overlay_component_ = settings.overlay_component;
+  frames_.emplace(settings.front.frame_id, settings.back.frame_id, context.logger(),
+                  context.clock());
+  const auto on_lines = [this](std::size_t port_lidar, const char* port,
+                               const engrais_msgs::msg::LineSet& m) {
+    const auto lidar = frames_->lidar_of(m.header().frame_id(), port_lidar, port);
+    if (!lidar) return;
+    calibrator_.add_lines(
+        *lidar == LidarFrames::kFront ? calibration::LidarId::Front : calibration::LidarId::Back,
+        stamp_of(m.header()), to_lines(m));
+  };
   context.subscribe<engrais_msgs::msg::LineSet>(
-      "front_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
-        calibrator_.add_lines(calibration::LidarId::Front, stamp_of(m->header()), to_lines(*m));
+      "front_lines", [on_lines](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
+        on_lines(LidarFrames::kFront, "front_lines", *m);
       });
   context.subscribe<engrais_msgs::msg::LineSet>(
-      "back_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
-        calibrator_.add_lines(calibration::LidarId::Back, stamp_of(m->header()), to_lines(*m));
+      "back_lines", [on_lines](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
+        on_lines(LidarFrames::kBack, "back_lines", *m);
       });
   context.subscribe<engrais_msgs::msg::WheelStatus>(
       "left_status", [this](const std::shared_ptr<const engrais_msgs::msg::WheelStatus>& m) {
@@ -198,4 +223,4 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::MountCalibrationComponent,
 ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::MountCalibration", engrais::components::table)
 // The lidars' mounts from the graph's robot section, unless this block gives them.
 ENGRAIS_REGISTER_ROBOT_VALUES("engrais::MountCalibration",
-                              engrais::composition::lidar_mounts({"front", "back"}))
+                              engrais::composition::lidar_mounts_and_frames({"front", "back"}))

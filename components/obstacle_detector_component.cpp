@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <string_view>
 
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/diagnostics.hpp"
+#include "engrais/components/lidar_frames.hpp"
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/parameter_schema.hpp"
 #include "engrais/composition/component.hpp"
@@ -60,8 +62,8 @@ ParameterTable<obstacle::CorridorParams> corridor_table() {
 }
 
 struct DetectorSettings {
-  geometry::Pose2 front{0.50, 0.0, 0.0};
-  geometry::Pose2 back{-0.50, 0.0, 3.141592653589793};
+  LidarMount front{{0.50, 0.0, 0.0}, "sick_front_link"};
+  LidarMount back{{-0.50, 0.0, 3.141592653589793}, "sick_back_link"};
   obstacle::CorridorParams corridor;
   std::string frame_id = "base_link";
   double rows_timeout = 1.0;
@@ -69,8 +71,11 @@ struct DetectorSettings {
 
 ParameterTable<DetectorSettings> mounts_table() {
   ParameterTable<DetectorSettings> t;
-  t.block<geometry::Pose2>("front", &DetectorSettings::front, mount_table(), "the front lidar");
-  t.block<geometry::Pose2>("back", &DetectorSettings::back, mount_table(), "the back lidar");
+  t.block<LidarMount>("front", &DetectorSettings::front, lidar_mount_table(), "the front lidar");
+  t.block<LidarMount>("back", &DetectorSettings::back, lidar_mount_table(), "the back lidar");
+  t.rule(
+      "back", [](const DetectorSettings& d) { return d.back.frame_id != d.front.frame_id; },
+      "frame_id must differ from the front lidar's");
   return t;
 }
 
@@ -79,7 +84,7 @@ const ParameterTable<DetectorSettings>& table() {
     using D = DetectorSettings;
     ParameterTable<D> t;
     t.block<D>(
-        "lidars", [](D& d) -> D& { return d; }, mounts_table(), "the lidars' mounts");
+        "lidars", [](D& d) -> D& { return d; }, mounts_table(), "the lidars' mounts and frame ids");
     t.block<obstacle::CorridorParams>("corridor", &D::corridor, corridor_table(),
                                       "the corridor checked on each side and its blobs");
     t.text("frame_id", &D::frame_id, "frame of the published checks");
@@ -99,16 +104,20 @@ class ObstacleDetectorComponent final : public composition::Component {
         publisher_(context.publisher<engrais_msgs::msg::CorridorCheck>("corridor")) {
     const Parameters& p = context.parameters();
     const DetectorSettings settings = table().read(p);
-    mounts_[0] = settings.front;
-    mounts_[1] = settings.back;
+    mounts_[0] = settings.front.pose;
+    mounts_[1] = settings.back.pose;
+    frames_.emplace(settings.front.frame_id, settings.back.frame_id, context.logger(),
+                    context.clock());
     params_ = settings.corridor;
     frame_id_ = settings.frame_id;
     context.subscribe<sensor_msgs::msg::LaserScan>(
-        "front_scan",
-        [this](const std::shared_ptr<const sensor_msgs::msg::LaserScan>& m) { on_scan(0, *m); });
+        "front_scan", [this](const std::shared_ptr<const sensor_msgs::msg::LaserScan>& m) {
+          on_scan(LidarFrames::kFront, "front_scan", *m);
+        });
     context.subscribe<sensor_msgs::msg::LaserScan>(
-        "back_scan",
-        [this](const std::shared_ptr<const sensor_msgs::msg::LaserScan>& m) { on_scan(1, *m); });
+        "back_scan", [this](const std::shared_ptr<const sensor_msgs::msg::LaserScan>& m) {
+          on_scan(LidarFrames::kBack, "back_scan", *m);
+        });
     // The rows' direction in the robot frame, from the row selector: the lane estimate's, or while
     // it initialises the direction of the rows it sees. Older than rows_timeout (or none yet),
     // the rows are taken to run along the robot.
@@ -144,16 +153,33 @@ class ObstacleDetectorComponent final : public composition::Component {
         }
         d.add("rate_hz", std::to_string(rate)).add("blocked", s.report.blocked ? "true" : "false");
         if (s.report.blocked) d.add("distance_m", std::to_string(s.report.distance));
+        if (s.rejected > 0) {
+          // Scans on this lidar's port in a frame of no lidar: the lidar may be there but unplaced.
+          if (d.level == msgs::kDiagnosticOk) d.level = msgs::kDiagnosticWarn;
+          d.message += "; " + std::to_string(s.rejected) + " scans of an unknown frame dropped";
+          d.add("rejected_scans", std::to_string(s.rejected));
+        }
         s.scans = 0;
+        s.rejected = 0;
         s.since = now;
         out.push_back(std::move(d));
       }
+      frames_->flush();
       return out;
     });
   }
 
  private:
-  void on_scan(std::size_t lidar, const sensor_msgs::msg::LaserScan& scan) {
+  // Each scan is placed at the mount of the lidar whose frame it names, whichever port it came
+  // on; one of no lidar's frame is dropped.
+  void on_scan(std::size_t port_lidar, std::string_view port,
+               const sensor_msgs::msg::LaserScan& scan) {
+    const auto placed = frames_->lidar_of(scan.header().frame_id(), port_lidar, port);
+    if (!placed) {
+      ++sides_[port_lidar].rejected;
+      return;
+    }
+    const std::size_t lidar = *placed;
     const geometry::Pose2& mount = mounts_[lidar];
     const auto& ranges = scan.ranges();
     points_.resize(ranges.size());
@@ -192,6 +218,7 @@ class ObstacleDetectorComponent final : public composition::Component {
   Context& context_;
   composition::Publisher<engrais_msgs::msg::CorridorCheck> publisher_;
   geometry::Pose2 mounts_[2];
+  std::optional<LidarFrames> frames_;  // made once the parameters are read
   obstacle::CorridorParams params_;
   std::string frame_id_;
   std::vector<geometry::Point2> points_;
@@ -199,7 +226,8 @@ class ObstacleDetectorComponent final : public composition::Component {
   std::optional<composition::Time> rows_at_;
   composition::Duration rows_timeout_{};
   struct Side {
-    std::size_t scans = 0;  // since the last diagnostics
+    std::size_t scans = 0;     // since the last diagnostics
+    std::size_t rejected = 0;  // on its port in no lidar's frame, since the last diagnostics
     composition::Time since{};
     std::optional<composition::Time> last;
     obstacle::CorridorReport report;
@@ -219,4 +247,4 @@ ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::ObstacleDetector", engrais::component
                                  engrais::components::diagnostics_docs())
 // The lidars' mounts from the graph's robot section, unless this block gives them.
 ENGRAIS_REGISTER_ROBOT_VALUES("engrais::ObstacleDetector",
-                              engrais::composition::lidar_mounts({"front", "back"}))
+                              engrais::composition::lidar_mounts_and_frames({"front", "back"}))

@@ -4,8 +4,11 @@
 // FSM.
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <string_view>
 #include <utility>
 
+#include "engrais/components/lidar_frames.hpp"
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/navigation_conversions.hpp"
 #include "engrais/components/parameter_schema.hpp"
@@ -36,14 +39,6 @@ ParameterTable<navigation::FusionParams> fusion_table() {
            "and within this intercept difference (robot frame)");
   t.number("max_abs_slope", &F::max_abs_slope, Range::above(0), "",
            "steeper (near-vertical) lines are dropped");
-  return t;
-}
-
-ParameterTable<navigation::FusionParams> mounts_table() {
-  using F = navigation::FusionParams;
-  ParameterTable<F> t;
-  t.block<geometry::Pose2>("front", &F::front_pose, mount_table(), "the front lidar");
-  t.block<geometry::Pose2>("back", &F::back_pose, mount_table(), "the back lidar");
   return t;
 }
 
@@ -204,7 +199,21 @@ struct SelectorSettings {
   double still_after_silence = 0.0;
   bool use_points = false;
   MountCheckSettings mount_check;
+  // The mounts go into tracker.fusion once read.
+  LidarMount front{navigation::FusionParams{}.front_pose, "sick_front_link"};
+  LidarMount back{navigation::FusionParams{}.back_pose, "sick_back_link"};
 };
+
+ParameterTable<SelectorSettings> lidars_table() {
+  using S = SelectorSettings;
+  ParameterTable<S> t;
+  t.block<LidarMount>("front", &S::front, lidar_mount_table(), "the front lidar");
+  t.block<LidarMount>("back", &S::back, lidar_mount_table(), "the back lidar");
+  t.rule(
+      "back", [](const S& s) { return s.back.frame_id != s.front.frame_id; },
+      "frame_id must differ from the front lidar's");
+  return t;
+}
 
 const ParameterTable<SelectorSettings>& table() {
   static const ParameterTable<SelectorSettings> t = [] {
@@ -219,9 +228,9 @@ const ParameterTable<SelectorSettings>& table() {
         "reindex_fraction", [](S& s) -> double& { return s.tracker.reindex_fraction; },
         Range::above(0), "",
         "the robot's lane changes beyond this share of a spacing from its centre");
-    t.block<navigation::FusionParams>(
-        "lidars", [](S& s) -> navigation::FusionParams& { return s.tracker.fusion; },
-        mounts_table(), "the lidars' mounts in the robot frame");
+    t.block<S>(
+        "lidars", [](S& s) -> S& { return s; }, lidars_table(),
+        "the lidars' mounts in the robot frame and frame ids");
     t.block<navigation::FusionParams>(
         "fusion", [](S& s) -> navigation::FusionParams& { return s.tracker.fusion; },
         fusion_table(), "fusing the two lidars' lines");
@@ -260,7 +269,11 @@ class RowSelectorComponent final : public composition::Component {
       : context_(context),
         selection_publisher_(context.publisher<engrais_msgs::msg::RowSelection>("selection")),
         mount_log_(context.logger(), context.clock(), std::chrono::seconds(60)) {
-    const SelectorSettings settings = table().read(context.parameters());
+    SelectorSettings settings = table().read(context.parameters());
+    settings.tracker.fusion.front_pose = settings.front.pose;
+    settings.tracker.fusion.back_pose = settings.back.pose;
+    frames_.emplace(settings.front.frame_id, settings.back.frame_id, context.logger(),
+                    context.clock());
     const navigation::RowTrackerParams& params = settings.tracker;
     // Where the robot's own motion comes from: the wheels' measured speeds (the motor bridges'
     // status, as on the robot), the wheel command this graph sends (a graph without wheel
@@ -284,22 +297,22 @@ class RowSelectorComponent final : public composition::Component {
 
     context.subscribe<engrais_msgs::msg::LineSet>(
         "front_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
-          on_lines(navigation::LidarId::Front, *m);
+          on_lines(LidarFrames::kFront, "front_lines", *m);
         });
     context.subscribe<engrais_msgs::msg::LineSet>(
         "back_lines", [this](const std::shared_ptr<const engrais_msgs::msg::LineSet>& m) {
-          on_lines(navigation::LidarId::Back, *m);
+          on_lines(LidarFrames::kBack, "back_lines", *m);
         });
     // The lidar filters' points (lidar frame) feed the FSM's row-end test and the wheel
     // clearance; optional, so a graph without them keeps the lines-only behaviour.
     if (settings.use_points) {
       context.subscribe<engrais_msgs::msg::PointSet>(
           "front_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
-            on_points(navigation::LidarId::Front, *m);
+            on_points(LidarFrames::kFront, "front_points", *m);
           });
       context.subscribe<engrais_msgs::msg::PointSet>(
           "back_points", [this](const std::shared_ptr<const engrais_msgs::msg::PointSet>& m) {
-            on_points(navigation::LidarId::Back, *m);
+            on_points(LidarFrames::kBack, "back_points", *m);
           });
     }
     if (odometry == "wheel_status") {
@@ -331,11 +344,25 @@ class RowSelectorComponent final : public composition::Component {
     for (const auto& why : rejected) context_.logger().debug("rejected " + why);
   }
 
-  void on_lines(navigation::LidarId lidar, const engrais_msgs::msg::LineSet& message) {
+  // The lidar whose frame the message names, whichever port it came on; none: counted rejected.
+  std::optional<navigation::LidarId> lidar_of(const std_msgs::msg::Header& header,
+                                              std::size_t port_lidar, std::string_view port) {
+    const auto lidar = frames_->lidar_of(header.frame_id(), port_lidar, port);
+    if (!lidar) {
+      tracker_->count_rejected();
+      return std::nullopt;
+    }
+    return *lidar == LidarFrames::kFront ? navigation::LidarId::Front : navigation::LidarId::Back;
+  }
+
+  void on_lines(std::size_t port_lidar, std::string_view port,
+                const engrais_msgs::msg::LineSet& message) {
     last_lines_ = context_.now();
+    const auto lidar = lidar_of(message.header(), port_lidar, port);
+    if (!lidar) return;
     const geometry::LineList lines = to_lines(message);
-    if (mount_check_) mount_check_->add(lidar, stamp_of(message.header()), lines);
-    log_rejected(tracker_->add(lidar, stamp_of(message.header()), lines));
+    if (mount_check_) mount_check_->add(*lidar, stamp_of(message.header()), lines);
+    log_rejected(tracker_->add(*lidar, stamp_of(message.header()), lines));
   }
 
   void on_wheel(navigation::Wheel wheel, double stamp, double speed) {
@@ -343,8 +370,11 @@ class RowSelectorComponent final : public composition::Component {
       context_.logger().debug("rejected a non-finite wheel speed or stamp");
   }
 
-  void on_points(navigation::LidarId lidar, const engrais_msgs::msg::PointSet& message) {
-    log_rejected(tracker_->add(lidar, stamp_of(message.header()), {}, to_points(message)));
+  void on_points(std::size_t port_lidar, std::string_view port,
+                 const engrais_msgs::msg::PointSet& message) {
+    const auto lidar = lidar_of(message.header(), port_lidar, port);
+    if (!lidar) return;
+    log_rejected(tracker_->add(*lidar, stamp_of(message.header()), {}, to_points(message)));
   }
 
   void close_window() {
@@ -362,6 +392,7 @@ class RowSelectorComponent final : public composition::Component {
     message.header(make_header(now, frame_id_));
     message.lidar_silence(composition::to_seconds(now - last_lines_));
     selection_publisher_.publish(std::move(message));
+    frames_->flush();
     if (mount_check_) publish_mount_check(now);
   }
 
@@ -397,6 +428,7 @@ class RowSelectorComponent final : public composition::Component {
   std::unique_ptr<navigation::MountConsistency> mount_check_;
   composition::Publisher<engrais_msgs::msg::MountCheck> mount_check_publisher_;
   composition::RepeatLimitedLog mount_log_;
+  std::optional<LidarFrames> frames_;  // made once the parameters are read
   composition::Time last_lines_{};
   double still_after_silence_ = 0.0;
   std::string frame_id_;
@@ -410,4 +442,4 @@ ENGRAIS_REGISTER_COMPONENT(engrais::components::RowSelectorComponent, "engrais::
 ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::RowSelector", engrais::components::table)
 // The lidars' mounts from the graph's robot section, unless this block gives them.
 ENGRAIS_REGISTER_ROBOT_VALUES("engrais::RowSelector",
-                              engrais::composition::lidar_mounts({"front", "back"}))
+                              engrais::composition::lidar_mounts_and_frames({"front", "back"}))

@@ -36,4 +36,13 @@ std::vector<RobotValue> lidar_mounts(const std::vector<std::string>& names) {
   return out;
 }
 
+std::vector<RobotValue> lidar_mounts_and_frames(const std::vector<std::string>& names) {
+  std::vector<RobotValue> out = lidar_mounts(names);
+  for (const auto& name : names) {
+    const std::string key = "lidars." + name + ".frame_id";
+    out.push_back({key, key});
+  }
+  return out;
+}
+
 }  // namespace engrais::composition

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "engrais/components/conversions.hpp"
@@ -15,10 +16,12 @@ namespace {
 using engrais_msgs::msg::LineSet;
 using engrais_msgs::msg::MountCheck;
 
-// The rows y = +-0.5, +-1.5 of the robot frame seen by a lidar truly mounted at `mount`.
-LineSet rows_seen_from(const geometry::Pose2& mount, composition::Time stamp) {
+// The rows y = +-0.5, +-1.5 of the robot frame seen by a lidar truly mounted at `mount`, whose
+// line sets are in `frame`.
+LineSet rows_seen_from(const geometry::Pose2& mount, const std::string& frame,
+                       composition::Time stamp) {
   LineSet m;
-  m.header(components::make_header(stamp, "lidar"));
+  m.header(components::make_header(stamp, frame));
   for (const double row : {-1.5, -0.5, 0.5, 1.5}) {
     const double qx = (row - mount.y) * std::sin(mount.yaw);
     const double qy = (row - mount.y) * std::cos(mount.yaw);
@@ -54,8 +57,8 @@ CheckRun drive(const geometry::Pose2& back_mount, double seconds,
   const auto front = lidars.publisher<LineSet>("/front/lines");
   const auto back = lidars.publisher<LineSet>("/back/lines");
   for (int i = 0; i < static_cast<int>(seconds * 40.0); ++i) {
-    front.publish(rows_seen_from({0.5, 0.0, 0.0}, rig.now()));
-    back.publish(rows_seen_from(back_mount, rig.now()));
+    front.publish(rows_seen_from({0.5, 0.0, 0.0}, "sick_front_link", rig.now()));
+    back.publish(rows_seen_from(back_mount, "sick_back_link", rig.now()));
     rig.run_for(std::chrono::milliseconds(25));
   }
   for (const auto& e : rig.log->entries())

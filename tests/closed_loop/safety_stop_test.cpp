@@ -41,14 +41,17 @@ class LineGate final : public composition::Component {
   composition::Publisher<engrais_msgs::msg::LineSet> out_;
 };
 
-// Publishes line sets whose lines are NaN or infinite, as a corrupt findlines would.
+// Publishes line sets whose lines are NaN or infinite, as a corrupt findlines would (in its
+// lidar's frame, `frame_id`, as findlines keeps the scan's).
 class AbsurdLines final : public composition::Component {
  public:
-  explicit AbsurdLines(Context& c) : context_(c) {
+  explicit AbsurdLines(Context& c)
+      : context_(c), frame_id_(c.parameters().get<std::string>("frame_id", "")) {
     out_ = c.publisher<engrais_msgs::msg::LineSet>("out");
     c.timer(composition::from_seconds(0.025), [this] {
       engrais_msgs::msg::LineSet set;
       set.header().stamp(composition::to_stamp(context_.now()));
+      set.header().frame_id(frame_id_);
       engrais_msgs::msg::LineModel nan_line, inf_line;
       nan_line.slope(std::numeric_limits<double>::quiet_NaN());
       nan_line.intercept(0.75);
@@ -62,6 +65,7 @@ class AbsurdLines final : public composition::Component {
 
  private:
   Context& context_;
+  std::string frame_id_;
   composition::Publisher<engrais_msgs::msg::LineSet> out_;
 };
 
@@ -201,7 +205,7 @@ TEST(SafetyStop, AbsurdLineSetsAreRejectedAndTheRobotStaysStill) {
     composition::ComponentSpec* findlines = graph.find_component("findlines_" + side);
     ASSERT_NE(findlines, nullptr);
     findlines->type = "test::AbsurdLines";
-    findlines->parameters = YAML::Node();
+    findlines->parameters = YAML::Load("{frame_id: sick_" + side + "_link}");
     findlines->remaps = {{"out", "/" + side + "/lines"}};
   }
   GraphRun run = make_run(std::move(graph));

@@ -138,7 +138,7 @@ TEST(ShippedGraphs, RobotAndSimulationDescribeOneRobot) {
       }
     }
   }
-  // sim: field 13, obstacles 6, selector 6, fsm 1; robot: obstacles, selector, fsm, mixer 1,
-  // live view 4; sim_split as sim.
-  EXPECT_EQ(filled, 26u + 18u + 26u);
+  // sim: field 13, obstacles 8, selector 8 (mounts and frame ids), fsm 1; robot: obstacles,
+  // selector, fsm, mixer 1, live view 4; sim_split as sim.
+  EXPECT_EQ(filled, 30u + 22u + 30u);
 }

@@ -19,7 +19,8 @@ gtest_discover_tests(engrais_navigation_tests DISCOVERY_TIMEOUT 60)
 
 # The navigation components (row selector, fuzzy controller, row FSM) on a bus with the virtual
 # executor, built by the registry as a graph would build them.
-add_executable(engrais_navigation_components_tests navigation_components_test.cpp)
+add_executable(engrais_navigation_components_tests navigation_components_test.cpp
+  lidar_frames_test.cpp)
 # The drivers' component rig and the composition tests' error_of helper.
 target_include_directories(engrais_navigation_components_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/tests/drivers ${PROJECT_SOURCE_DIR}/tests/composition)

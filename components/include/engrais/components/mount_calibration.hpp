@@ -4,9 +4,11 @@
 // overlay for the navigation's row selector. engrais-calibrate runs it and reads its result.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "engrais/calibration/mount_calibration.hpp"
+#include "engrais/components/lidar_frames.hpp"
 #include "engrais/composition/component.hpp"
 
 namespace engrais::components {
@@ -30,8 +32,9 @@ class MountCalibrationComponent final : public composition::Component {
   composition::Context& context_;
   calibration::MountCalibrator calibrator_;
   calibration::CalibrationResult result_;
-  std::string overlay_;            // file to write on success; empty: none
-  std::string overlay_component_;  // the selector's name in the navigation graph
+  std::optional<LidarFrames> frames_;  // the selector's: each line set at its frame's mount
+  std::string overlay_;                // file to write on success; empty: none
+  std::string overlay_component_;      // the selector's name in the navigation graph
 };
 
 }  // namespace engrais::components

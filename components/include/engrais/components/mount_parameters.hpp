@@ -1,6 +1,9 @@
 // A lidar's mount as the navigation components read it from their `lidars:` block: x, y, yaw
-// of the sensor in the robot frame, each defaulting to the struct's.
+// of the sensor in the robot frame, each defaulting to the struct's, and for the components
+// that tell the lidars apart by their messages' frame ids, that frame id.
 #pragma once
+
+#include <string>
 
 #include "engrais/composition/parameter_table.hpp"
 #include "engrais/geometry/types.hpp"
@@ -14,6 +17,31 @@ inline composition::ParameterTable<geometry::Pose2> mount_table() {
   t.number("x", &Pose2::x, Range::any(), "m", "the sensor's position in the robot frame");
   t.number("y", &Pose2::y, Range::any(), "m", "the sensor's position in the robot frame");
   t.number("yaw", &Pose2::yaw, Range::any(), "rad", "the sensor's heading in the robot frame");
+  return t;
+}
+
+// A lidar of the robot: where it is mounted and the frame id of its messages' headers.
+struct LidarMount {
+  geometry::Pose2 pose;
+  std::string frame_id;
+};
+
+inline composition::ParameterTable<LidarMount> lidar_mount_table() {
+  using composition::Range;
+  composition::ParameterTable<LidarMount> t;
+  t.number(
+      "x", [](LidarMount& m) -> double& { return m.pose.x; }, Range::any(), "m",
+      "the sensor's position in the robot frame");
+  t.number(
+      "y", [](LidarMount& m) -> double& { return m.pose.y; }, Range::any(), "m",
+      "the sensor's position in the robot frame");
+  t.number(
+      "yaw", [](LidarMount& m) -> double& { return m.pose.yaw; }, Range::any(), "rad",
+      "the sensor's heading in the robot frame");
+  t.text("frame_id", &LidarMount::frame_id,
+         "the header.frame_id of its data: what arrives in this frame is placed at this mount");
+  t.rule(
+      "frame_id", [](const LidarMount& m) { return !m.frame_id.empty(); }, "must not be empty");
   return t;
 }
 

@@ -35,6 +35,8 @@ class RobotValueRegistry {
 // `robot_key` for each of the lidars `names`, at the same key of the block: the mounts x, y, yaw
 // of a component that reads lidars: {front: {x, y, yaw}, back: {...}}.
 std::vector<RobotValue> lidar_mounts(const std::vector<std::string>& names);
+// The same and each lidar's frame_id, for a component that tells the lidars apart by it.
+std::vector<RobotValue> lidar_mounts_and_frames(const std::vector<std::string>& names);
 
 }  // namespace engrais::composition
 

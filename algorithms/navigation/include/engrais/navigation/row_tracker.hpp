@@ -36,6 +36,9 @@ class RowTracker {
   // was rejected (non-finite values, stale stamp); empty when everything was accepted.
   std::vector<std::string> add(LidarId lidar, double stamp, const geometry::LineList& lines,
                                const geometry::PointSet& points = {});
+  // A lidar message that the caller rejected before add() (one of no lidar of the robot):
+  // counted in the window's rejected inputs all the same.
+  void count_rejected() { ++rejected_; }
 
   // One wheel's measured rim speed (m/s) at `stamp` (s), for the odometry; false when it was
   // not finite (and ignored).
