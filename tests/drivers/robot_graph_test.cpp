@@ -30,6 +30,7 @@ TEST(RobotGraph, ParsesAndTheDriverComponentsAcceptTheirParameters) {
     config.type = c.type;
     config.origin = c.origin;
     config.parameters = composition::Parameters(c.parameters, g.file, "component '" + c.name + "'");
+    config.topic_namespace = c.topic_namespace;
     config.remaps = c.remaps;
     config.log_sink = rig.log;
     composition::Context context(config, rig.bus);

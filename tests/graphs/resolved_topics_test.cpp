@@ -14,8 +14,7 @@
 namespace {
 
 // "component port topic" lines, sorted by component and port.
-std::string port_topic_lines(const std::string& graph_file) {
-  const auto graph = engrais::composition::load_graph(graph_file);
+std::string port_topic_lines(const engrais::composition::GraphSpec& graph) {
   const auto check = engrais::composition::check_graph(graph, false);
   std::string out;
   for (const auto& [component, ports] : check.port_topics) {
@@ -35,7 +34,8 @@ class ResolvedTopics : public testing::TestWithParam<const char*> {};
 
 TEST_P(ResolvedTopics, AreTheRecordedOnes) {
   const std::string graph = GetParam();
-  const std::string got = port_topic_lines(ENGRAIS_LAUNCH_CFG_DIR "/" + graph + ".yaml");
+  const std::string got = port_topic_lines(
+      engrais::composition::load_graph(ENGRAIS_LAUNCH_CFG_DIR "/" + graph + ".yaml"));
   const std::string expected = file_text(ENGRAIS_RESOLVED_TOPICS_DIR "/" + graph + ".txt");
   if (got != expected) {
     std::ofstream(graph + ".resolved_topics.txt") << got;
@@ -44,6 +44,18 @@ TEST_P(ResolvedTopics, AreTheRecordedOnes) {
                   << graph << ".resolved_topics.txt (the test's working folder):\n"
                   << got;
   }
+}
+
+// A graph written back (engrais-calibrate --write-graph) holds no include and no outer
+// namespace: each component's namespace and remaps are written resolved, to the same topics.
+TEST_P(ResolvedTopics, AreTheSameInTheGraphWrittenBack) {
+  using namespace engrais::composition;
+  const GraphSpec graph =
+      load_graph(ENGRAIS_LAUNCH_CFG_DIR "/" + std::string(GetParam()) + ".yaml");
+  const GraphSpec written = parse_graph(write_graph(graph), "written.yaml");
+  std::string why;
+  EXPECT_TRUE(same_graph(graph, written, &why)) << why;
+  EXPECT_EQ(port_topic_lines(written), port_topic_lines(graph));
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedGraphs, ResolvedTopics,
