@@ -36,17 +36,6 @@ struct CalibrationSettings {
   LidarMount back{calibration::CalibrationParams{}.back_nominal, "sick_back_link"};
 };
 
-ParameterTable<CalibrationSettings> mounts_table() {
-  using S = CalibrationSettings;
-  ParameterTable<S> t;
-  t.block<LidarMount>("front", &S::front, lidar_mount_table(), "the front lidar");
-  t.block<LidarMount>("back", &S::back, lidar_mount_table(), "the back lidar");
-  t.rule(
-      "back", [](const S& s) { return s.back.frame_id != s.front.frame_id; },
-      "frame_id must differ from the front lidar's");
-  return t;
-}
-
 const ParameterTable<CalibrationSettings>& table() {
   static const ParameterTable<CalibrationSettings> t = [] {
     using S = CalibrationSettings;
@@ -54,7 +43,7 @@ const ParameterTable<CalibrationSettings>& table() {
     ParameterTable<S> t;
     // The same block as the row selector's: the mounts the navigation believes.
     t.block<S>(
-        "lidars", [](S& s) -> S& { return s; }, mounts_table(),
+        "lidars", [](S& s) -> S& { return s; }, lidar_pair_table<CalibrationSettings>(),
         "the lidars' mounts the graph gives and their frame ids");
     const auto param = [&t](const char* key, double C::*member, Range range, const char* unit,
                             const char* doc) {

@@ -71,22 +71,13 @@ struct DetectorSettings {
   double rows_timeout = 1.0;
 };
 
-ParameterTable<DetectorSettings> mounts_table() {
-  ParameterTable<DetectorSettings> t;
-  t.block<LidarMount>("front", &DetectorSettings::front, lidar_mount_table(), "the front lidar");
-  t.block<LidarMount>("back", &DetectorSettings::back, lidar_mount_table(), "the back lidar");
-  t.rule(
-      "back", [](const DetectorSettings& d) { return d.back.frame_id != d.front.frame_id; },
-      "frame_id must differ from the front lidar's");
-  return t;
-}
-
 const ParameterTable<DetectorSettings>& table() {
   static const ParameterTable<DetectorSettings> t = [] {
     using D = DetectorSettings;
     ParameterTable<D> t;
     t.block<D>(
-        "lidars", [](D& d) -> D& { return d; }, mounts_table(), "the lidars' mounts and frame ids");
+        "lidars", [](D& d) -> D& { return d; }, lidar_pair_table<DetectorSettings>(),
+        "the lidars' mounts and frame ids");
     t.block<obstacle::CorridorParams>("corridor", &D::corridor, corridor_table(),
                                       "the corridor checked on each side and its blobs");
     t.text("frame_id", &D::frame_id, "frame of the published checks");

@@ -206,17 +206,6 @@ struct SelectorSettings {
   LidarMount back{navigation::FusionParams{}.back_pose, "sick_back_link"};
 };
 
-ParameterTable<SelectorSettings> lidars_table() {
-  using S = SelectorSettings;
-  ParameterTable<S> t;
-  t.block<LidarMount>("front", &S::front, lidar_mount_table(), "the front lidar");
-  t.block<LidarMount>("back", &S::back, lidar_mount_table(), "the back lidar");
-  t.rule(
-      "back", [](const S& s) { return s.back.frame_id != s.front.frame_id; },
-      "frame_id must differ from the front lidar's");
-  return t;
-}
-
 const ParameterTable<SelectorSettings>& table() {
   static const ParameterTable<SelectorSettings> t = [] {
     using S = SelectorSettings;
@@ -231,7 +220,7 @@ const ParameterTable<SelectorSettings>& table() {
         Range::above(0), "",
         "the robot's lane changes beyond this share of a spacing from its centre");
     t.block<S>(
-        "lidars", [](S& s) -> S& { return s; }, lidars_table(),
+        "lidars", [](S& s) -> S& { return s; }, lidar_pair_table<SelectorSettings>(),
         "the lidars' mounts in the robot frame and frame ids");
     t.block<navigation::FusionParams>(
         "fusion", [](S& s) -> navigation::FusionParams& { return s.tracker.fusion; },

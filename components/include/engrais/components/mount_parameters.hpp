@@ -45,6 +45,19 @@ inline composition::ParameterTable<LidarMount> lidar_mount_table() {
   return t;
 }
 
+// The `lidars:` block of a settings struct with `front` and `back` LidarMount members: both
+// mounts, whose frame ids must differ (a message is placed by its frame id).
+template <class Settings>
+composition::ParameterTable<Settings> lidar_pair_table() {
+  composition::ParameterTable<Settings> t;
+  t.template block<LidarMount>("front", &Settings::front, lidar_mount_table(), "the front lidar");
+  t.template block<LidarMount>("back", &Settings::back, lidar_mount_table(), "the back lidar");
+  t.rule(
+      "back", [](const Settings& s) { return s.back.frame_id != s.front.frame_id; },
+      "frame_id must differ from the front lidar's");
+  return t;
+}
+
 inline geometry::Pose2 read_mount(const composition::Parameters& p, geometry::Pose2 pose) {
   static const composition::ParameterTable<geometry::Pose2> table = mount_table();
   table.read(p, pose);
