@@ -29,6 +29,17 @@ foreach(idl_path IN LISTS idl_paths)
   list(APPEND gen_headers ${traits_header})
 endforeach()
 
+# The ROS 2 message definitions of every type (the schemas of recordings and of the live view),
+# included by recording/src/ros2_definitions.cpp.
+set(ros2_script ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros2_definitions.cmake)
+set(ros2_definitions ${gen_dir}/engrais/msgs/ros2_definitions.inc)
+string(REPLACE ";" "|" idl_arg "${idl_paths}")
+add_custom_command(OUTPUT ${ros2_definitions}
+  COMMAND ${CMAKE_COMMAND} -DIDLS=${idl_arg} -DOUT=${ros2_definitions} -P ${ros2_script}
+  DEPENDS ${idl_paths} ${ros2_script}
+  COMMENT "ROS 2 message definitions of idl/*.idl" VERBATIM)
+list(APPEND gen_headers ${ros2_definitions})
+
 add_library(engrais_msgs STATIC ${gen_sources} ${gen_headers})
 add_library(engrais::msgs ALIAS engrais_msgs)
 # Generated code is not ours to keep warning-clean; its headers are included as system headers.

@@ -1,7 +1,9 @@
 // The recordings' ROS 2 message definitions against idl/: every struct the IDL declares has a
 // definition with the same fields, in the same order, of the corresponding types. A decoder
 // reading a recording with a definition that lacks trailing fields still decodes the leading
-// ones, so only a field-by-field comparison notices the drift.
+// ones, so only a field-by-field comparison notices the drift. The definitions are written from
+// the IDL at build time by a second, independent reading (idl/cmake/ros2_definitions.cmake):
+// this one checks that reading.
 #include <gtest/gtest.h>
 
 #include <filesystem>
