@@ -1,6 +1,7 @@
 #include "engrais/composition/context.hpp"
 
 #include "engrais/composition/error.hpp"
+#include "engrais/composition/port_topic.hpp"
 
 namespace engrais::composition {
 
@@ -27,11 +28,7 @@ std::string Context::resolve(std::string_view port) const {
 }
 
 std::string Context::topic_of(std::string_view port) const {
-  if (auto it = config_.remaps.find(std::string(port)); it != config_.remaps.end()) {
-    return it->second;
-  }
-  if (!port.empty() && port.front() == '/') return std::string(port);
-  return config_.topic_namespace + "/" + std::string(port);
+  return port_topic(config_.remaps, config_.topic_namespace, std::string(port));
 }
 
 void Context::check_all_remaps_used() const {

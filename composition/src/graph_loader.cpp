@@ -10,6 +10,7 @@
 
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/graph.hpp"
+#include "engrais/composition/port_topic.hpp"
 #include "graph_names.hpp"
 #include "graph_parts.hpp"
 #include "graph_yaml.hpp"
@@ -215,8 +216,7 @@ ComponentSpec parse_component(const std::string& file, const YAML::Node& node,
 }  // namespace
 
 std::string ComponentSpec::topic_of(const std::string& port) const {
-  const auto it = remaps.find(port);
-  return it != remaps.end() ? it->second : topic_namespace + "/" + port;
+  return port_topic(remaps, topic_namespace, port);
 }
 
 ComponentSpec* GraphSpec::find_component(std::string_view name) {

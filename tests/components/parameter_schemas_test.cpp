@@ -40,9 +40,6 @@ std::map<std::string, std::string> effective(const std::string& type, const std:
   return out;
 }
 
-#define EXPECT_CONTAINS(text, needle) \
-  EXPECT_NE(std::string(text).find(needle), std::string::npos) << (text)
-
 TEST(FindlinesParameters, ABadValueIsReportedAtItsOwnKeyAndLine) {
   EXPECT_CONTAINS(error_building("engrais::Findlines", "{tuning: {zeta: 0}}"),
                   "test.yaml:1:17: component 'c' > tuning: parameter 'zeta': must be positive");

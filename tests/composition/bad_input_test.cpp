@@ -19,9 +19,6 @@ namespace {
 using test_support::error_of;
 using testing::lines;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
-
 std::string host_error(const std::string& text) {
   return error_of([&] {
     HostOptions options;

@@ -1,4 +1,5 @@
-// The message of the GraphError a call throws, or a test failure when it throws none.
+// The message of the GraphError a call throws, or a test failure when it throws none; and a check
+// that an error text contains a part.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -21,3 +22,6 @@ inline std::string error_of(const std::function<void()>& f) {
 }
 
 }  // namespace engrais::composition::test_support
+
+#define EXPECT_CONTAINS(text, needle) \
+  EXPECT_NE(std::string(text).find(needle), std::string::npos) << "in: " << (text)

@@ -21,9 +21,6 @@ namespace fs = std::filesystem;
 using test_support::error_of;
 using testing::lines;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
-
 class GraphInclude : public test_support::GraphFileTest {
  protected:
   GraphInclude() : GraphFileTest("engrais_include") {}

@@ -20,9 +20,6 @@ namespace fs = std::filesystem;
 using test_support::error_of;
 using testing::lines;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
-
 // "component.port" -> topic of every port of the graph's components.
 std::map<std::string, std::string> topics_of(const GraphSpec& g) {
   std::map<std::string, std::string> out;

@@ -18,9 +18,6 @@ using testing::lines;
 
 using engrais::composition::test_support::error_of;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE((haystack).find(needle), std::string::npos) << "in: " << (haystack)
-
 std::string parse_error(const std::string& text) {
   return error_of([&] { parse_graph(text, "g.yaml"); });
 }

@@ -51,7 +51,7 @@ struct ComponentSpec {
   std::map<std::string, std::string> remap_origins;  // port -> "file:line:col" of its key
   std::string origin;
 
-  // The topic of a port: its remap, or NAMESPACE/PORT.
+  // The topic of a port (port_topic.hpp): its remap, or NAMESPACE/PORT.
   std::string topic_of(const std::string& port) const;
 };
 
