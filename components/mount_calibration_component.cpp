@@ -10,6 +10,7 @@
 #include "engrais/components/conversions.hpp"
 #include "engrais/components/mount_parameters.hpp"
 #include "engrais/components/parameter_schema.hpp"
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/robot_values.hpp"
 #include "engrais/msgs/engrais_msgs.hpp"
 
@@ -207,10 +208,11 @@ void MountCalibrationComponent::stop() {
 }  // namespace engrais::components
 
 ENGRAIS_REGISTER_COMPONENT(engrais::components::MountCalibrationComponent,
-                           "engrais::MountCalibration",
+                           engrais::components::type_names::kMountCalibration,
                            "front/back line sets and wheel status -> the lidars' mounts "
                            "(yaw, lateral offset) estimated when the graph stops, as an overlay")
-ENGRAIS_REGISTER_PARAMETER_TABLE("engrais::MountCalibration", engrais::components::table)
+ENGRAIS_REGISTER_PARAMETER_TABLE(engrais::components::type_names::kMountCalibration,
+                                 engrais::components::table)
 // The lidars' mounts from the graph's robot section, unless this block gives them.
-ENGRAIS_REGISTER_ROBOT_VALUES("engrais::MountCalibration",
+ENGRAIS_REGISTER_ROBOT_VALUES(engrais::components::type_names::kMountCalibration,
                               engrais::composition::lidar_mounts_and_frames({"front", "back"}))

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "engrais/components/mount_calibration.hpp"
+#include "engrais/components/type_names.hpp"
 #include "engrais/composition/error.hpp"
 #include "engrais/composition/exit_code.hpp"
 #include "engrais/composition/host.hpp"
@@ -49,7 +50,7 @@ composition::ComponentSpec calibration_component(const composition::ComponentSpe
                                                  const Options& o) {
   composition::ComponentSpec c;
   c.name = "mount_calibration";
-  c.type = "engrais::MountCalibration";
+  c.type = components::type_names::kMountCalibration;
   c.host = selector.host;
   c.origin = "engrais-calibrate";
   c.parameters = YAML::Node(YAML::NodeType::Map);
@@ -195,7 +196,8 @@ int run(const Options& o) {
   for (const auto& overlay : o.apply) experiments::apply_overlay(graph, overlay);
   const composition::ComponentSpec* selector = nullptr;
   for (const auto& c : graph.components) {
-    if (o.selector.empty() ? c.type == "engrais::RowSelector" : c.name == o.selector) selector = &c;
+    if (o.selector.empty() ? c.type == components::type_names::kRowSelector : c.name == o.selector)
+      selector = &c;
   }
   if (!selector)
     throw composition::GraphError(graph_path.string() + ": " +
