@@ -70,6 +70,12 @@ ParameterTable<navigation::PathClearance> path_table() {
            "a plant with a neighbour between min_row_gap and row_gap along row_angle is a row's");
   t.number("row_gap", &P::row_gap, Range::above(0), "m", "see min_row_gap");
   t.number("row_angle", &P::row_angle, Range::at_least(0), "rad", "see min_row_gap");
+  t.integer<std::size_t>("min_row_objects", &P::min_row_objects, Range::any(), "objects",
+                         "and at least this many on its line along the rows (approach)");
+  t.number("row_share", &P::row_share, Range::closed(0, 1), "",
+           "and at least this share of the best-filled line's");
+  t.number("row_band", &P::row_band, Range::at_least(0), "m",
+           "half width of a line along the rows");
   return t;
 }
 
@@ -147,6 +153,8 @@ ParameterTable<navigation::FsmParams> fsm_table() {
            "at most this far (0: off)");
   t.block<navigation::RowDirectionParams>("row_direction", &F::row_direction, row_direction_table(),
                                           "the rows' direction from the plants in view (approach)");
+  t.number("row_direction_memory", &F::row_direction_memory, Range::at_least(0), "s",
+           "the plants seen this long count for the rows' direction (0: this period's)");
   t.number("acquire_timeout", &F::acquire_timeout, Range::above(0), "s",
            "waiting this long for a lane is reported");
   t.number("entry_offset", &F::entry_offset, Range::at_least(0), "m",

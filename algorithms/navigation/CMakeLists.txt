@@ -12,6 +12,7 @@ add_library(engrais_navigation
   src/odometry.cpp
   src/path_clearance.cpp
   src/row_direction.cpp
+  src/row_direction_memory.cpp
   src/row_tracker.cpp
   src/selector.cpp
   src/types.cpp)

@@ -6,6 +6,7 @@ add_executable(engrais_navigation_tests
   fusion_test.cpp
   lane_estimator_test.cpp
   odometry_test.cpp
+  row_direction_memory_test.cpp
   row_direction_test.cpp
   fuzzy_controller_test.cpp
   navigator_test.cpp

@@ -544,15 +544,21 @@ TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
   EXPECT_GT(out.command.right, 0.0);
   EXPECT_NE(out.reason.find("turning along the rows in view (17."), std::string::npos)
       << out.reason;
+  // Nearly along them it creeps, steering onto their heading (0.02 rad to the left) rather than
+  // straight on, which the wheels' slip would turn away.
   const auto aligned = rows_at(0.02);
+  const auto creeps_along = [&](const nav::FsmOutput& o) {
+    EXPECT_DOUBLE_EQ(0.5 * (o.command.left + o.command.right), p.approach_speed) << o.reason;
+    EXPECT_GT(o.command.right, o.command.left) << o.reason;
+  };
   out = d.step(initialising, std::nullopt, std::nullopt, &aligned);
-  EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
+  creeps_along(out);
   // With the rows' direction in view, a lone weed in the wheels' path does not hold the robot
   // (it would for good: weeds do not move), a row running under a wheel does.
   auto weed_ahead = aligned;
   weed_ahead.push_back({0.5, 0.1, 1.0});
   out = d.step(initialising, std::nullopt, std::nullopt, &weed_ahead);
-  EXPECT_DOUBLE_EQ(out.command.left, p.approach_speed) << out.reason;
+  creeps_along(out);
   auto row_under_a_wheel = aligned;
   for (double along = 0.5; along <= 2.5; along += 0.4)
     row_under_a_wheel.push_back({along, 0.3, 1.0});

@@ -116,7 +116,8 @@ double near_end_x(const geometry::Line& l) {
 
 }  // namespace
 
-StateMachine::StateMachine(FsmParams params) : params_(std::move(params)) {
+StateMachine::StateMachine(FsmParams params)
+    : params_(std::move(params)), row_memory_({params_.row_direction_memory}) {
   const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!positive(params_.body_length) || !positive(params_.wheel_separation) ||
       !positive(params_.turn_begin_angle) || !(params_.turn_merge_angle >= 0.0) ||
@@ -189,14 +190,17 @@ bool StateMachine::creep_blocked(const Selection& sel, FsmOutput& out) const {
 void StateMachine::approach(double time, const Selection& sel,
                             const std::optional<WheelSpeeds>& measured, FsmOutput& out) {
   if (!(params_.approach_distance > 0.0) || !points_) return;
-  if (last_step_ && time > *last_step_) {
-    const double dt = std::min(time - *last_step_, 1.0);
-    const double speed = measured && std::isfinite(measured->left) && std::isfinite(measured->right)
-                             ? 0.5 * std::abs(measured->left + measured->right)
-                             : approach_commanded_;
-    approached_ += dt * speed;
+  Motion moved;  // invalid: the first step, or a gap too long to carry the plants across
+  if (last_step_ && time > *last_step_ && time - *last_step_ <= 1.0) {
+    const double dt = time - *last_step_;
+    const bool wheels = measured && std::isfinite(measured->left) && std::isfinite(measured->right);
+    moved = wheels
+                ? arc_motion(measured->left, measured->right, dt, params_.wheel_separation)
+                : arc_motion(last_command_.left, last_command_.right, dt, params_.wheel_separation);
+    approached_ += wheels ? moved.distance : dt * approach_commanded_;
   }
   approach_commanded_ = 0.0;
+  row_memory_.update(time, moved, *points_, params_.row_direction.object_cell);
   if (sel.status != TrackStatus::Initialising) return;
   if (sel.rejected_inputs > 0) {
     out.reason += "; corrupt lidar data: not creeping on";
@@ -220,7 +224,8 @@ void StateMachine::approach(double time, const Selection& sel,
   // metre, which takes it out of a narrow lane before it has found it. The rows' direction
   // comes from the plants themselves: the lines the selector sees before it has a lane are as
   // often weed lines or lines across the rows, sparse rows giving a few plants per line.
-  const auto heading = row_direction(*points_, params_.row_direction);
+  const geometry::PointSet& objects = row_memory_.objects();
+  const auto heading = row_direction_of_objects(objects, params_.row_direction);
   if (heading && std::abs(*heading) > params_.entry_heading) {
     if (const auto r = nearest_within(*points_, params_.entry_keepout)) {
       out.reason += fmt("; a plant %.2f m away, within reach of a spin: not turning", *r);
@@ -232,12 +237,16 @@ void StateMachine::approach(double time, const Selection& sel,
   }
   // With the rows' direction seen, only a plant of a row holds the robot: a lone weed before
   // the rows, where no crop row runs under the wheels, would hold it for good (weeds do not move).
-  if (const auto d = nearest_in_path(*points_, +1, params_.path, heading)) {
+  std::optional<RowBands> bands;
+  if (heading) bands.emplace(objects, *heading, params_.path.row_band);
+  if (const auto d =
+          nearest_in_path(*points_, +1, params_.path, heading, bands ? &*bands : nullptr)) {
     out.reason += fmt("; a plant %.2f m ahead in the wheels' path: not creeping on", *d);
     return;
   }
   approach_commanded_ = params_.approach_speed;
-  out.command = WheelCommand{approach_commanded_, approach_commanded_};
+  out.command = heading ? hold_heading(approach_commanded_, 0.0, *heading)
+                        : WheelCommand{approach_commanded_, approach_commanded_};
   out.reason += fmt("; creeping forward to bring the rows into view (%.1f of %.1f m)", approached_,
                     params_.approach_distance);
 }
@@ -281,9 +290,9 @@ PathClearance StateMachine::path_up_to(double travel) const {
   return c;
 }
 
-WheelCommand StateMachine::hold_heading(double v, double angle, const LaneState& e) const {
+WheelCommand StateMachine::hold_heading(double v, double angle, double rows_angle) const {
   // The rows' angle falls as the robot turns counter-clockwise (right wheel faster).
-  const double rate = std::clamp(params_.heading_gain * (e.angle - angle),
+  const double rate = std::clamp(params_.heading_gain * (rows_angle - angle),
                                  -params_.max_heading_rate, params_.max_heading_rate);
   const double dv = 0.5 * rate * params_.wheel_separation;
   return WheelCommand{v - dv, v + dv};
@@ -538,6 +547,7 @@ FsmOutput StateMachine::step(double time, const Selection& sel, double row_spaci
   if (state_ == FsmState::End || state_ == FsmState::Lost) out.command = {};
   points_ = nullptr;
   last_step_ = time;
+  last_command_ = out.command;
   last_init_samples_ = sel.init_samples;
   out.state = state_;
   out.lane = lane_;
@@ -719,7 +729,7 @@ void StateMachine::mid_state(double time, const Selection& sel, FsmOutput& out) 
       out.reason = fmt("a plant %.2f m away in the turn's path", *p);
       return;
     }
-  out.command = hold_heading(direction * speed, turn_sign() * params_.turn_begin_angle, e);
+  out.command = hold_heading(direction * speed, turn_sign() * params_.turn_begin_angle, e.angle);
 }
 
 std::string StateMachine::start_state(double time, const Selection& sel, FsmOutput& out) {
@@ -767,7 +777,7 @@ void StateMachine::entry_state(double time, const Selection& sel, FsmOutput& out
         return;
       }
     out.command = hold_heading(direction * params_.mid_speed * params_.unit_speed,
-                               last_motion_ * entry_side_ * params_.entry_angle, e);
+                               last_motion_ * entry_side_ * params_.entry_angle, e.angle);
     return;
   }
   // Backing toward the centre, against the direction of travel: driving backward with heading

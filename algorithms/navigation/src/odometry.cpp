@@ -17,6 +17,21 @@ Motion compose(const Motion& a, const Motion& b) {
   return m;
 }
 
+Motion arc_motion(double left, double right, double dt, double wheel_separation) {
+  const double v = 0.5 * (left + right);
+  const double w = (right - left) / wheel_separation;
+  Motion step;
+  step.valid = true;
+  step.dyaw = w * dt;
+  step.distance = std::abs(v) * dt;
+  // Exact arc: the chord of length 2 (v / w) sin(w dt / 2) along the mean heading.
+  const double half = 0.5 * step.dyaw;
+  const double chord = std::abs(half) < 1e-9 ? v * dt : v * dt * std::sin(half) / half;
+  step.dx = chord * std::cos(half);
+  step.dy = chord * std::sin(half);
+  return step;
+}
+
 WheelOdometry::WheelOdometry(OdometryParams params) : params_(params) {
   if (!(params_.wheel_separation > 0.0) || !std::isfinite(params_.wheel_separation))
     throw std::invalid_argument("odometry: wheel_separation must be positive (m)");
@@ -52,18 +67,7 @@ void WheelOdometry::integrate(double until, Motion& m) {
     now_ = until;
     return;
   }
-  const double vl = *speed_[0], vr = *speed_[1];
-  const double v = 0.5 * (vl + vr);
-  const double w = (vr - vl) / params_.wheel_separation;
-  Motion step;
-  step.valid = true;
-  step.dyaw = w * dt;
-  step.distance = std::abs(v) * dt;
-  // Exact arc: the chord of length 2 (v / w) sin(w dt / 2) along the mean heading.
-  const double half = 0.5 * step.dyaw;
-  const double chord = std::abs(half) < 1e-9 ? v * dt : v * dt * std::sin(half) / half;
-  step.dx = chord * std::cos(half);
-  step.dy = chord * std::sin(half);
+  const Motion step = arc_motion(*speed_[0], *speed_[1], dt, params_.wheel_separation);
   const bool was_valid = m.valid;
   m = compose(m, step);
   m.valid = was_valid;

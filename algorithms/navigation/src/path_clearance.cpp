@@ -14,7 +14,14 @@ bool on_a_row(const geometry::PointSet& points, std::size_t i, double row_direct
 }
 
 std::optional<double> nearest_in_path(const geometry::PointSet& points, int direction,
-                                      const PathClearance& c, std::optional<double> row_direction) {
+                                      const PathClearance& c, std::optional<double> row_direction,
+                                      const RowBands* bands) {
+  const auto has_its_row = [&](const geometry::Point2& p) {
+    if (!bands) return true;
+    const std::size_t support = bands->support(p);
+    return support >= c.min_row_objects &&
+           static_cast<double>(support) >= c.row_share * static_cast<double>(bands->peak());
+  };
   const double half_width = c.wheel_outer + c.margin;
   std::optional<double> nearest;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -25,7 +32,7 @@ std::optional<double> nearest_in_path(const geometry::PointSet& points, int dire
     // now; the strip starts at the axle, which carries the wheels.
     if (ahead < 0.0 || ahead > c.lookahead || std::abs(p.y) > half_width) continue;
     if (nearest && ahead >= *nearest) continue;
-    if (row_direction && !on_a_row(points, i, *row_direction, c)) continue;
+    if (row_direction && !(on_a_row(points, i, *row_direction, c) && has_its_row(p))) continue;
     nearest = ahead;
   }
   return nearest;

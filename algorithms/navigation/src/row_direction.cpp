@@ -29,13 +29,19 @@ double concentration(const geometry::PointSet& points, double angle, double band
   return total;
 }
 
+}  // namespace
+
 // One point per occupied cell of a `cell` grid, at the mean of the returns in it. A lidar
 // returns a plant a metre away as about four times as many points as one four metres away, so
 // counting returns lets a weed beside the robot outweigh a row of plants further on: the
 // profile has to count objects.
 geometry::PointSet one_point_per_object(const geometry::PointSet& points, double cell) {
+  geometry::PointSet finite;
+  for (const auto& q : points)
+    if (std::isfinite(q.x) && std::isfinite(q.y)) finite.push_back(q);
+  if (!(cell > 0.0)) return finite;
   std::map<std::pair<long, long>, std::pair<geometry::Point2, double>> cells;
-  for (const auto& q : points) {
+  for (const auto& q : finite) {
     auto& [sum, n] = cells[{static_cast<long>(std::floor(q.x / cell)),
                             static_cast<long>(std::floor(q.y / cell))}];
     sum.x += q.x, sum.y += q.y, n += 1.0;
@@ -50,21 +56,20 @@ geometry::PointSet one_point_per_object(const geometry::PointSet& points, double
   return out;
 }
 
-}  // namespace
-
 std::optional<double> row_direction(const geometry::PointSet& points, const RowDirectionParams& p) {
-  geometry::PointSet finite;
-  for (const auto& q : points)
-    if (std::isfinite(q.x) && std::isfinite(q.y)) finite.push_back(q);
-  if (!(p.step > 0.0) || !(p.band > 0.0) || !(p.object_cell >= 0.0)) return std::nullopt;
-  const geometry::PointSet usable =
-      p.object_cell > 0.0 ? one_point_per_object(finite, p.object_cell) : finite;
-  if (usable.size() < p.min_points) return std::nullopt;
+  if (!(p.object_cell >= 0.0)) return std::nullopt;
+  return row_direction_of_objects(one_point_per_object(points, p.object_cell), p);
+}
+
+std::optional<double> row_direction_of_objects(const geometry::PointSet& objects,
+                                               const RowDirectionParams& p) {
+  if (!(p.step > 0.0) || !(p.band > 0.0)) return std::nullopt;
+  if (objects.size() < p.min_points) return std::nullopt;
   const int n = static_cast<int>(std::floor(p.max_angle / p.step));
   std::vector<double> scores;
   double best = -1.0;
   for (int i = -n; i <= n; ++i) {
-    scores.push_back(concentration(usable, i * p.step, p.band));
+    scores.push_back(concentration(objects, i * p.step, p.band));
     best = std::max(best, scores.back());
   }
   // Few plants in narrow bands score the same over a span of directions: its middle.
@@ -79,6 +84,32 @@ std::optional<double> row_direction(const geometry::PointSet& points, const RowD
   // Most concentrated at the edge of the range: the rows run beyond it (or across the robot).
   if (first == -n || last == n) return std::nullopt;
   return best_angle;
+}
+
+RowBands::RowBands(const geometry::PointSet& objects, double angle, double half_width)
+    : sin_(std::sin(angle)), cos_(std::cos(angle)), half_width_(half_width) {
+  for (const auto& q : objects)
+    if (std::isfinite(q.x) && std::isfinite(q.y)) offsets_.push_back(across(q));
+  std::sort(offsets_.begin(), offsets_.end());
+  // Two pointers over the sorted offsets: the most objects within half_width of any one.
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < offsets_.size(); ++i) {
+    while (offsets_[lo] < offsets_[i] - half_width_) ++lo;
+    while (hi < offsets_.size() && offsets_[hi] <= offsets_[i] + half_width_) ++hi;
+    peak_ = std::max(peak_, hi - lo);
+  }
+}
+
+double RowBands::across(const geometry::Point2& p) const {
+  return -sin_ * p.x + cos_ * p.y;
+}
+
+std::size_t RowBands::support(const geometry::Point2& p) const {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return 0;
+  const double a = across(p);
+  const auto lo = std::lower_bound(offsets_.begin(), offsets_.end(), a - half_width_);
+  const auto hi = std::upper_bound(offsets_.begin(), offsets_.end(), a + half_width_);
+  return static_cast<std::size_t>(hi - lo);
 }
 
 }  // namespace engrais::navigation

@@ -21,6 +21,7 @@
 #include "engrais/navigation/control_inputs.hpp"
 #include "engrais/navigation/path_clearance.hpp"
 #include "engrais/navigation/row_direction.hpp"
+#include "engrais/navigation/row_direction_memory.hpp"
 #include "engrais/navigation/types.hpp"
 
 namespace engrais::navigation {
@@ -133,8 +134,11 @@ struct FsmParams {
   double approach_speed = 0.066;   // m/s, the headland turns' diagonal speed
   double approach_distance = 4.0;  // m: starts up to 3 m before the plants, and a margin
   // How the approach tells the rows' direction from the plants in view, to face along them
-  // first.
+  // first and hold that heading while it creeps (the wheels' slip turns a straight creep by a
+  // few milliradians per second). The plants of the last row_direction_memory seconds count
+  // (row_direction_memory.hpp); 0 counts this period's alone.
   RowDirectionParams row_direction;
+  double row_direction_memory = 2.0;  // s
   // Waiting in Initial this long without a lane, the robot says so (once, as a warning with what
   // it sees) and keeps waiting: a person may still move it or the rows may come into view.
   double acquire_timeout = 20.0;  // s
@@ -256,7 +260,7 @@ class StateMachine {
   bool last_lane() const { return lane_ + 1 >= lanes_to_drive(); }
   WheelCommand spin(int clockwise) const;
   // Straight at v (m/s) with the yaw rate that turns the rows' angle toward `angle`.
-  WheelCommand hold_heading(double v, double angle, const LaneState& e) const;
+  WheelCommand hold_heading(double v, double angle, double rows_angle) const;
   // The path to keep clear when the motion ends `travel` m ahead: no farther than that (plus the
   // margin), no farther than path.lookahead.
   PathClearance path_up_to(double travel) const;
@@ -279,6 +283,8 @@ class StateMachine {
   std::size_t last_init_samples_ = 0;
   double approached_ = 0.0;          // m crept forward in Initial
   double approach_commanded_ = 0.0;  // m/s, the creep speed commanded by the last step
+  WheelCommand last_command_;        // what the last step commanded
+  RowDirectionMemory row_memory_;
   bool acquire_warned_ = false;
   double entered_at_ = 0.0;
   std::vector<StopSample> stop_samples_;

@@ -26,6 +26,9 @@ struct Motion {
 // Composition: `a` followed by `b` (b expressed in the frame reached after a).
 Motion compose(const Motion& a, const Motion& b);
 
+// The motion of `dt` s at constant rim speeds `left` and `right` (m/s), along its exact arc.
+Motion arc_motion(double left, double right, double dt, double wheel_separation);
+
 // A line's perpendicular offset `centre` (robot frame, rows at `angle`) seen after the robot
 // moved by m's translation: c' = c + sin(angle) dx - cos(angle) dy (the turn changes the angle,
 // angle' = angle - dyaw, not the offset).

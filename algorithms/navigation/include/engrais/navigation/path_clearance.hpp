@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "engrais/geometry/types.hpp"
+#include "engrais/navigation/row_direction.hpp"
 
 namespace engrais::navigation {
 
@@ -31,16 +32,29 @@ struct PathClearance {
   double min_row_gap = 0.2;  // m
   double row_gap = 1.0;      // m
   double row_angle = 0.3;    // rad
+  // Where many weeds stand, two of them often line up within row_gap and row_angle (at one weed
+  // per square metre, one in three has such a neighbour), and a weed before the rows would hold
+  // the robot for good. Given the rows' bands (the objects seen over a few periods), a plant
+  // also needs its row: at least min_row_objects objects, itself included, within row_band of
+  // the line through it along the rows, and at least row_share of what the best-filled line in
+  // view holds. A row in view shows three plants or more even 0.9 m apart; a weed between the
+  // rows has the few weeds that happen to line up with it. row_band takes the sowing scatter
+  // (up to 7 cm) and the direction's error over a few metres.
+  std::size_t min_row_objects = 3;
+  double row_share = 0.3;
+  double row_band = 0.1;  // m, half width
 };
 
 // Distance along the direction of motion (+1 forward, -1 backward) to the nearest point inside
 // the strip of half width wheel_outer + margin, counted from the robot centre; nullopt when the
 // strip is empty up to `lookahead`.
 // `row_direction`, when given: the rows' direction in the robot frame (rad); points that do
-// not belong to a row are then ignored.
+// not belong to a row are then ignored. `bands`, when given with it (built along that
+// direction), also asks of a row's plant that its line holds a row (see row_share).
 std::optional<double> nearest_in_path(const geometry::PointSet& points, int direction,
                                       const PathClearance& c,
-                                      std::optional<double> row_direction = std::nullopt);
+                                      std::optional<double> row_direction = std::nullopt,
+                                      const RowBands* bands = nullptr);
 
 // Whether points[i] has a neighbour along `row_direction` (see PathClearance::row_gap).
 bool on_a_row(const geometry::PointSet& points, std::size_t i, double row_direction,

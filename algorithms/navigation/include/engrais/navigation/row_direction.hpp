@@ -9,7 +9,9 @@
 // a plant a metre away returns four times as many points as one four metres away.
 #pragma once
 
+#include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "engrais/geometry/types.hpp"
 
@@ -36,5 +38,31 @@ struct RowDirectionParams {
 // points show none.
 std::optional<double> row_direction(const geometry::PointSet& points,
                                     const RowDirectionParams& p = {});
+
+// One point per occupied cell of a `cell` grid (0: every finite point), at the mean of the
+// returns in it: the objects row_direction() counts.
+geometry::PointSet one_point_per_object(const geometry::PointSet& points, double cell);
+
+// row_direction() of points already reduced to one per object.
+std::optional<double> row_direction_of_objects(const geometry::PointSet& objects,
+                                               const RowDirectionParams& p = {});
+
+// The objects that line up with a point along the rows' direction: within half_width of the line
+// through it. A row's plant has its row's plants on that line; a weed between the rows only the
+// weeds that happen to line up with it, a few at most where the rows hold many.
+class RowBands {
+ public:
+  RowBands(const geometry::PointSet& objects, double angle, double half_width);
+  // Objects within half_width of the line through p (p itself counted when it is one of them).
+  std::size_t support(const geometry::Point2& p) const;
+  // The largest support of any object: what a row in view has.
+  std::size_t peak() const { return peak_; }
+
+ private:
+  double across(const geometry::Point2& p) const;
+  double sin_, cos_, half_width_;
+  std::vector<double> offsets_;  // the objects' offsets across the direction, sorted
+  std::size_t peak_ = 0;
+};
 
 }  // namespace engrais::navigation
