@@ -70,10 +70,10 @@ ParameterTable<navigation::PathClearance> path_table() {
            "a plant with a neighbour between min_row_gap and row_gap along row_angle is a row's");
   t.number("row_gap", &P::row_gap, Range::above(0), "m", "see min_row_gap");
   t.number("row_angle", &P::row_angle, Range::at_least(0), "rad", "see min_row_gap");
-  t.integer<std::size_t>("min_row_objects", &P::min_row_objects, Range::any(), "objects",
+  t.integer<std::size_t>("min_row_plants", &P::min_row_plants, Range::any(), "plants",
                          "and at least this many on its line along the rows (approach)");
   t.number("row_share", &P::row_share, Range::closed(0, 1), "",
-           "and at least this share of the best-filled line's");
+           "and at least this share of the best-filled line's objects");
   t.number("row_band", &P::row_band, Range::at_least(0), "m",
            "half width of a line along the rows");
   return t;

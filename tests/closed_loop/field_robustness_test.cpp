@@ -8,6 +8,8 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -35,6 +37,8 @@ struct FieldShape {
   double hole_from = 0.0, hole_to = 0.0;  // m along the rows, in every row
   double sag = 0.0;  // m the rows bow at their middle (a circular arc, approximately)
   int weeds = 40;
+  std::vector<std::pair<double, double>> more_weeds;  // at these (x, y), anywhere
+  std::vector<double> row_starts;  // m: row k's first crop at row_starts[k] (default 0)
 };
 
 // Rows of crops with a little sowing scatter, weeds between them; the `row` column names each
@@ -50,7 +54,8 @@ fs::path write_field(const FieldShape& f, const std::string& name) {
     return f.sag * (1.0 - u * u);
   };
   for (int k = 0; k < f.rows; ++k)
-    for (double x = 0.0; x <= f.length + 1e-9; x += f.step) {
+    for (double x = k < static_cast<int>(f.row_starts.size()) ? f.row_starts[k] : 0.0;
+         x <= f.length + 1e-9; x += f.step) {
       if (x >= f.hole_from && x < f.hole_to) continue;
       out << x << "," << (k - 0.5) * f.spacing + bow(x) + jitter(rng) << ",crop,0.02," << k << "\n";
     }
@@ -62,6 +67,7 @@ fs::path write_field(const FieldShape& f, const std::string& name) {
     const double y = lane * f.spacing + (wy(rng) - 0.5) * (f.spacing - 0.3);
     out << x << "," << y + bow(x) << ",weed,0.01,\n";
   }
+  for (const auto& [x, y] : f.more_weeds) out << x << "," << y << ",weed,0.02,\n";
   return path;
 }
 
@@ -137,6 +143,30 @@ TEST(FieldRobustness, OffCentreTurnedStartBeforeTheRowsFindsItsLane) {
   request.start = geometry::Pose2{-1.0, 0.08, 0.2};
   const auto r = run_simulation(request);
   expect_clean_success(r);
+}
+
+TEST(FieldRobustness, SparseRowsFromBeforeThemPastWeedsInLine) {
+  // Rows 1.37 m apart with a plant every 0.85 m, the robot 2.4 m before them, 0.15 m left of its
+  // lane's centre and turned 0.25 rad to the right. The left row of its lane starts 3 m later
+  // than the others (ragged ends): seen from there, the rows either side of the robot are
+  // twice the spacing apart, no lane, and the robot must creep closer. Two weeds as large as
+  // the plants stand in its way, 0.9 m apart along the rows: each has the other for a row
+  // neighbour, and a creep that took them for a row's plants would wait before them for good.
+  // The first lane, driven end to end without a crop touched, is what is tested.
+  FieldShape f;
+  f.spacing = 1.37;
+  f.step = 0.85;
+  f.length = 10.0;
+  f.weeds = 20;
+  f.more_weeds = {{-1.3, 0.17}, {-0.4, 0.13}};
+  f.row_starts = {0.0, 3.0, 0.0, 0.0};
+  SimRunRequest request;
+  request.field = write_field(f, "sparse.csv").string();
+  request.algorithm = "rgop";
+  request.seed = 5;
+  request.lanes = 1;
+  request.start = geometry::Pose2{-2.4, 0.15, -0.25};
+  expect_clean_success(run_simulation(request));
 }
 
 TEST(FieldRobustness, BadPatternsAreNamed) {

@@ -96,6 +96,14 @@ TEST(RowBands, ARowsPlantHasItsRowAWeedOnlyWhatLinesUpWithIt) {
   EXPECT_EQ(bands.support({2.0, 0.52}), 7u);
   EXPECT_EQ(bands.support({1.2, 0.1}), 2u);
   EXPECT_EQ(bands.support({0.0, 0.3}), 0u);
+  EXPECT_EQ(bands.plants({2.0, 0.52}), 7u);
+  // A stem seen from a few places falls into two or three cells: objects, not plants.
+  PointSet seen_twice = objects;
+  seen_twice.push_back({1.24, 0.11});
+  seen_twice.push_back({2.14, 0.04});
+  const nav::RowBands twice(seen_twice, 0.0, 0.1);
+  EXPECT_EQ(twice.support({1.2, 0.1}), 4u);
+  EXPECT_EQ(twice.plants({1.2, 0.1}), 2u);
   // Turned: the rows' lines no longer gather them.
   EXPECT_LT(nav::RowBands(objects, 0.3, 0.1).peak(), 4u);
 }
@@ -110,6 +118,9 @@ TEST(PathClearance, AWeedThatLinesUpWithAnotherDoesNotHoldTheRobotBesideTheRows)
   const nav::PathClearance path;
   // The neighbour test alone takes the weed for a row's plant.
   ASSERT_TRUE(nav::nearest_in_path(points, +1, path, 0.0));
+  // Each weed seen from two places, as two objects: still two plants, not a row.
+  points.push_back({0.49, 0.06});
+  points.push_back({1.39, 0.01});
   const nav::RowBands bands(points, 0.0, path.row_band);
   EXPECT_FALSE(nav::nearest_in_path(points, +1, path, 0.0, &bands));
   // A row's plant in the path still holds it: the robot put on a row.

@@ -18,9 +18,9 @@ std::optional<double> nearest_in_path(const geometry::PointSet& points, int dire
                                       const RowBands* bands) {
   const auto has_its_row = [&](const geometry::Point2& p) {
     if (!bands) return true;
-    const std::size_t support = bands->support(p);
-    return support >= c.min_row_objects &&
-           static_cast<double>(support) >= c.row_share * static_cast<double>(bands->peak());
+    return bands->plants(p) >= c.min_row_plants &&
+           static_cast<double>(bands->support(p)) >=
+               c.row_share * static_cast<double>(bands->peak());
   };
   const double half_width = c.wheel_outer + c.margin;
   std::optional<double> nearest;

@@ -89,13 +89,15 @@ std::optional<double> row_direction_of_objects(const geometry::PointSet& objects
 RowBands::RowBands(const geometry::PointSet& objects, double angle, double half_width)
     : sin_(std::sin(angle)), cos_(std::cos(angle)), half_width_(half_width) {
   for (const auto& q : objects)
-    if (std::isfinite(q.x) && std::isfinite(q.y)) offsets_.push_back(across(q));
-  std::sort(offsets_.begin(), offsets_.end());
+    if (std::isfinite(q.x) && std::isfinite(q.y))
+      objects_.push_back({across(q), cos_ * q.x + sin_ * q.y});
+  std::sort(objects_.begin(), objects_.end(),
+            [](const Object& a, const Object& b) { return a.across < b.across; });
   // Two pointers over the sorted offsets: the most objects within half_width of any one.
   std::size_t lo = 0, hi = 0;
-  for (std::size_t i = 0; i < offsets_.size(); ++i) {
-    while (offsets_[lo] < offsets_[i] - half_width_) ++lo;
-    while (hi < offsets_.size() && offsets_[hi] <= offsets_[i] + half_width_) ++hi;
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    while (objects_[lo].across < objects_[i].across - half_width_) ++lo;
+    while (hi < objects_.size() && objects_[hi].across <= objects_[i].across + half_width_) ++hi;
     peak_ = std::max(peak_, hi - lo);
   }
 }
@@ -104,12 +106,33 @@ double RowBands::across(const geometry::Point2& p) const {
   return -sin_ * p.x + cos_ * p.y;
 }
 
-std::size_t RowBands::support(const geometry::Point2& p) const {
-  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return 0;
+std::pair<std::size_t, std::size_t> RowBands::band_of(const geometry::Point2& p) const {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return {0, 0};
   const double a = across(p);
-  const auto lo = std::lower_bound(offsets_.begin(), offsets_.end(), a - half_width_);
-  const auto hi = std::upper_bound(offsets_.begin(), offsets_.end(), a + half_width_);
-  return static_cast<std::size_t>(hi - lo);
+  const auto lo = std::lower_bound(objects_.begin(), objects_.end(), a - half_width_,
+                                   [](const Object& o, double v) { return o.across < v; });
+  const auto hi = std::upper_bound(objects_.begin(), objects_.end(), a + half_width_,
+                                   [](double v, const Object& o) { return v < o.across; });
+  return {static_cast<std::size_t>(lo - objects_.begin()),
+          static_cast<std::size_t>(hi - objects_.begin())};
+}
+
+std::size_t RowBands::support(const geometry::Point2& p) const {
+  const auto [lo, hi] = band_of(p);
+  return hi - lo;
+}
+
+std::size_t RowBands::plants(const geometry::Point2& p) const {
+  const auto [lo, hi] = band_of(p);
+  if (lo == hi) return 0;
+  std::vector<double> along;
+  along.reserve(hi - lo);
+  for (std::size_t i = lo; i < hi; ++i) along.push_back(objects_[i].along);
+  std::sort(along.begin(), along.end());
+  std::size_t n = 1;
+  for (std::size_t i = 1; i < along.size(); ++i)
+    if (along[i] - along[i - 1] > plant_gap) ++n;
+  return n;
 }
 
 }  // namespace engrais::navigation

@@ -35,12 +35,12 @@ struct PathClearance {
   // Where many weeds stand, two of them often line up within row_gap and row_angle (at one weed
   // per square metre, one in three has such a neighbour), and a weed before the rows would hold
   // the robot for good. Given the rows' bands (the objects seen over a few periods), a plant
-  // also needs its row: at least min_row_objects objects, itself included, within row_band of
-  // the line through it along the rows, and at least row_share of what the best-filled line in
-  // view holds. A row in view shows three plants or more even 0.9 m apart; a weed between the
-  // rows has the few weeds that happen to line up with it. row_band takes the sowing scatter
+  // also needs its row: at least min_row_plants plants, itself included, within row_band of
+  // the line through it along the rows, and at least row_share of the objects the best-filled
+  // line in view holds. A row in view shows three plants or more even 0.9 m apart; a weed between
+  // the rows has the few weeds that happen to line up with it. row_band takes the sowing scatter
   // (up to 7 cm) and the direction's error over a few metres.
-  std::size_t min_row_objects = 3;
+  std::size_t min_row_plants = 3;
   double row_share = 0.3;
   double row_band = 0.1;  // m, half width
 };

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "engrais/geometry/types.hpp"
@@ -55,13 +56,22 @@ class RowBands {
   RowBands(const geometry::PointSet& objects, double angle, double half_width);
   // Objects within half_width of the line through p (p itself counted when it is one of them).
   std::size_t support(const geometry::Point2& p) const;
+  // The plants among them: objects closer than plant_gap along the direction count as one, as
+  // one stem's returns seen from a few places fall into two or three cells.
+  std::size_t plants(const geometry::Point2& p) const;
+  static constexpr double plant_gap = 0.08;  // m
   // The largest support of any object: what a row in view has.
   std::size_t peak() const { return peak_; }
 
  private:
+  struct Object {
+    double across, along;
+  };
   double across(const geometry::Point2& p) const;
+  // The objects within half_width of the line through p: [first, second) of objects_.
+  std::pair<std::size_t, std::size_t> band_of(const geometry::Point2& p) const;
   double sin_, cos_, half_width_;
-  std::vector<double> offsets_;  // the objects' offsets across the direction, sorted
+  std::vector<Object> objects_;  // sorted by their offset across the direction
   std::size_t peak_ = 0;
 };
 
