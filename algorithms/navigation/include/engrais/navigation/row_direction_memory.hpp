@@ -8,7 +8,6 @@
 #pragma once
 
 #include <deque>
-#include <optional>
 
 #include "engrais/geometry/types.hpp"
 #include "engrais/navigation/odometry.hpp"
