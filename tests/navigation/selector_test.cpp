@@ -246,6 +246,29 @@ engrais::geometry::PointSet returns_of(const std::vector<std::pair<double, doubl
 
 }  // namespace
 
+TEST(Selector, ARowAndAWeedLineCloserThanTheRobotIsWideAreNoLane) {
+  // The robot 0.24 m left of its lane's centre on rows 1.11 m apart, before a line of weeds
+  // along the lane's middle: the left row at +0.32 m, the weeds at -0.29 m (near the lidar,
+  // as many returns as a row), the right row at -0.79 m. The robot is 0.70 m wide over its
+  // wheels: a 0.61 m lane is not one it can drive, the lane is the rows either side.
+  const engrais::geometry::LineList seen{line(0.0, 0.32, 1.0, 4.0, 20),
+                                         line(0.0, -0.29, 0.3, 2.5, 18),
+                                         line(0.0, -0.79, 1.0, 4.0, 16)};
+  nav::Selector s;
+  for (int i = 0; i < 10; ++i) s.update(seen);
+  ASSERT_EQ(s.selection().status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(s.selection().row_spacing, 1.11, 1e-9);
+  EXPECT_NEAR(s.selection().lines[2].line.intercept, -0.79, 1e-12);
+  // A bound below the robot's width takes the nearer pair, and the robot follows a lane centre
+  // 0.25 m off, its left wheel on the row.
+  nav::SelectorParams narrow;
+  narrow.min_row_spacing = 0.3;
+  nav::Selector t(narrow);
+  for (int i = 0; i < 10; ++i) t.update(seen);
+  ASSERT_EQ(t.selection().status, nav::TrackStatus::Tracking);
+  EXPECT_NEAR(t.selection().row_spacing, 0.61, 1e-9);
+}
+
 TEST(Selector, APairWithARowBetweenItsLinesIsNoLane) {
   // 2.8 m before rows 1.07 m apart (at -0.5, 0.57 and 1.64 m), the first plants in view: the
   // right row is fitted, the left one (its plants start later) is not, and four weeds beyond it

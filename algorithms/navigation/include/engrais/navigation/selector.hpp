@@ -53,8 +53,13 @@ struct SelectorParams {
   // crops this robot drives between lie 0.9-1.6 m apart; the bound sits above that and below
   // twice the narrowest, so that a lane whose nearer row is not in view yet (ragged row ends,
   // a hole at the start) is not taken for a lane two rows wide: the robot waits or creeps on
-  // until that row shows. Set it for fields with wider rows.
-  double min_row_spacing = 0.3;   // m
+  // until that row shows. Set it for fields with wider rows. The lower bound is the robot's
+  // own width: 0.70 m over its wheels' outer edges, so rows closer than 0.8 m leave it less
+  // than 5 cm a side and are not a lane it can drive. Two lines that close are a row and a
+  // line of weeds beside it: on rows 1.11 m apart, with weeds lined up along the lane's middle,
+  // a 0.3 m bound took the left row and those weeds for a lane 0.64 m wide, and the robot drove
+  // every lane with its left wheel on a row (190 crops), its right row matched one slot out.
+  double min_row_spacing = 0.8;   // m
   double max_row_spacing = 1.75;  // m
   double delta_start = 0.05;      // Algorithm 5's expanding tolerance
   double delta_step = 0.05;
