@@ -489,11 +489,24 @@ TEST(Fsm, CreepsOnAnUncertainEstimateOnlyWhileNoPlantIsInTheWay) {
   EXPECT_EQ(out.state, S::Forward);
   EXPECT_GT(out.command.left, 0.0) << out.reason;
   EXPECT_NE(out.reason.find("creeping"), std::string::npos) << out.reason;
-  // A plant ahead in the wheels' strip: held.
-  const auto blocked = plant_in_path(0.5);
+  // Rows of plants every 0.5 m, from 2 m behind to 3 m ahead, at these offsets.
+  const auto rows_at = [](std::initializer_list<double> offsets) {
+    engrais::geometry::PointSet plants;
+    for (double y : offsets)
+      for (double x = -2.0; x <= 3.0; x += 0.5) plants.push_back({x, y, 1.0});
+    return plants;
+  };
+  // A row's plant ahead in the wheels' strip (the robot has drifted 0.25 m toward it): held.
+  const auto blocked = rows_at({0.35, -0.85});
   out = d.step(unseen(0.12), std::nullopt, std::nullopt, &blocked);
   EXPECT_EQ(out.command.left, 0.0);
   EXPECT_NE(out.reason.find("in the wheels' path"), std::string::npos) << out.reason;
+  // Two weeds lined up in the strip between rows in view are not a row: on.
+  auto weeds = rows_at({0.6, -0.6});
+  weeds.push_back({0.5, 0.1, 1.0});
+  weeds.push_back({1.0, 0.1, 1.0});
+  out = d.step(unseen(0.12), std::nullopt, std::nullopt, &weeds);
+  EXPECT_GT(out.command.left, 0.0) << out.reason;
   // Beyond blind_sigma, or without points to check the way: held as before.
   out = d.step(unseen(0.25), std::nullopt, std::nullopt, &clear);
   EXPECT_EQ(out.command.left, 0.0);

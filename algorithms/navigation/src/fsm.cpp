@@ -172,7 +172,15 @@ bool StateMachine::creep_blocked(const Selection& sel, FsmOutput& out) const {
   const double turn = 0.5 * std::abs(c.right - c.left);
   if (std::abs(v) > turn) {
     const int direction = v > 0.0 ? +1 : -1;
-    if (const auto d = nearest_in_path(*points_, direction, params_.path, row_direction)) {
+    // As before the rows: a plant of a row holds the robot, a weed beside the few weeds that
+    // line up with it does not (the lane's rows in view give the bands their measure); a weed
+    // with one neighbour along the rows would hold it until Lost, 30 s later.
+    std::optional<RowBands> bands;
+    if (row_direction)
+      bands.emplace(one_point_per_object(*points_, params_.row_direction.object_cell),
+                    *row_direction, params_.path.row_band);
+    if (const auto d = nearest_in_path(*points_, direction, params_.path, row_direction,
+                                       bands ? &*bands : nullptr)) {
       out.reason = fmt(direction > 0 ? "a plant %.2f m ahead in the wheels' path"
                                      : "a plant %.2f m behind in the wheels' path",
                        *d);
