@@ -169,6 +169,25 @@ TEST(FieldRobustness, SparseRowsFromBeforeThemPastWeedsInLine) {
   expect_clean_success(run_simulation(request));
 }
 
+TEST(FieldRobustness, ARowAndWeedsHalfALaneFromItAreNotTakenForALane) {
+  // A field of the family (rows 1.11 m apart, curved, 398 weeds), the robot put down 2.5 m
+  // before its rows and turned 0.2 rad, a line of weeds along its lane's middle in front of it
+  // hiding the right row. A lane bound below the robot's width took the left row and those weeds
+  // for a lane 0.64 m wide: the robot entered with its left wheel on the row (first crop at 35 s)
+  // and drove every lane so, 190 crops. Now it waits before the rows (a weed on the right row's
+  // band stands in its path), which is what is tested: no crop touched in the first minute.
+  SimRunRequest request;
+  request.field = "generated:family:10733";
+  request.algorithm = "rgop";
+  request.seed = 10733;
+  request.lanes = 4;
+  request.start = geometry::Pose2{-2.51, -0.004, -0.2008};
+  request.max_time = 60.0;
+  const auto r = run_simulation(request);
+  EXPECT_TRUE(r.summary.score.crushed.empty())
+      << r.summary.score.crushed.size() << " crops crushed, " << r.summary.notes.at("final_reason");
+}
+
 TEST(FieldRobustness, BadPatternsAreNamed) {
   SimRunRequest request;
   request.pattern = "S-0L-F";
