@@ -73,7 +73,7 @@ components:
       lidar_silence_timeout: 0.5
       ratio_gain: 1.5    # lane ratio gain before the fuzzy controller (saturated)
       clearance: {enabled: true, near: 0.0, far: 1.8, band: 0.2, wheel_outer: 0.35, margin: 0.10,
-                  max_shift: 0.03, gain: 0.3}
+                  max_shift: 0.03, gain: 0.3, reach_inside: 0.02}
       fsm: {lanes: 5, end_of_row_band: 0.12, end_of_row_points: 3, slow_sigma: 0.04,
             stop_sigma: 0.08, lost_timeout: 30.0}
       # A longer silence of the line sets (central's link out) waits for the operator: an

@@ -141,6 +141,36 @@ TEST(Navigator, InANarrowLaneAPlantBeyondTheRowBandStillCountsNearAWheel) {
   EXPECT_NEAR(ratio_with(0.0), 0.0, 0.02);
 }
 
+TEST(Navigator, AWeedUnderAWheelDoesNotPushTheOtherWheelOntoItsRow) {
+  // Rows 0.92 m apart. A weed 0.317 m left of the lane centre reaches 3 cm under a centred left
+  // wheel's outer edge (0.35 m), deeper than the shift can clear; a crop 0.42 m right leaves a
+  // centred right wheel 0.07 m. Counted as the left row's, the weed put the target midway
+  // between the two limits, max_shift right, and the right wheel met the crop. It stays centred.
+  engrais::geometry::LineList narrow;
+  for (double b : {1.38, 0.46, -0.46, -1.38}) narrow.push_back(line(0.0, b, 0.2, 3.0, 20));
+  const auto ratio_with = [&](double reach_inside, const engrais::geometry::PointSet& plants) {
+    auto p = params();
+    p.clearance.reach_inside = reach_inside;
+    nav::Navigator n(p);
+    nav::NavOutput out;
+    double t = 0;
+    for (int i = 0; i < 40; ++i) {
+      n.add_lines(nav::LidarId::Front, t, narrow, i >= 12 ? plants : engrais::geometry::PointSet{});
+      out = n.step(t += 0.25);
+    }
+    EXPECT_EQ(out.nav.state, "Forward");
+    return out.nav.ratio.value_or(NAN);
+  };
+  const engrais::geometry::PointSet weed_and_crop{{0.6, 0.317}, {0.7, -0.42}};
+  const double reach = params().clearance.reach_inside;
+  EXPECT_NEAR(ratio_with(reach, weed_and_crop), 0.0, 0.02);
+  const double shift = params().clearance.max_shift;
+  EXPECT_LT(ratio_with(0.05, weed_and_crop), (0.46 - shift + 0.005) / (0.46 + shift - 0.005) - 1.0);
+  // A plant the shift can clear still moves the target away from it.
+  EXPECT_LT(ratio_with(reach, {{0.6, 0.345}}),
+            (0.46 - shift + 0.005) / (0.46 + shift - 0.005) - 1.0);
+}
+
 TEST(Navigator, RatioGainScalesAndSaturatesTheLaneRatio) {
   // Rows seen 0.1 m to the right of where a centred robot sees them.
   engrais::geometry::LineList off;

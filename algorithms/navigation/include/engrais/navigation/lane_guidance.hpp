@@ -32,8 +32,13 @@ struct ClearanceParams {
   // this far inside a centred wheel's outer edge: in a narrow lane the innermost plants, the
   // ones a wheel can touch, stand beyond the row's band (scatter, the stem's radius, the
   // estimate's own error), and a band wide enough to hold them would take the weeds between the
-  // rows of a wider lane for crops.
-  double reach_inside = 0.05;  // m
+  // rows of a wider lane for crops. Deeper than the shift can help it does not count: a plant
+  // reaching 2 cm under a centred wheel is still cleared by max_shift less a stem's radius, one
+  // reaching further is run over whatever the shift, and what stands there is more often a weed
+  // beside the row than a crop. Counted down to 5 cm, such weeds pushed the target toward the
+  // other row: on rows 0.9 m apart with +-5 cm scatter and 120 weeds, 18 crops in 10 runs
+  // against 3 (and 0 of 10 runs clean against 7).
+  double reach_inside = 0.02;  // m
   double wheel_outer = 0.35;   // m, track / 2 + wheel width / 2
   double margin = 0.10;        // m wanted between a wheel's outer edge and a plant centre (at
                                // most half the free space of a centred wheel, see update())
