@@ -24,6 +24,37 @@ engrais::geometry::LineList front_rows_impl() {
   return l;
 }
 
+// Rows at these offsets seen ahead by the front lidar.
+engrais::geometry::LineList rows_at(std::initializer_list<double> offsets) {
+  engrais::geometry::LineList l;
+  for (double b : offsets) l.push_back(line(0.0, b, 0.2, 3.0, 20));
+  return l;
+}
+
+// The lane ratio after 10 s of lane following past `plants` (lidar frame, from the 13th period)
+// with the clearance counting plants down to `reach_inside` under a centred wheel.
+double clearance_ratio(const engrais::geometry::LineList& rows,
+                       const engrais::geometry::PointSet& plants, double reach_inside) {
+  auto p = params();
+  p.clearance.reach_inside = reach_inside;
+  nav::Navigator n(p);
+  nav::NavOutput out;
+  double t = 0;
+  for (int i = 0; i < 40; ++i) {
+    n.add_lines(nav::LidarId::Front, t, rows, i >= 12 ? plants : engrais::geometry::PointSet{});
+    out = n.step(t += 0.25);
+  }
+  EXPECT_EQ(out.nav.state, "Forward");
+  return out.nav.ratio.value_or(NAN);
+}
+
+// The ratio of a target max_shift off the centre of a lane of half width half_d, to within the
+// estimate's few millimetres.
+double full_shift_ratio(double half_d) {
+  const double shift = params().clearance.max_shift;
+  return (half_d - shift + 0.005) / (half_d + shift - 0.005) - 1.0;
+}
+
 TEST(Navigator, InitialisesThenDrivesForward) {
   std::vector<std::string> log;
   nav::Navigator n(params(), [&log](std::string_view m) { log.emplace_back(m); });
@@ -118,27 +149,12 @@ TEST(Navigator, InANarrowLaneAPlantBeyondTheRowBandStillCountsNearAWheel) {
   // Rows 1.0 m apart: a centred wheel's outer edge (0.35 m) is 0.15 m from each row, and the
   // band that counts as a row is 0.125 m. A left-row plant 0.16 m into the lane, 0.01 m from
   // that edge, lies beyond the band: it still moves the target right, by max_shift.
-  engrais::geometry::LineList narrow;
-  for (double b : {1.5, 0.5, -0.5, -1.5}) narrow.push_back(line(0.0, b, 0.2, 3.0, 20));
+  const auto narrow = rows_at({1.5, 0.5, -0.5, -1.5});
   const engrais::geometry::PointSet plants{{0.6, 0.34}, {0.8, -0.5}, {1.0, 0.5}};
-  const auto ratio_with = [&](double reach_inside) {
-    auto p = params();
-    p.clearance.reach_inside = reach_inside;
-    nav::Navigator n(p);
-    nav::NavOutput out;
-    double t = 0;
-    for (int i = 0; i < 40; ++i) {
-      n.add_lines(nav::LidarId::Front, t, narrow, i >= 12 ? plants : engrais::geometry::PointSet{});
-      out = n.step(t += 0.25);
-    }
-    EXPECT_EQ(out.nav.state, "Forward");
-    return out.nav.ratio.value_or(NAN);
-  };
-  const double shift = params().clearance.max_shift;
   // The whole shift, to within the estimate's few millimetres (see the test above).
-  EXPECT_LT(ratio_with(0.05), (0.5 - shift + 0.005) / (0.5 + shift - 0.005) - 1.0);
+  EXPECT_LT(clearance_ratio(narrow, plants, 0.05), full_shift_ratio(0.5));
   // Counted only down to the wheel's edge (0.15 m into the lane): nothing moves.
-  EXPECT_NEAR(ratio_with(0.0), 0.0, 0.02);
+  EXPECT_NEAR(clearance_ratio(narrow, plants, 0.0), 0.0, 0.02);
 }
 
 TEST(Navigator, AWeedUnderAWheelDoesNotPushTheOtherWheelOntoItsRow) {
@@ -146,29 +162,13 @@ TEST(Navigator, AWeedUnderAWheelDoesNotPushTheOtherWheelOntoItsRow) {
   // wheel's outer edge (0.35 m), deeper than the shift can clear; a crop 0.42 m right leaves a
   // centred right wheel 0.07 m. Counted as the left row's, the weed put the target midway
   // between the two limits, max_shift right, and the right wheel met the crop. It stays centred.
-  engrais::geometry::LineList narrow;
-  for (double b : {1.38, 0.46, -0.46, -1.38}) narrow.push_back(line(0.0, b, 0.2, 3.0, 20));
-  const auto ratio_with = [&](double reach_inside, const engrais::geometry::PointSet& plants) {
-    auto p = params();
-    p.clearance.reach_inside = reach_inside;
-    nav::Navigator n(p);
-    nav::NavOutput out;
-    double t = 0;
-    for (int i = 0; i < 40; ++i) {
-      n.add_lines(nav::LidarId::Front, t, narrow, i >= 12 ? plants : engrais::geometry::PointSet{});
-      out = n.step(t += 0.25);
-    }
-    EXPECT_EQ(out.nav.state, "Forward");
-    return out.nav.ratio.value_or(NAN);
-  };
+  const auto narrow = rows_at({1.38, 0.46, -0.46, -1.38});
   const engrais::geometry::PointSet weed_and_crop{{0.6, 0.317}, {0.7, -0.42}};
   const double reach = params().clearance.reach_inside;
-  EXPECT_NEAR(ratio_with(reach, weed_and_crop), 0.0, 0.02);
-  const double shift = params().clearance.max_shift;
-  EXPECT_LT(ratio_with(0.05, weed_and_crop), (0.46 - shift + 0.005) / (0.46 + shift - 0.005) - 1.0);
+  EXPECT_NEAR(clearance_ratio(narrow, weed_and_crop, reach), 0.0, 0.02);
+  EXPECT_LT(clearance_ratio(narrow, weed_and_crop, 0.05), full_shift_ratio(0.46));
   // A plant the shift can clear still moves the target away from it.
-  EXPECT_LT(ratio_with(reach, {{0.6, 0.345}}),
-            (0.46 - shift + 0.005) / (0.46 + shift - 0.005) - 1.0);
+  EXPECT_LT(clearance_ratio(narrow, {{0.6, 0.345}}, reach), full_shift_ratio(0.46));
 }
 
 TEST(Navigator, RatioGainScalesAndSaturatesTheLaneRatio) {

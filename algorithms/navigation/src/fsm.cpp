@@ -175,12 +175,10 @@ bool StateMachine::creep_blocked(const Selection& sel, FsmOutput& out) const {
     // As before the rows: a plant of a row holds the robot, a weed beside the few weeds that
     // line up with it does not (the lane's rows in view give the bands their measure); a weed
     // with one neighbour along the rows would hold it until Lost, 30 s later.
-    std::optional<RowBands> bands;
-    if (row_direction)
-      bands.emplace(one_point_per_object(*points_, params_.row_direction.object_cell),
-                    *row_direction, params_.path.row_band);
-    if (const auto d = nearest_in_path(*points_, direction, params_.path, row_direction,
-                                       bands ? &*bands : nullptr)) {
+    const geometry::PointSet objects =
+        row_direction ? one_point_per_object(*points_, params_.row_direction.object_cell)
+                      : geometry::PointSet{};
+    if (const auto d = row_plant_in_path(direction, row_direction, objects)) {
       out.reason = fmt(direction > 0 ? "a plant %.2f m ahead in the wheels' path"
                                      : "a plant %.2f m behind in the wheels' path",
                        *d);
@@ -193,6 +191,14 @@ bool StateMachine::creep_blocked(const Selection& sel, FsmOutput& out) const {
     return true;
   }
   return false;
+}
+
+std::optional<double> StateMachine::row_plant_in_path(int direction,
+                                                      std::optional<double> row_direction,
+                                                      const geometry::PointSet& objects) const {
+  if (!row_direction) return nearest_in_path(*points_, direction, params_.path);
+  const RowBands bands(objects, *row_direction, params_.path.row_band);
+  return nearest_in_path(*points_, direction, params_.path, row_direction, &bands);
 }
 
 void StateMachine::approach(double time, const Selection& sel,
@@ -245,10 +251,7 @@ void StateMachine::approach(double time, const Selection& sel,
   }
   // With the rows' direction seen, only a plant of a row holds the robot: a lone weed before
   // the rows, where no crop row runs under the wheels, would hold it for good (weeds do not move).
-  std::optional<RowBands> bands;
-  if (heading) bands.emplace(objects, *heading, params_.path.row_band);
-  if (const auto d =
-          nearest_in_path(*points_, +1, params_.path, heading, bands ? &*bands : nullptr)) {
+  if (const auto d = row_plant_in_path(+1, heading, objects)) {
     out.reason += fmt("; a plant %.2f m ahead in the wheels' path: not creeping on", *d);
     return;
   }

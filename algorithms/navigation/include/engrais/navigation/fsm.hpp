@@ -232,6 +232,10 @@ class StateMachine {
   bool creep_allowed(const Selection& sel) const;
   // Holds still, with the reason, when a command of a creeping robot would reach a plant.
   bool creep_blocked(const Selection& sel, FsmOutput& out) const;
+  // Distance to the nearest plant of a row in the wheels' path (path.hpp's nearest_in_path):
+  // with the rows' direction known, a plant counts only with its row among `objects` (RowBands).
+  std::optional<double> row_plant_in_path(int direction, std::optional<double> row_direction,
+                                          const geometry::PointSet& objects) const;
   void approach(double time, const Selection& sel, const std::optional<WheelSpeeds>& measured,
                 FsmOutput& out);
   double speed_factor(const Selection& sel) const;
