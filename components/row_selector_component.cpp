@@ -135,7 +135,7 @@ ParameterTable<navigation::LaneEstimatorParams> estimator_table() {
   t.number("restart_min_information", &E::restart_min_information, Range::at_least(0), "",
            "information a restart needs");
   t.number("restart_max_angle", &E::restart_max_angle, Range::above(0), "rad",
-           "a restart's rows run within this of the estimate");
+           "no restart while the estimate's or the restarting rows run more steeply than this");
   t.number("correct_max_angle", &E::correct_max_angle, Range::above(0), "rad",
            "no line corrects the estimate while its rows run more steeply than this");
   return t;

@@ -153,6 +153,20 @@ TEST(LaneEstimator, NoRestartWhileTheRowsRunSteeplyAcrossTheRobot) {
   EXPECT_DOUBLE_EQ(est.state().centre, 0.0);
 }
 
+TEST(LaneEstimator, NoRestartOnALevelLineWhileTheEstimateIsStillTurned) {
+  nav::LaneEstimator est;
+  est.correct(0.0, 0.0, 200.0, 400.0);
+  // The turn's diagonal leg: the odometry has the rows running 0.65 rad across the robot, below
+  // correct_max_angle, so lines still try to correct it.
+  est.predict({0.0, 0.0, -0.65, 0.0, true});
+  ASSERT_LT(est.state().angle, est.params().correct_max_angle);
+  // A weed streak in the headland, level with the robot, strong and steady for many periods.
+  for (int k = 0; k < 20; ++k)
+    EXPECT_EQ(est.correct(-1.0, 0.17, 200.0, 400.0), nav::LaneUpdate::Rejected);
+  EXPECT_NEAR(est.state().angle, 0.65, 1e-12);
+  EXPECT_NEAR(est.state().centre, 0.0, 1e-12);
+}
+
 TEST(LaneEstimator, NoLineCorrectsItInTheMiddleOfAHeadlandTurn) {
   nav::LaneEstimator est;
   est.correct(0.0, 0.0, 200.0, 400.0);

@@ -197,7 +197,11 @@ LaneUpdate LaneEstimator::correct(const std::optional<double>& centre,
       challenged_ = true;
       rejects_ = 1;
     }
-    if (rejects_ > params_.max_rejects && std::abs(challenger_.x[1]) <= params_.restart_max_angle) {
+    // Both must face along the rows: the estimate's angle comes from the odometry through a
+    // headland turn, so a steep one says the robot is still turning, however level the
+    // challenging line (a weed streak in the headland, seen across the turn's diagonal leg).
+    if (rejects_ > params_.max_rejects && std::abs(challenger_.x[1]) <= params_.restart_max_angle &&
+        std::abs(belief_.x[1]) <= params_.restart_max_angle) {
       start(challenger_);
       return LaneUpdate::Restarted;
     }

@@ -51,9 +51,10 @@ struct LaneEstimatorParams {
   // restarts the estimate. Weak ones (a row end joined to a weed, a few plants far behind) are
   // not counted.
   int max_rejects = 4;
-  // Nor while the rows run steeply across the robot (a headland turn): what the lidars see then
-  // is row ends and stubs, consistent from one period to the next because the robot moves
-  // slowly, and the estimate rests on the odometry until the robot faces along the rows again.
+  // Nor while the rows run steeply across the robot (a headland turn), by the estimate or by the
+  // challenging lines: what the lidars see then is row ends, stubs and weed streaks, consistent
+  // from one period to the next because the robot moves slowly, and the estimate rests on the
+  // odometry until the robot faces along the rows again.
   double restart_max_angle = 0.35;  // rad
   double restart_min_information = 0.25;
   // While the estimate's rows run more steeply than this across the robot (the middle of a
