@@ -67,6 +67,8 @@ ParameterTable<navigation::SelectorParams> selector_table() {
            "a band holding this share of the weaker row's plants refuses the pair (0: off)");
   t.number("init_interior_contrast", &S::init_interior_contrast, Range::at_least(0), "",
            "and this many times the lane's average band");
+  t.integer<std::size_t>("init_interior_min_plants", &S::init_interior_min_plants, Range::any(),
+                         "plants", "and at least this many plants");
   t.number("min_row_spacing", &S::min_row_spacing, Range::above(0), "m",
            "a pair of rows is at least this far apart");
   t.number("max_row_spacing", &S::max_row_spacing, Range::above(0), "m",

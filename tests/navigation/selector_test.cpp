@@ -295,6 +295,32 @@ TEST(Selector, APairWithARowBetweenItsLinesIsNoLane) {
   EXPECT_NEAR(unchecked.selection().row_spacing, 1.6, 0.05);
 }
 
+TEST(Selector, TwoWeedsInLineInsideALaneAreNoRowBetweenItsLines) {
+  // Standing in a lane 1.56 m wide, rows at 0.62 and -0.94 m with a plant every 0.7 m (one
+  // return each), and two weeds 1.5 m apart in line between them, near the lidar, whose many
+  // returns spread over several cells each: two plants are no row.
+  engrais::geometry::PointSet points;
+  for (double x = 0.3; x <= 3.8; x += 0.7) {
+    points.push_back({x, 0.62, 1.0});
+    points.push_back({x, -0.94, 1.0});
+  }
+  for (const double x : {0.9, 2.4})
+    for (const double dx : {-0.05, 0.0, 0.05})
+      for (const double dy : {-0.05, 0.0, 0.05}) points.push_back({x + dx, -0.33 + dy, 1.0});
+  const engrais::geometry::LineList seen{line(0.0, 0.62, 0.3, 3.8, 6),
+                                         line(0.0, -0.94, 0.3, 3.8, 6)};
+  nav::Selector s;
+  for (int i = 0; i < 10; ++i) s.update(seen, {}, points);
+  ASSERT_EQ(s.selection().status, nav::TrackStatus::Tracking) << s.init_note();
+  EXPECT_NEAR(s.selection().row_spacing, 1.56, 1e-9);
+  // Counted as cells alone, as before, they were a row.
+  nav::SelectorParams cells;
+  cells.init_interior_min_plants = 0;
+  nav::Selector t(cells);
+  for (int i = 0; i < 10; ++i) t.update(seen, {}, points);
+  EXPECT_EQ(t.selection().status, nav::TrackStatus::Initialising) << t.init_note();
+}
+
 TEST(Selector, WeedsInsideALaneDoNotHideIt) {
   // Sparse rows (a plant every 0.6 m, 3 m in view ahead) 1.0 m apart with 12 weeds scattered
   // in the lane: the lane is found on every draw.

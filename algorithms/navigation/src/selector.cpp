@@ -120,8 +120,11 @@ namespace {
 
 // Plants, not returns: a weed near a lidar gives ten times the returns of a row plant across the
 // lane. Each occupied cell of a plant's size counts once, at its centre.
+// A plant-sized cell: the stems' returns counted once per cell they fall in.
+constexpr double kPlantCell = 0.08;  // m
+
 geometry::PointSet occupied_cells(const geometry::PointSet& points) {
-  const double cell = 0.08;
+  const double cell = kPlantCell;
   std::vector<std::pair<long, long>> cells;
   cells.reserve(points.size());
   for (const auto& p : points)
@@ -145,21 +148,35 @@ bool Selector::row_inside(const geometry::PointSet& plants, double slope, double
   const double norm = std::sqrt(slope * slope + 1.0);
   const double lo = std::min(a, b), hi = std::max(a, b);
   std::size_t near_lo = 0, near_hi = 0;
-  std::vector<double> inside;
+  std::vector<std::pair<double, double>> inside;  // across, along
   for (const auto& q : plants) {
     const double across = (q.y - slope * q.x) / norm;
     if (std::abs(across - lo) <= band) ++near_lo;
     if (std::abs(across - hi) <= band) ++near_hi;
-    if (across > lo + band && across < hi - band) inside.push_back(across);
+    if (across > lo + band && across < hi - band)
+      inside.emplace_back(across, (q.x + slope * q.y) / norm);
   }
   const std::size_t weaker = std::min(near_lo, near_hi);
   if (weaker == 0 || inside.empty()) return false;
   std::sort(inside.begin(), inside.end());
-  std::size_t densest = 0;
+  // The plants of a window of cells: neighbouring cells along the line (up to a diagonal step
+  // and a half) are one stem seen from a few places.
+  const auto plants_in = [&](std::size_t first, std::size_t last) {
+    std::vector<double> along;
+    for (std::size_t k = first; k <= last; ++k) along.push_back(inside[k].second);
+    std::sort(along.begin(), along.end());
+    std::size_t n = 1;
+    for (std::size_t k = 1; k < along.size(); ++k)
+      if (along[k] - along[k - 1] > 1.5 * kPlantCell) ++n;
+    return n;
+  };
+  std::size_t densest = 0, densest_plants = 0;
   for (std::size_t i = 0, j = 0; j < inside.size(); ++j) {
-    while (inside[j] - inside[i] > band) ++i;
-    densest = std::max(densest, j - i + 1);
+    while (inside[j].first - inside[i].first > band) ++i;
+    if (j - i + 1 > densest) densest = j - i + 1;
+    densest_plants = std::max(densest_plants, plants_in(i, j));
   }
+  if (densest_plants < params_.init_interior_min_plants) return false;
   const double width = hi - lo - 2.0 * band;
   const double average = static_cast<double>(inside.size()) * std::min(1.0, band / width);
   return static_cast<double>(densest) >=

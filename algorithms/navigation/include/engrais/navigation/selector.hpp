@@ -45,10 +45,15 @@ struct SelectorParams {
   // weed near a lidar returns ten times the echoes of a row plant across the lane. A field's first
   // plants seen from before the rows made such pairs: one row and a line through four weeds
   // beyond the next row, 1.6 m apart on rows 1.07 m apart, and the robot entered along the row
-  // between them. Weeds spread across the lane. 0 disables.
+  // between them. Weeds spread across the lane. 0 disables. And that band holds a row only with
+  // init_interior_min_plants plants or more (neighbouring cells along it are one stem seen
+  // from a few places): two weeds in line halfway between a robot's rows, 1.5 m apart, held a
+  // robot that stood in its lane in Initial for the whole run, while a row inside a pair shows
+  // a plant every 0.1-0.9 m.
   double init_interior_band = 0.15;  // m
   double init_interior_ratio = 0.3;
   double init_interior_contrast = 3.0;
+  std::size_t init_interior_min_plants = 3;
   // Plausible row spacings: a pair farther apart than max_row_spacing is not one lane. Rows of the
   // crops this robot drives between lie 0.9-1.6 m apart; the bound sits above that and below
   // twice the narrowest, so that a lane whose nearer row is not in view yet (ragged row ends,
