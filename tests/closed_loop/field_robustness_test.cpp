@@ -188,6 +188,24 @@ TEST(FieldRobustness, ARowAndWeedsHalfALaneFromItAreNotTakenForALane) {
       << r.summary.score.crushed.size() << " crops crushed, " << r.summary.notes.at("final_reason");
 }
 
+TEST(FieldRobustness, TwoWeedsInLineInItsLaneDoNotHoldTheRobotBeforeIt) {
+  // A field of the family (rows 1.56 m apart, sparse, ragged ends), the robot put down 1.75 m
+  // before its rows and turned 0.28 rad. Once it stands in its lane two weeds in line halfway
+  // across it, 1.5 m apart, read as a row between the lane's two rows: the selector refused its
+  // only pair and the robot waited in Initial for the whole run. Now it enters the lane.
+  SimRunRequest request;
+  request.field = "generated:family:11003";
+  request.algorithm = "rgop";
+  request.seed = 11003;
+  request.lanes = 5;
+  request.start = geometry::Pose2{-1.7507, 0.1476, 0.2832};
+  request.max_time = 150.0;
+  const auto r = run_simulation(request);
+  EXPECT_TRUE(r.summary.score.crushed.empty())
+      << r.summary.score.crushed.size() << " crops crushed";
+  EXPECT_NE(r.summary.notes.at("final_state"), "Initial") << r.summary.notes.at("final_reason");
+}
+
 TEST(FieldRobustness, BadPatternsAreNamed) {
   SimRunRequest request;
   request.pattern = "S-0L-F";
