@@ -118,11 +118,11 @@ void Selector::count_miss() {
 
 namespace {
 
+// A plant-sized cell, m.
+constexpr double kPlantCell = 0.08;
+
 // Plants, not returns: a weed near a lidar gives ten times the returns of a row plant across the
 // lane. Each occupied cell of a plant's size counts once, at its centre.
-// A plant-sized cell: the stems' returns counted once per cell they fall in.
-constexpr double kPlantCell = 0.08;  // m
-
 geometry::PointSet occupied_cells(const geometry::PointSet& points) {
   const double cell = kPlantCell;
   std::vector<std::pair<long, long>> cells;
