@@ -173,8 +173,7 @@ TEST(Navigator, AWeedUnderAWheelDoesNotPushTheOtherWheelOntoItsRow) {
 
 TEST(Navigator, RatioGainScalesAndSaturatesTheLaneRatio) {
   // Rows seen 0.1 m to the right of where a centred robot sees them.
-  engrais::geometry::LineList off;
-  for (double b : {1.7, 0.5, -0.7, -1.9}) off.push_back(line(0.0, b, 0.2, 3.0, 20));
+  const auto off = rows_at({1.7, 0.5, -0.7, -1.9});
   const auto ratio_with = [&](double gain) {
     auto p = params();
     p.ratio_gain = gain;

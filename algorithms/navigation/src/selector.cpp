@@ -170,13 +170,15 @@ bool Selector::row_inside(const geometry::PointSet& plants, double slope, double
       if (along[k] - along[k - 1] > 1.5 * kPlantCell) ++n;
     return n;
   };
-  std::size_t densest = 0, densest_plants = 0;
+  // The densest band that holds a row's worth of plants; its plants are counted only when it
+  // would be the densest so far.
+  std::size_t densest = 0;
   for (std::size_t i = 0, j = 0; j < inside.size(); ++j) {
     while (inside[j].first - inside[i].first > band) ++i;
-    if (j - i + 1 > densest) densest = j - i + 1;
-    densest_plants = std::max(densest_plants, plants_in(i, j));
+    const std::size_t cells = j - i + 1;
+    if (cells > densest && plants_in(i, j) >= params_.init_interior_min_plants) densest = cells;
   }
-  if (densest_plants < params_.init_interior_min_plants) return false;
+  if (densest == 0) return false;
   const double width = hi - lo - 2.0 * band;
   const double average = static_cast<double>(inside.size()) * std::min(1.0, band / width);
   return static_cast<double>(densest) >=
