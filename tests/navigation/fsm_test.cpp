@@ -589,6 +589,43 @@ TEST(Fsm, ApproachCreepsTowardRowsInViewThenWaitsForTheLane) {
   EXPECT_NE(out.reason.find("without finding a lane"), std::string::npos) << out.reason;
 }
 
+TEST(Fsm, ApproachKeepsTheRowsDirectionOnceSeenWhenTheyNoLongerShowIt) {
+  nav::FsmParams p;
+  Driver d(p);
+  nav::Selection initialising;
+  initialising.lines.resize(4);
+  // Two rows 1 m apart, 2-4 m ahead, running 0.3 rad to the robot's left.
+  engrais::geometry::PointSet turned;
+  for (double across : {-0.5, 0.5})
+    for (double along = 2.0; along <= 4.0; along += 0.4)
+      turned.push_back({std::cos(0.3) * along - std::sin(0.3) * across,
+                        std::sin(0.3) * along + std::cos(0.3) * across, 1.0});
+  const nav::WheelSpeeds still{0.0, 0.0};
+  auto out = d.step(initialising, still, std::nullopt, &turned);
+  EXPECT_LT(out.command.left, 0.0) << out.reason;
+  // Then, for longer than the plants are remembered, too few plants in view to show a
+  // direction (sparse rows): the robot still turns along the rows it saw, rather than creep on
+  // across them.
+  const engrais::geometry::PointSet sparse{{3.0, 0.7}, {3.5, -0.7}};
+  for (int i = 0; i < 12; ++i) out = d.step(initialising, still, std::nullopt, &sparse);
+  EXPECT_LT(out.command.left, 0.0) << out.reason;
+  EXPECT_GT(out.command.right, 0.0);
+  EXPECT_NE(out.reason.find("turning along the rows in view (17."), std::string::npos)
+      << out.reason;
+  // As the wheels turn it counter-clockwise the rows' direction turns with it, and once along
+  // them it creeps on.
+  const double v = p.spin_speed * p.unit_speed;
+  const nav::WheelSpeeds spinning{-v, v};
+  int spins = 0;
+  for (; spins < 20; ++spins) {
+    out = d.step(initialising, spinning, std::nullopt, &sparse);
+    if (!(out.command.left < 0.0)) break;
+  }
+  const double per_step = 2.0 * v / p.wheel_separation * 0.25;
+  EXPECT_NEAR(spins * per_step, 0.3 - p.entry_heading, per_step + 1e-9);
+  EXPECT_DOUBLE_EQ(0.5 * (out.command.left + out.command.right), p.approach_speed) << out.reason;
+}
+
 TEST(Fsm, ALaneEndsOnlyOnceTheTurnsDiagonalIsClearOfRowPlants) {
   Driver d;
   drive(d, S::Forward);

@@ -215,7 +215,16 @@ void StateMachine::approach(double time, const Selection& sel,
   }
   approach_commanded_ = 0.0;
   row_memory_.update(time, moved, *points_, params_.row_direction.object_cell);
-  if (sel.status != TrackStatus::Initialising) return;
+  if (row_heading_) {
+    if (moved.valid)
+      *row_heading_ -= moved.dyaw;
+    else
+      row_heading_.reset();
+  }
+  if (sel.status != TrackStatus::Initialising) {
+    row_heading_.reset();
+    return;
+  }
   if (sel.rejected_inputs > 0) {
     out.reason += "; corrupt lidar data: not creeping on";
     return;
@@ -238,8 +247,14 @@ void StateMachine::approach(double time, const Selection& sel,
   // metre, which takes it out of a narrow lane before it has found it. The rows' direction
   // comes from the plants themselves: the lines the selector sees before it has a lane are as
   // often weed lines or lines across the rows, sparse rows giving a few plants per line.
+  // Before sparse rows the direction is seen in some periods and not in others; the rows do not
+  // move, so once seen it is carried on the robot's own turning. A robot put down 0.3 rad off
+  // that crept on straight whenever a period showed no direction drifted 0.3 m sideways in a
+  // metre, onto a row, where no lane can be found and the first plant holds it for good.
   const geometry::PointSet& objects = row_memory_.objects();
-  const auto heading = row_direction_of_objects(objects, params_.row_direction);
+  if (const auto seen = row_direction_of_objects(objects, params_.row_direction))
+    row_heading_ = seen;
+  const std::optional<double> heading = row_heading_;
   if (heading && std::abs(*heading) > params_.entry_heading) {
     if (const auto r = nearest_within(*points_, params_.entry_keepout)) {
       out.reason += fmt("; a plant %.2f m away, within reach of a spin: not turning", *r);

@@ -289,6 +289,8 @@ class StateMachine {
   double approach_commanded_ = 0.0;  // m/s, the creep speed commanded by the last step
   WheelCommand last_command_;        // what the last step commanded
   RowDirectionMemory row_memory_;
+  // The rows' direction (robot frame) last seen while creeping, turned with the robot since.
+  std::optional<double> row_heading_;
   bool acquire_warned_ = false;
   double entered_at_ = 0.0;
   std::vector<StopSample> stop_samples_;
