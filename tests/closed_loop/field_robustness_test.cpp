@@ -206,6 +206,25 @@ TEST(FieldRobustness, TwoWeedsInLineInItsLaneDoNotHoldTheRobotBeforeIt) {
   EXPECT_NE(r.summary.notes.at("final_state"), "Initial") << r.summary.notes.at("final_reason");
 }
 
+TEST(FieldRobustness, ARobotPutDownTurnedBeforeSparseRowsCreepsAlongThemNotOntoARow) {
+  // A field of the family (rows 1.27 m apart, a plant every 0.82 m), the robot put down 3 m
+  // before its rows and turned 0.30 rad. The plants showed the rows' direction in some periods
+  // only, and in the others the robot crept on straight: 0.3 m sideways by the rows, its right
+  // wheel on a row, where no lane can be found and that row's first plant held it in Initial
+  // for the whole run. Now it keeps the direction it saw and enters its lane.
+  SimRunRequest request;
+  request.field = "generated:family:11101";
+  request.algorithm = "rgop";
+  request.seed = 11101;
+  request.lanes = 8;
+  request.start = geometry::Pose2{-2.9729, -0.1105, -0.3048};
+  request.max_time = 120.0;
+  const auto r = run_simulation(request);
+  EXPECT_TRUE(r.summary.score.crushed.empty())
+      << r.summary.score.crushed.size() << " crops crushed";
+  EXPECT_NE(r.summary.notes.at("final_state"), "Initial") << r.summary.notes.at("final_reason");
+}
+
 TEST(FieldRobustness, BadPatternsAreNamed) {
   SimRunRequest request;
   request.pattern = "S-0L-F";
