@@ -141,8 +141,8 @@ geometry::PointSet occupied_cells(const geometry::PointSet& points) {
 
 }  // namespace
 
-bool Selector::row_inside(const geometry::PointSet& plants, double slope, double a,
-                          double b) const {
+bool Selector::row_inside(const geometry::PointSet& plants, double slope, double a, double b,
+                          double x_from, double x_to) const {
   if (plants.empty() || !(params_.init_interior_ratio > 0.0)) return false;
   const double band = params_.init_interior_band;
   const double norm = std::sqrt(slope * slope + 1.0);
@@ -150,6 +150,7 @@ bool Selector::row_inside(const geometry::PointSet& plants, double slope, double
   std::size_t near_lo = 0, near_hi = 0;
   std::vector<std::pair<double, double>> inside;  // across, along
   for (const auto& q : plants) {
+    if (q.x < x_from || q.x > x_to) continue;
     const double across = (q.y - slope * q.x) / norm;
     if (std::abs(across - lo) <= band) ++near_lo;
     if (std::abs(across - hi) <= band) ++near_hi;
@@ -239,7 +240,13 @@ void Selector::initialise(const geometry::LineList& c, const geometry::PointSet&
         continue;
       }
       if (!plants) plants = occupied_cells(points);  // once a pair is otherwise a lane
-      if (row_inside(*plants, a, op, oq)) {
+      // A row between two rows runs beside them: plants before one of them starts or past
+      // where it ends are not counted (weeds in line behind a robot whose left row starts
+      // 1.5 m ahead of it refused its lane, and it stood there).
+      constexpr double kBeside = 0.5;  // m, beyond the rows' common extent
+      const double x_from = std::max(p.x_min, q.x_min) - kBeside;
+      const double x_to = std::min(p.x_max, q.x_max) + kBeside;
+      if (row_inside(*plants, a, op, oq, x_from, x_to)) {
         ++row_between;
         continue;
       }

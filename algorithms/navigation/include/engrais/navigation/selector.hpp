@@ -140,7 +140,9 @@ class Selector {
   // Whether a row lies between the lines at offsets `a` and `b` along slope `slope`
   // (init_interior_band, _ratio, _contrast); `plants`: the period's points, one per occupied
   // plant-sized cell.
-  bool row_inside(const geometry::PointSet& plants, double slope, double a, double b) const;
+  // Only plants from x_from to x_to (robot frame) count: where the two rows run side by side.
+  bool row_inside(const geometry::PointSet& plants, double slope, double a, double b, double x_from,
+                  double x_to) const;
   void apply_motion(const Motion& motion);
   void count_miss();
   void track(const geometry::LineList& candidates);
