@@ -221,6 +221,11 @@ const ParameterTable<SelectorSettings>& table() {
         "reindex_fraction", [](S& s) -> double& { return s.tracker.reindex_fraction; },
         Range::above(0), "",
         "the robot's lane changes beyond this share of a spacing from its centre");
+    t.integer<int>(
+        "realign_after_missed", [](S& s) -> int& { return s.tracker.realign_after_missed; },
+        Range::at_least(0), "periods",
+        "after this many periods without a row found, the predicted rows follow the lane "
+        "estimate (0: never)");
     t.block<S>(
         "lidars", [](S& s) -> S& { return s; }, lidar_pair_table<SelectorSettings>(),
         "the lidars' mounts in the robot frame and frame ids");

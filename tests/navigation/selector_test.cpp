@@ -342,6 +342,28 @@ TEST(Selector, WeedsInsideALaneDoNotHideIt) {
   }
 }
 
+TEST(Selector, RealignSeatsEverySlotOnTheGivenLane) {
+  auto s = initialised();  // rows 1.2 m apart
+  // The lane centre 0.1 m to the left, the rows 0.2 rad to the left.
+  s.realign(0.1, 0.2);
+  const auto& sel = s.selection();
+  EXPECT_EQ(sel.found_count, 0u);
+  for (std::size_t i = 0; i < sel.lines.size(); ++i) {
+    const auto& l = sel.lines[i].line;
+    EXPECT_FALSE(sel.lines[i].found);
+    EXPECT_TRUE(l.predicted);
+    EXPECT_NEAR(std::atan(l.slope), 0.2, 1e-12);
+    EXPECT_NEAR(l.perpendicular_offset(), 0.1 + (1.5 - static_cast<double>(i)) * 1.2, 1e-9) << i;
+  }
+  // Rows where the new slots are match them at once.
+  s.update(rows(1.2, -0.1, 0.2));
+  EXPECT_EQ(s.selection().found_count, 4u);
+  // Nothing while initialising.
+  nav::Selector fresh;
+  fresh.realign(0.1, 0.2);
+  EXPECT_FALSE(fresh.initialised());
+}
+
 TEST(Selector, RejectsOddLineCount) {
   nav::SelectorParams p;
   p.num_lines = 3;

@@ -49,6 +49,11 @@ geometry::PointSet RowTracker::close_window(double time, bool still) {
       update_ = estimator_.correct(lane_centre(selection_), field_angle(selection_),
                                    lane_information(selection_), angle_information(selection_));
     const LaneState e = estimator_.state();
+    if (e.valid && params_.realign_after_missed > 0 &&
+        selection_.missed_cycles >= static_cast<std::size_t>(params_.realign_after_missed)) {
+      selector_.realign(e.centre, e.angle);
+      selection_ = selector_.selection();
+    }
     const double d = selection_.row_spacing;
     if (e.valid && d > 0.0 && std::abs(e.centre) > params_.reindex_fraction * d)
       shift_lanes(static_cast<int>(-std::lround(e.centre / d)));

@@ -526,6 +526,27 @@ void Selector::predict_missing(double field_slope) {
   }
 }
 
+void Selector::realign(double centre, double angle) {
+  if (sel_.status == TrackStatus::Initialising || !(sel_.row_spacing > 0.0) ||
+      !std::isfinite(centre) || !(std::abs(angle) < 1.5))
+    return;
+  const double slope = std::tan(angle);
+  const std::size_t n = sel_.lines.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double offset =
+        centre + (static_cast<double>(n) / 2.0 - 0.5 - static_cast<double>(i)) * sel_.row_spacing;
+    geometry::Line l;
+    l.slope = slope;
+    l.intercept = offset * perpendicular(slope);
+    l.predicted = true;
+    sel_.lines[i] = SelectedLine{l, false};
+  }
+  sel_.found_count = 0;
+  last_centre_ = centre;
+  last_angle_ = angle;
+  jump_cycles_ = 0;
+}
+
 void Selector::shift_lanes(int lanes) {
   if (sel_.status == TrackStatus::Initialising || lanes == 0) return;
   const auto n = static_cast<long>(sel_.lines.size());

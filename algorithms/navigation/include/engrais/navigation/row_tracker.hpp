@@ -24,6 +24,14 @@ struct RowTrackerParams {
   // of a row spacing from the lane's centre (a little beyond the row between them, so that the
   // robot straddling a row does not flip between lanes).
   double reindex_fraction = 0.6;
+  // After this many periods in a row without any row found, the selector's predicted rows are
+  // re-seated on the lane estimate. Both carry the rows on the same odometry, but the selector
+  // also takes lines the estimate gates out: after a headland turn it had locked onto a line of
+  // row ends 0.65 rad across the rows, its slots then too steep for the lane's rows ever to
+  // match them again (the matching tolerates 0.3 of slope), and the robot, its estimate right
+  // but never corrected, stood at the rows' start until it gave up. A row the estimate expects
+  // is then matched where the estimate expects it. 0 disables.
+  int realign_after_missed = 4;  // periods
   // Messages stamped more than this before the last window closed are dropped as stale.
   double max_message_age = 0.5;  // s
 };

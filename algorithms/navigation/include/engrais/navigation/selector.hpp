@@ -125,6 +125,10 @@ class Selector {
   // that N/2-1 and N/2 are again the rows either side of it; new outer slots are predicted.
   void shift_lanes(int lanes);
 
+  // Re-seats every slot, as predicted rows, on a lane centred `centre` (perpendicular, > 0 when
+  // left) with rows at `angle` (rad, robot frame) and the known row spacing; nothing while
+  // initialising. For the lane estimate to carry rows that have long been out of view.
+  void realign(double centre, double angle);
   // Forget everything, including the row spacing.
   void reset();
 
