@@ -225,6 +225,26 @@ TEST(FieldRobustness, ARobotPutDownTurnedBeforeSparseRowsCreepsAlongThemNotOntoA
   EXPECT_NE(r.summary.notes.at("final_state"), "Initial") << r.summary.notes.at("final_reason");
 }
 
+TEST(FieldRobustness, AfterATurnWithNoRowInViewTheRowsAreSoughtWhereTheEstimatePutsThem) {
+  // A field of the family (rows 1.2 m apart, bowed 2 m over 54 m, ragged ends), from the
+  // bench's start. At the far end no row is in view through the turn, and the selector locked
+  // onto a line of row ends 0.65 rad across the rows: its slots too steep for the new lane's
+  // rows ever to match, the robot (its estimate right but never corrected) crept into the lane
+  // until its uncertainty stopped it, and 30 s later the mission ended Lost. Now the slots
+  // follow the estimate while nothing is found, and the lane's rows are found again.
+  SimRunRequest request;
+  request.field = "generated:family:11209";
+  request.algorithm = "rgop";
+  request.seed = 11209;
+  request.lanes = 3;
+  request.start = geometry::Pose2{-1.5065, -0.1878, -0.1283};
+  request.max_time = 560.0;
+  const auto r = run_simulation(request);
+  EXPECT_TRUE(r.summary.score.crushed.empty())
+      << r.summary.score.crushed.size() << " crops crushed";
+  EXPECT_EQ(r.summary.notes.at("final_state"), "Backward") << r.summary.notes.at("final_reason");
+}
+
 TEST(FieldRobustness, BadPatternsAreNamed) {
   SimRunRequest request;
   request.pattern = "S-0L-F";
