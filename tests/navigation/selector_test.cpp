@@ -295,6 +295,32 @@ TEST(Selector, APairWithARowBetweenItsLinesIsNoLane) {
   EXPECT_NEAR(unchecked.selection().row_spacing, 1.6, 0.05);
 }
 
+TEST(Selector, WeedsInLineWhereOnlyOneOfItsRowsRunsAreNoRowBetweenThem) {
+  // A robot in its lane, its left row starting 1.5 m ahead (ragged starts), its right row
+  // running past it, and three weeds in line 0.15 m left of its centre, behind it.
+  const auto field = [](std::initializer_list<double> weeds_x) {
+    std::vector<std::pair<double, double>> plants;
+    for (double x = -3.0; x <= 4.5; x += 0.85) plants.emplace_back(x, -0.68);
+    for (double x = 1.5; x <= 4.5; x += 0.85) plants.emplace_back(x, 0.68);
+    for (const double x : weeds_x) plants.emplace_back(x, 0.15);
+    return returns_of(plants, 3);
+  };
+  const engrais::geometry::LineList seen{line(0.0, -0.68, -3.0, 4.2, 9),
+                                         line(0.0, 0.68, 1.5, 4.05, 4)};
+  nav::Selector behind;
+  const auto weeds_behind = field({-2.8, -1.9, -1.0});
+  for (int i = 0; i < 10; ++i) behind.update(seen, {}, weeds_behind);
+  ASSERT_EQ(behind.selection().status, nav::TrackStatus::Tracking) << behind.init_note();
+  EXPECT_NEAR(behind.selection().row_spacing, 1.36, 0.01);
+  // The same weeds beside both rows are a row between them.
+  nav::Selector beside;
+  const auto weeds_beside = field({2.0, 2.9, 3.8});
+  for (int i = 0; i < 10; ++i) beside.update(seen, {}, weeds_beside);
+  EXPECT_EQ(beside.selection().status, nav::TrackStatus::Initialising);
+  EXPECT_NE(beside.init_note().find("1 with a row between them"), std::string::npos)
+      << beside.init_note();
+}
+
 TEST(Selector, TwoWeedsInLineInsideALaneAreNoRowBetweenItsLines) {
   // Standing in a lane 1.56 m wide, rows at 0.62 and -0.94 m with a plant every 0.7 m (one
   // return each), and two weeds 1.5 m apart in line between them, near the lidar, whose many
