@@ -87,6 +87,19 @@ void expect_clean_success(const SimRunResult& r) {
   EXPECT_EQ(r.summary.notes.at("final_state"), "End");
 }
 
+// One rgop run of the family field `seed` (the run seed too), from `start`, as the stress suite
+// drives it.
+SimRunResult run_family_field(unsigned seed, int lanes, geometry::Pose2 start, double max_time) {
+  SimRunRequest request;
+  request.field = "generated:family:" + std::to_string(seed);
+  request.algorithm = "rgop";
+  request.seed = seed;
+  request.lanes = lanes;
+  request.start = start;
+  request.max_time = max_time;
+  return run_simulation(request);
+}
+
 TEST(FieldRobustness, ThreeMetreHoleInBothRowsIsCrossedOnOdometry) {
   FieldShape f;
   f.hole_from = 5.0;
@@ -176,14 +189,7 @@ TEST(FieldRobustness, ARowAndWeedsHalfALaneFromItAreNotTakenForALane) {
   // for a lane 0.64 m wide: the robot entered with its left wheel on the row (first crop at 35 s)
   // and drove every lane so, 190 crops. Now it waits before the rows (a weed on the right row's
   // band stands in its path), which is what is tested: no crop touched in the first minute.
-  SimRunRequest request;
-  request.field = "generated:family:10733";
-  request.algorithm = "rgop";
-  request.seed = 10733;
-  request.lanes = 4;
-  request.start = geometry::Pose2{-2.51, -0.004, -0.2008};
-  request.max_time = 60.0;
-  const auto r = run_simulation(request);
+  const auto r = run_family_field(10733, 4, {-2.51, -0.004, -0.2008}, 60.0);
   EXPECT_TRUE(r.summary.score.crushed.empty())
       << r.summary.score.crushed.size() << " crops crushed, " << r.summary.notes.at("final_reason");
 }
@@ -193,14 +199,7 @@ TEST(FieldRobustness, TwoWeedsInLineInItsLaneDoNotHoldTheRobotBeforeIt) {
   // before its rows and turned 0.28 rad. Once it stands in its lane two weeds in line halfway
   // across it, 1.5 m apart, read as a row between the lane's two rows: the selector refused its
   // only pair and the robot waited in Initial for the whole run. Now it enters the lane.
-  SimRunRequest request;
-  request.field = "generated:family:11003";
-  request.algorithm = "rgop";
-  request.seed = 11003;
-  request.lanes = 5;
-  request.start = geometry::Pose2{-1.7507, 0.1476, 0.2832};
-  request.max_time = 150.0;
-  const auto r = run_simulation(request);
+  const auto r = run_family_field(11003, 5, {-1.7507, 0.1476, 0.2832}, 150.0);
   EXPECT_TRUE(r.summary.score.crushed.empty())
       << r.summary.score.crushed.size() << " crops crushed";
   EXPECT_NE(r.summary.notes.at("final_state"), "Initial") << r.summary.notes.at("final_reason");
@@ -212,14 +211,7 @@ TEST(FieldRobustness, ARobotPutDownTurnedBeforeSparseRowsCreepsAlongThemNotOntoA
   // only, and in the others the robot crept on straight: 0.3 m sideways by the rows, its right
   // wheel on a row, where no lane can be found and that row's first plant held it in Initial
   // for the whole run. Now it keeps the direction it saw and enters its lane.
-  SimRunRequest request;
-  request.field = "generated:family:11101";
-  request.algorithm = "rgop";
-  request.seed = 11101;
-  request.lanes = 8;
-  request.start = geometry::Pose2{-2.9729, -0.1105, -0.3048};
-  request.max_time = 120.0;
-  const auto r = run_simulation(request);
+  const auto r = run_family_field(11101, 8, {-2.9729, -0.1105, -0.3048}, 120.0);
   EXPECT_TRUE(r.summary.score.crushed.empty())
       << r.summary.score.crushed.size() << " crops crushed";
   EXPECT_NE(r.summary.notes.at("final_state"), "Initial") << r.summary.notes.at("final_reason");
@@ -232,14 +224,7 @@ TEST(FieldRobustness, AfterATurnWithNoRowInViewTheRowsAreSoughtWhereTheEstimateP
   // rows ever to match, the robot (its estimate right but never corrected) crept into the lane
   // until its uncertainty stopped it, and 30 s later the mission ended Lost. Now the slots
   // follow the estimate while nothing is found, and the lane's rows are found again.
-  SimRunRequest request;
-  request.field = "generated:family:11209";
-  request.algorithm = "rgop";
-  request.seed = 11209;
-  request.lanes = 3;
-  request.start = geometry::Pose2{-1.5065, -0.1878, -0.1283};
-  request.max_time = 560.0;
-  const auto r = run_simulation(request);
+  const auto r = run_family_field(11209, 3, {-1.5065, -0.1878, -0.1283}, 560.0);
   EXPECT_TRUE(r.summary.score.crushed.empty())
       << r.summary.score.crushed.size() << " crops crushed";
   EXPECT_EQ(r.summary.notes.at("final_state"), "Backward") << r.summary.notes.at("final_reason");

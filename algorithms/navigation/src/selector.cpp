@@ -513,17 +513,19 @@ void Selector::predict_missing(double field_slope) {
   // made stale.
   const auto centre = lane_centre(sel_);
   if (!centre) return;
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i)
+    if (!sel_.lines[i].found) sel_.lines[i] = predicted_slot(*centre, field_slope, i);
+}
+
+SelectedLine Selector::predicted_slot(double centre, double slope, std::size_t i) const {
   const std::size_t n = sel_.lines.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (sel_.lines[i].found) continue;
-    const double offset =
-        *centre + (static_cast<double>(n) / 2.0 - 0.5 - static_cast<double>(i)) * sel_.row_spacing;
-    geometry::Line l;
-    l.slope = field_slope;
-    l.intercept = offset * perpendicular(field_slope);
-    l.predicted = true;
-    sel_.lines[i] = SelectedLine{l, false};
-  }
+  const double offset =
+      centre + (static_cast<double>(n) / 2.0 - 0.5 - static_cast<double>(i)) * sel_.row_spacing;
+  geometry::Line l;
+  l.slope = slope;
+  l.intercept = offset * perpendicular(slope);
+  l.predicted = true;
+  return SelectedLine{l, false};
 }
 
 void Selector::realign(double centre, double angle) {
@@ -531,16 +533,8 @@ void Selector::realign(double centre, double angle) {
       !std::isfinite(centre) || !(std::abs(angle) < 1.5))
     return;
   const double slope = std::tan(angle);
-  const std::size_t n = sel_.lines.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double offset =
-        centre + (static_cast<double>(n) / 2.0 - 0.5 - static_cast<double>(i)) * sel_.row_spacing;
-    geometry::Line l;
-    l.slope = slope;
-    l.intercept = offset * perpendicular(slope);
-    l.predicted = true;
-    sel_.lines[i] = SelectedLine{l, false};
-  }
+  for (std::size_t i = 0; i < sel_.lines.size(); ++i)
+    sel_.lines[i] = predicted_slot(centre, slope, i);
   sel_.found_count = 0;
   last_centre_ = centre;
   last_angle_ = angle;

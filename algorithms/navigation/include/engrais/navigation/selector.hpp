@@ -155,6 +155,9 @@ class Selector {
   void reject_jumps();
   void refine_spacing();
   void predict_missing(double field_slope);
+  // Slot i's row predicted from a lane centred `centre` (perpendicular offset) with rows of
+  // slope `slope`, the known spacing apart.
+  SelectedLine predicted_slot(double centre, double slope, std::size_t i) const;
 
   SelectorParams params_;
   Selection sel_;
